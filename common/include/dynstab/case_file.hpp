@@ -1,0 +1,133 @@
+// Checked reading of TOML case files.
+//
+// A CaseFile is the parsed file; each stage reads its own table through a Section, which
+// checks types and ranges as values are read and, on finish(), rejects every key that was
+// not read. Every error names the file, the dotted key and what was expected:
+//
+//   cases/x.toml: geometry.diameter = -1: expected a number > 0
+//
+// Usage in a stage:
+//   Section s = case_file.section("geometry");
+//   cfg.diameter = s.number("diameter", 1.0, Bounds::positive());
+//   cfg.fin_set = s.choice("fin_set", FinSet::plus, {{"+", FinSet::plus}, {"x", FinSet::cross}});
+//   s.finish();
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <initializer_list>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "dynstab/errors.hpp"
+
+namespace dynstab {
+
+/// Interval a number must lie in; open or closed at either end, unbounded by default.
+struct Bounds {
+  double lo = -1e308, hi = 1e308;
+  bool lo_open = false, hi_open = false;
+
+  static Bounds positive() { return {0.0, 1e308, true, false}; }
+  static Bounds non_negative() { return {0.0, 1e308, false, false}; }
+  static Bounds at_least(double a) { return {a, 1e308, false, false}; }
+  static Bounds above(double a) { return {a, 1e308, true, false}; }
+  static Bounds closed(double a, double b) { return {a, b, false, false}; }
+  static Bounds open(double a, double b) { return {a, b, true, true}; }
+  static Bounds left_open(double a, double b) { return {a, b, true, false}; }
+
+  bool contains(double v) const;
+  /// "a number > 0", "a number in (0, 45)", ...
+  std::string describe(std::string_view what = "a number") const;
+};
+
+struct SectionData;  // the TOML table behind a Section (hidden so toml++ stays in one file)
+
+/// One table of a case file being read. Cheap to copy; keeps the parsed file alive.
+class Section {
+ public:
+  /// Dotted path of this table ("geometry", "motion.harmonic_pitch").
+  const std::string& path() const { return path_; }
+  const std::string& file() const { return file_; }
+  /// True when the table exists in the file (a missing table reads all defaults).
+  bool present() const;
+  bool has(std::string_view key) const;
+
+  double number(std::string_view key, double fallback, Bounds bounds = {});
+  double number(std::string_view key, Bounds bounds = {});  // required
+  std::int64_t integer(std::string_view key, std::int64_t fallback, Bounds bounds = {});
+  std::int64_t integer(std::string_view key, Bounds bounds = {});  // required
+  bool boolean(std::string_view key, bool fallback);
+  std::string string(std::string_view key, std::string fallback);
+  std::string string(std::string_view key);  // required
+  /// A number or a list of numbers (sweeps). A single number gives a list of one.
+  std::vector<double> numbers(std::string_view key, std::vector<double> fallback, Bounds bounds = {});
+  std::vector<std::int64_t> integers(std::string_view key, std::vector<std::int64_t> fallback,
+                                     Bounds bounds = {});
+
+  /// A string that must be one of the listed names; the error lists them.
+  template <class Enum>
+  Enum choice(std::string_view key, Enum fallback,
+              std::initializer_list<std::pair<std::string_view, Enum>> names) {
+    if (!has(key)) return fallback;
+    const std::string value = string(key);
+    for (const auto& [name, e] : names)
+      if (name == value) return e;
+    std::string list;
+    for (const auto& [name, e] : names) list += (list.empty() ? "\"" : ", \"") + std::string(name) + "\"";
+    fail(key, "one of " + list + ", got \"" + value + "\"");
+  }
+
+  /// A nested table (present or not). Reading it marks the key as used.
+  Section sub(std::string_view key);
+  /// Keys of a nested table of tables, e.g. the motions under [motion].
+  std::vector<std::string> keys() const;
+
+  /// Rejects every key of this table that was not read. Call once, after reading.
+  void finish() const;
+
+  /// Deterministic text of the whole table (sorted keys), for parameter hashes.
+  std::string canonical() const;
+
+  /// Throws InputError "file: path.key: expected <what>".
+  [[noreturn]] void fail(std::string_view key, std::string_view expected) const;
+
+ private:
+  friend class CaseFile;
+  Section(std::shared_ptr<const SectionData> data, std::string file, std::string path);
+  std::string dotted(std::string_view key) const;
+
+  std::shared_ptr<const SectionData> data_;
+  std::string file_;
+  std::string path_;
+  std::shared_ptr<std::vector<std::string>> used_;
+};
+
+/// A parsed case file.
+class CaseFile {
+ public:
+  /// Parses a TOML file. Throws InputError with the line of a syntax error.
+  static CaseFile load(const std::filesystem::path& path);
+  /// Parses TOML text; `name` stands for the file name in errors.
+  static CaseFile parse(std::string_view text, std::string name = "<case>");
+
+  const std::string& file() const { return file_; }
+  /// Raw content the case was parsed from (for hashes and copies into the output folder).
+  const std::string& text() const { return text_; }
+
+  /// A top-level table; missing tables read as empty (all defaults).
+  Section section(std::string_view name) const;
+  /// Rejects top-level keys that are not among `known`.
+  void check_sections(std::initializer_list<std::string_view> known) const;
+
+ private:
+  std::shared_ptr<const SectionData> root_;
+  std::string file_;
+  std::string text_;
+};
+
+}  // namespace dynstab

@@ -1,0 +1,1 @@
+# mesher stage library: see issue; nothing built yet.

@@ -1,0 +1,1 @@
+# postproc stage library: see issue; nothing built yet.

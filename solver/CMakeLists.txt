@@ -1,0 +1,1 @@
+# solver stage library: see issue; nothing built yet.

@@ -1,0 +1,20 @@
+# Tests mirror the source tree; labels: unit, verification, pipeline.
+# dynstab_add_test(<name> LABELS <labels...> SOURCES <files...> LIBS <targets...>)
+function(dynstab_add_test name)
+  cmake_parse_arguments(T "" "TIMEOUT" "LABELS;SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main dynstab_options)
+  target_compile_definitions(${name} PRIVATE
+    DYNSTAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}" DYNSTAB_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 600)
+  endif()
+  gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" TIMEOUT ${T_TIMEOUT}
+                       DISCOVERY_TIMEOUT 60)
+endfunction()
+
+foreach(dir common geometry mesher solver postproc app)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
