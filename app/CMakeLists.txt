@@ -1,6 +1,6 @@
-add_library(dynstab_app STATIC case.cpp stage_geometry.cpp)
+add_library(dynstab_app STATIC case.cpp pipeline.cpp stage_geometry.cpp)
 target_include_directories(dynstab_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(dynstab_app PUBLIC dynstab::common dynstab::geometry)
+target_link_libraries(dynstab_app PUBLIC dynstab::common dynstab::geometry Threads::Threads)
 
 add_executable(dynstab main.cpp)
 target_link_libraries(dynstab PRIVATE dynstab_app CLI11::CLI11)

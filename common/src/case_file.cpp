@@ -285,4 +285,122 @@ void CaseFile::check_sections(std::initializer_list<std::string_view> known) con
   }
 }
 
+// ---- Sweeps ----------------------------------------------------------------------
+
+std::string to_string(const SweepValue& value) {
+  return std::visit(
+      [](const auto& v) -> std::string {
+        using T = std::decay_t<decltype(v)>;
+        if constexpr (std::is_same_v<T, double>) return format_number(v);
+        else if constexpr (std::is_same_v<T, bool>) return v ? "true" : "false";
+        else if constexpr (std::is_same_v<T, std::string>) return v;
+        else return std::to_string(v);
+      },
+      value);
+}
+
+std::string SweepAxis::dotted() const {
+  std::string s;
+  for (const auto& p : path) s += (s.empty() ? "" : ".") + p;
+  return s;
+}
+
+namespace {
+void collect_axes(const toml::table& t, std::vector<std::string>& path, const std::string& file,
+                  std::vector<SweepAxis>& out) {
+  for (const auto& [k, v] : t) {
+    path.emplace_back(k.str());
+    std::string dotted = "sweep";
+    for (const auto& p : path) dotted += "." + p;
+    if (path.size() == 1 && path[0] == "mode") {
+      path.pop_back();
+      continue;
+    }
+    if (const toml::table* sub = v.as_table()) {
+      collect_axes(*sub, path, file, out);
+    } else if (const toml::array* a = v.as_array()) {
+      if (a->empty()) throw InputError(file + ": " + dotted + ": expected a non-empty list of values");
+      SweepAxis axis;
+      axis.path = path;
+      for (std::size_t i = 0; i < a->size(); ++i) {
+        const toml::node& e = *a->get(i);
+        if (auto d = e.value_exact<double>()) axis.values.emplace_back(*d);
+        else if (auto n = e.value_exact<std::int64_t>()) axis.values.emplace_back(*n);
+        else if (auto b = e.value_exact<bool>()) axis.values.emplace_back(*b);
+        else if (auto s = e.value_exact<std::string>()) axis.values.emplace_back(*s);
+        else
+          throw InputError(file + ": " + dotted + ": entry " + std::to_string(i) +
+                           " is " + type_name(e) + "; expected a number, string or boolean");
+      }
+      out.push_back(std::move(axis));
+    } else {
+      throw InputError(file + ": " + dotted + " = " + value_text(v) +
+                       ": expected a list of the values to sweep (e.g. [1.5, 2.0])");
+    }
+    path.pop_back();
+  }
+}
+}  // namespace
+
+std::vector<SweepAxis> CaseFile::sweep_axes(bool& zip) const {
+  std::vector<SweepAxis> axes;
+  zip = false;
+  const toml::node* sweep = root_->table->get("sweep");
+  if (!sweep) return axes;
+  const toml::table* t = sweep->as_table();
+  if (!t) throw InputError(file_ + ": sweep: expected a table [sweep]");
+  if (const toml::node* mode = t->get("mode")) {
+    auto m = mode->value_exact<std::string>();
+    if (!m || (*m != "product" && *m != "zip"))
+      throw InputError(file_ + ": sweep.mode: expected one of \"product\", \"zip\"");
+    zip = *m == "zip";
+  }
+  std::vector<std::string> path;
+  collect_axes(*t, path, file_, axes);
+  if (axes.empty()) throw InputError(file_ + ": [sweep] lists no key to sweep");
+  for (const auto& a : axes) {
+    if (a.path.size() < 2)
+      throw InputError(file_ + ": sweep." + a.dotted() +
+                       ": expected a key inside a section, e.g. [sweep.flow] mach = [...]");
+    if (a.path[0] == "case" || a.path[0] == "sweep")
+      throw InputError(file_ + ": sweep." + a.dotted() + ": the [" + a.path[0] + "] section cannot be swept");
+    // Every parent on the path must be a table (or absent) in the case itself.
+    const toml::table* cur = root_->table;
+    for (std::size_t i = 0; i + 1 < a.path.size() && cur; ++i) {
+      const toml::node* n = cur->get(a.path[i]);
+      if (!n) break;
+      cur = n->as_table();
+      if (!cur)
+        throw InputError(file_ + ": sweep." + a.dotted() + ": " + a.path[i] + " is not a table in the case");
+    }
+    if (zip && a.values.size() != axes.front().values.size())
+      throw InputError(file_ + ": sweep." + a.dotted() + " has " + std::to_string(a.values.size()) +
+                       " values but sweep." + axes.front().dotted() + " has " +
+                       std::to_string(axes.front().values.size()) + "; zip mode needs equal lengths");
+  }
+  return axes;
+}
+
+CaseFile CaseFile::with_values(const std::vector<std::pair<std::vector<std::string>, SweepValue>>& values,
+                               const std::string& member_name) const {
+  toml::table copy = *root_->table;
+  copy.erase("sweep");
+  for (const auto& [path, value] : values) {
+    toml::table* cur = &copy;
+    for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+      toml::node* n = cur->get(path[i]);
+      if (!n) n = &cur->insert_or_assign(path[i], toml::table{}).first->second;
+      cur = n->as_table();
+    }
+    std::visit([&](const auto& v) { cur->insert_or_assign(path.back(), v); }, value);
+  }
+  toml::node* meta = copy.get("case");
+  if (!meta) meta = &copy.insert_or_assign("case", toml::table{}).first->second;
+  meta->as_table()->insert_or_assign("name", member_name);
+  std::ostringstream os;
+  os << copy;
+  CaseFile c = parse(os.str(), file_ + " [member " + member_name + "]");
+  return c;
+}
+
 }  // namespace dynstab

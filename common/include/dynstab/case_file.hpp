@@ -21,6 +21,7 @@
 #include <string>
 #include <string_view>
 #include <utility>
+#include <variant>
 #include <vector>
 
 #include "dynstab/errors.hpp"
@@ -107,6 +108,18 @@ class Section {
   std::shared_ptr<std::vector<std::string>> used_;
 };
 
+/// One value a sweep gives a key.
+using SweepValue = std::variant<double, std::int64_t, bool, std::string>;
+/// Text of a sweep value ("1.89", "true", "harmonic").
+std::string to_string(const SweepValue& value);
+
+/// One swept key: its path in the case ("flow", "mach") and the values it takes.
+struct SweepAxis {
+  std::vector<std::string> path;
+  std::vector<SweepValue> values;
+  std::string dotted() const;
+};
+
 /// A parsed case file.
 class CaseFile {
  public:
@@ -123,6 +136,20 @@ class CaseFile {
   Section section(std::string_view name) const;
   /// Rejects top-level keys that are not among `known`.
   void check_sections(std::initializer_list<std::string_view> known) const;
+
+  /// The swept keys of the [sweep] table, which mirrors the case's own tables: every leaf
+  /// is a non-empty list of the values the key at the same path takes, e.g.
+  ///   [sweep.flow]
+  ///   mach = [1.5, 1.89, 2.5]
+  /// The key `sweep.mode` ("product", default, or "zip") is returned in `zip`.
+  /// Throws InputError for a leaf that is not a non-empty list of scalars, for lists of
+  /// unequal length in zip mode, and for a path whose parent is not a table in the case.
+  std::vector<SweepAxis> sweep_axes(bool& zip) const;
+
+  /// A copy of this case with the values set at their paths (tables created as needed) and
+  /// the [sweep] table removed: one member of a sweep. `member_name` replaces case.name.
+  CaseFile with_values(const std::vector<std::pair<std::vector<std::string>, SweepValue>>& values,
+                       const std::string& member_name) const;
 
  private:
   std::shared_ptr<const SectionData> root_;

@@ -1,0 +1,3 @@
+dynstab_add_test(test_pipeline LABELS pipeline
+  SOURCES test_pipeline.cpp test_sweep.cpp
+  LIBS dynstab_app)
