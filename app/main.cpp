@@ -4,6 +4,9 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
+#include <iostream>
+#include <set>
+#include <thread>
 
 #include "case.hpp"
 #include "dynstab/errors.hpp"
@@ -15,13 +18,42 @@ namespace {
 struct Args {
   std::string case_path;
   std::string out;
-  bool force = false;
+  std::vector<std::string> force;
+  bool dry_run = false;
+  int jobs = 1;
+  int threads = 0;
 };
 
 void add_case_options(CLI::App* cmd, Args& a) {
   cmd->add_option("case", a.case_path, "case file (TOML)")->required();
   cmd->add_option("--out", a.out, "output folder (default: runs/<case name>/)");
-  cmd->add_flag("--force", a.force, "run even if the outputs are up to date");
+  cmd->add_option("--force", a.force, "rerun this stage (and what depends on it) even if up to date; "
+                                      "repeatable: geometry, mesh, steady, motion, derive")
+      ->expected(0, 1);
+  cmd->add_flag("--dry-run", a.dry_run, "print what would run and why, run nothing");
+  cmd->add_option("-j,--jobs", a.jobs, "independent tasks to run at once")->check(CLI::PositiveNumber);
+  cmd->add_option("--threads", a.threads, "threads in all (default: all cores)")->check(CLI::NonNegativeNumber);
+}
+
+/// Runs `p` (or prints its plan); returns the exit code.
+int run_pipeline(const dynstab::app::Pipeline& p, const Args& a, const std::string& stage_of_bare_force) {
+  std::set<std::string> force(a.force.begin(), a.force.end());
+  if (force.count("")) {  // bare --force: the stage the subcommand names
+    force.erase("");
+    force.insert(stage_of_bare_force);
+  }
+  if (a.dry_run) {
+    const auto plan = p.plan(force);
+    for (std::size_t i = 0; i < plan.size(); ++i)
+      std::printf("%-4s %-28s %s\n", plan[i].run ? "run" : "skip", p.tasks()[i].label.c_str(),
+                  plan[i].reason.c_str());
+    return 0;
+  }
+  const int threads = a.threads > 0 ? a.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const auto r = p.execute(a.jobs, threads, force, std::cout);
+  std::printf("%d ran, %d up to date, %d failed, %d not run\n", r.ran, r.skipped, r.failed, r.not_run);
+  for (const auto& f : r.failures) std::fprintf(stderr, "dynstab: error: %s\n", f.c_str());
+  return r.ok() ? 0 : 1;
 }
 
 }  // namespace
@@ -47,10 +79,11 @@ int main(int argc, char** argv) {
 
   try {
     const app::Case c = app::load_case(a.case_path, a.out);
-    app::StageOptions options;
-    options.force = a.force;
+    const app::StageFolders folders = app::StageFolders::single(c.out_dir);
+    app::Pipeline p;
     if (geometry->parsed()) {
-      app::run_geometry_stage(c, options);
+      p.add(app::geometry_task(c, folders));
+      return run_pipeline(p, a, "geometry");
     } else if (mesh->parsed()) {
       throw NotImplementedError("dynstab mesh: the mesh stage is not built yet");
     } else if (solve->parsed()) {
@@ -58,8 +91,10 @@ int main(int argc, char** argv) {
     } else if (derive->parsed()) {
       throw NotImplementedError("dynstab derive: the post-processing stage is not built yet");
     } else if (run->parsed()) {
-      app::run_geometry_stage(c, options);
-      throw NotImplementedError("dynstab run: only the geometry stage exists so far; it is done");
+      p.add(app::geometry_task(c, folders));
+      const int code = run_pipeline(p, a, "geometry");
+      if (code != 0 || a.dry_run) return code;
+      throw NotImplementedError("dynstab run: the chain ends after the geometry stage in this version");
     }
   } catch (const Error& e) {
     std::fprintf(stderr, "dynstab: error: %s\n", e.what());

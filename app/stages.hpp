@@ -1,17 +1,35 @@
-// The stage commands of the dynstab executable: each reads its inputs from the case's
-// output folder, skips itself when its manifest says it is up to date, and writes its
-// outputs and manifest atomically.
+// The stages of the dynstab executable as pipeline tasks.
+//
+// Each stage contributes one function `Task <stage>_task(const Case&, const StageFolders&)`
+// that describes the task: its parameters (canonical text: what its outputs depend on
+// besides its upstream tasks), its outputs, and the action that reads its inputs from
+// the upstream folders and writes its outputs (atomically) into its own folder. The
+// Pipeline (pipeline.hpp) decides whether it runs, and writes its manifest.
+// Every subcommand builds a pipeline of the stage it names and what that stage needs,
+// so `dynstab mesh CASE` also (re)builds a missing or stale geometry.
 #pragma once
 
+#include <filesystem>
+#include <map>
+#include <string>
+
 #include "case.hpp"
+#include "pipeline.hpp"
 
 namespace dynstab::app {
 
-struct StageOptions {
-  bool force = false;  // run even when the manifest says the outputs are up to date
+/// Where each stage of one case (or sweep member) reads and writes.
+struct StageFolders {
+  std::filesystem::path geometry;  // geometry.step, surface.stl, geometry.json
+  std::filesystem::path mesh;      // mesh.cgns, mesh_quality.json
+  std::filesystem::path steady;    // the steady starting solution and its load history
+  std::filesystem::path derive;    // derivatives.csv / .json, plots
+
+  /// Layout of a single case in `root` (runs/<name>/): geometry and mesh files at the top,
+  /// the steady solution in steady/, each motion in motion_<name>/.
+  static StageFolders single(const std::filesystem::path& root);
 };
 
-/// Returns true when the stage ran, false when it was up to date and skipped.
-bool run_geometry_stage(const Case& c, const StageOptions& options);
+Task geometry_task(const Case& c, const StageFolders& folders);
 
 }  // namespace dynstab::app
