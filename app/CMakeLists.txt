@@ -1,4 +1,4 @@
-add_library(dynstab_app STATIC case.cpp pipeline.cpp stage_geometry.cpp)
+add_library(dynstab_app STATIC case.cpp pipeline.cpp plan.cpp stage_geometry.cpp)
 target_include_directories(dynstab_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dynstab_app PUBLIC dynstab::common dynstab::geometry Threads::Threads)
 

@@ -15,11 +15,17 @@ void reject_unbuilt(const CaseFile& f, std::string_view section, std::string_vie
 }  // namespace
 
 Case load_case(const std::filesystem::path& path, const std::filesystem::path& out_override) {
-  Case c{CaseFile::load(path), {}, {}, {}, {}};
+  Case c = load_case(CaseFile::load(path), path.stem().string(), out_override);
+  expand_sweep(c);  // validates every member before anything runs
+  return c;
+}
+
+Case load_case(CaseFile file, const std::string& default_name, const std::filesystem::path& out_override) {
+  Case c{std::move(file), {}, {}, {}, {}};
   c.file.check_sections({"case", "geometry", "mesh", "flow", "solver", "motion", "derive", "sweep"});
 
   Section meta = c.file.section("case");
-  c.name = meta.string("name", path.stem().string());
+  c.name = meta.string("name", default_name);
   for (char ch : c.name)
     if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-' || ch == '.'))
       meta.fail("name", "a name of letters, digits, '_', '-' or '.' (it names the output folder)");
@@ -33,10 +39,65 @@ Case load_case(const std::filesystem::path& path, const std::filesystem::path& o
   reject_unbuilt(c.file, "solver", "solve");
   reject_unbuilt(c.file, "motion", "solve");
   reject_unbuilt(c.file, "derive", "derive");
-  reject_unbuilt(c.file, "sweep", "run");
 
   c.out_dir = out_override.empty() ? std::filesystem::path("runs") / c.name : out_override;
   return c;
+}
+
+namespace {
+std::string member_suffix(const SweepAxis& axis, const SweepValue& value) {
+  std::string s = axis.path.back() + to_string(value);
+  for (char& ch : s)
+    if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-' || ch == '.')) ch = '_';
+  return s;
+}
+}  // namespace
+
+std::vector<SweepMember> expand_sweep(const Case& base) {
+  bool zip = false;
+  if (!base.file.section("sweep").present()) return {};
+  const std::vector<SweepAxis> axes = base.file.sweep_axes(zip);
+
+  // Index tuples of the members: zip walks the lists together, product takes every
+  // combination (the last axis varies fastest).
+  std::vector<std::vector<std::size_t>> tuples;
+  if (zip) {
+    for (std::size_t i = 0; i < axes.front().values.size(); ++i) tuples.emplace_back(axes.size(), i);
+  } else {
+    tuples.emplace_back();
+    for (const auto& axis : axes) {
+      std::vector<std::vector<std::size_t>> next;
+      for (const auto& t : tuples)
+        for (std::size_t i = 0; i < axis.values.size(); ++i) {
+          next.push_back(t);
+          next.back().push_back(i);
+        }
+      tuples = std::move(next);
+    }
+  }
+
+  std::vector<SweepMember> members;
+  for (const auto& t : tuples) {
+    std::vector<std::pair<std::vector<std::string>, SweepValue>> values;
+    std::string name = base.name, label;
+    for (std::size_t a = 0; a < axes.size(); ++a) {
+      const SweepValue& v = axes[a].values[t[a]];
+      values.emplace_back(axes[a].path, v);
+      name += '-';
+      name += member_suffix(axes[a], v);
+      if (!label.empty()) label += ", ";
+      label += axes[a].dotted();
+      label += '=';
+      label += to_string(v);
+    }
+    try {
+      Case m = load_case(base.file.with_values(values, name), name, base.out_dir / name);
+      members.push_back({std::move(m), label});
+    } catch (const InputError& e) {
+      throw InputError(std::string(e.what()) + " (in sweep member " + label + ")");
+    }
+  }
+  return members;
 }
 
 }  // namespace dynstab::app

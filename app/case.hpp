@@ -20,5 +20,18 @@ struct Case {
 
 /// Loads and validates `path`; `out_override` (if non-empty) replaces runs/<name>/.
 Case load_case(const std::filesystem::path& path, const std::filesystem::path& out_override);
+/// Validates a parsed case; `default_name` is used when [case] has no name.
+Case load_case(CaseFile file, const std::string& default_name, const std::filesystem::path& out_override);
+
+/// One member of a sweep: its case (with the swept values set) and a label of the values.
+struct SweepMember {
+  Case c;
+  std::string label;  // "flow.mach=1.89, geometry.cg_x=5.5"
+};
+
+/// The members of the case's [sweep] (product or zip of the listed values), each loaded
+/// and validated in full before anything runs; a case without [sweep] gives no members.
+/// Member output folders are <out_dir>/<member name>. Throws InputError naming the member.
+std::vector<SweepMember> expand_sweep(const Case& base);
 
 }  // namespace dynstab::app

@@ -11,6 +11,7 @@
 #include "case.hpp"
 #include "dynstab/errors.hpp"
 #include "dynstab/version.hpp"
+#include "plan.hpp"
 #include "stages.hpp"
 
 namespace {
@@ -79,11 +80,8 @@ int main(int argc, char** argv) {
 
   try {
     const app::Case c = app::load_case(a.case_path, a.out);
-    const app::StageFolders folders = app::StageFolders::single(c.out_dir);
-    app::Pipeline p;
     if (geometry->parsed()) {
-      p.add(app::geometry_task(c, folders));
-      return run_pipeline(p, a, "geometry");
+      return run_pipeline(app::plan_case(c, app::StageName::geometry), a, "geometry");
     } else if (mesh->parsed()) {
       throw NotImplementedError("dynstab mesh: the mesh stage is not built yet");
     } else if (solve->parsed()) {
@@ -91,8 +89,7 @@ int main(int argc, char** argv) {
     } else if (derive->parsed()) {
       throw NotImplementedError("dynstab derive: the post-processing stage is not built yet");
     } else if (run->parsed()) {
-      p.add(app::geometry_task(c, folders));
-      const int code = run_pipeline(p, a, "geometry");
+      const int code = run_pipeline(app::plan_case(c, app::StageName::geometry), a, "geometry");
       if (code != 0 || a.dry_run) return code;
       throw NotImplementedError("dynstab run: the chain ends after the geometry stage in this version");
     }

@@ -1,0 +1,57 @@
+#include "plan.hpp"
+
+#include <map>
+#include <tuple>
+
+#include "stages.hpp"
+
+namespace dynstab::app {
+
+namespace {
+
+/// Adds `t` unless an equal task (same stage, parameters and upstream) is there already.
+class SharedTasks {
+ public:
+  explicit SharedTasks(Pipeline& p) : p_(p) {}
+  int add(Task t) {
+    auto key = std::make_tuple(t.stage, t.parameters, t.deps);
+    auto it = index_.find(key);
+    if (it != index_.end()) return it->second;
+    const int i = p_.add(std::move(t));
+    index_.emplace(std::move(key), i);
+    return i;
+  }
+
+ private:
+  Pipeline& p_;
+  std::map<std::tuple<std::string, std::string, std::vector<int>>, int> index_;
+};
+
+/// Names a sweep member's task after the member that first needs it.
+Task labelled(Task t, const std::string& member) {
+  if (!member.empty()) t.label += " [" + member + "]";
+  return t;
+}
+
+void add_member(SharedTasks& tasks, const Case& c, const std::string& member, StageName last) {
+  const StageFolders folders = StageFolders::single(c.out_dir);
+  tasks.add(labelled(geometry_task(c, folders), member));
+  if (last == StageName::geometry) return;
+  throw NotImplementedError("this version of dynstab has no stage after the geometry");
+}
+
+}  // namespace
+
+Pipeline plan_case(const Case& c, StageName last) {
+  Pipeline p;
+  SharedTasks tasks(p);
+  const std::vector<SweepMember> members = expand_sweep(c);
+  if (members.empty()) {
+    add_member(tasks, c, "", last);
+  } else {
+    for (const auto& m : members) add_member(tasks, m.c, m.c.name, last);
+  }
+  return p;
+}
+
+}  // namespace dynstab::app
