@@ -3,7 +3,10 @@
 // All lengths are in units of the body diameter D (the solver is non-dimensional in D);
 // `diameter_m` only scales dimensional outputs. Axes (README "Conventions"): x along the
 // body axis from the nose tip (x = 0) to the base (x = length), z up, y = z × x
-// (starboard). Fin k (1-based) points along (0, sin φk, cos φk), φk = φ0 + (k-1)·360°/n,
+// (starboard). x = 0 is the apex of the sharp 10° cone; the spherical bluntness rounds it
+// off, so the body's foremost point is at Shape::nose_tip_x() = r_n(1/sin θ − 1)
+// (0.019 D for the Basic Finner) and the cone–cylinder junction stays at 0.5/tan θ
+// (2.836 D) as in the references (refdata/geometry.csv: nose 2.836 D, cylinder 7.164 D). Fin k (1-based) points along (0, sin φk, cos φk), φk = φ0 + (k-1)·360°/n,
 // with φ0 = 0 for the "+" set and 180°/n for the "x" set (roll right-handed about the
 // forward axis −x turns +z towards +y).
 #pragma once
@@ -49,21 +52,54 @@ struct GeometryConfig {
 };
 
 /// Exact analytic shape of the body and fins, shared with the mesher so that mesh nodes
-/// land on the same surfaces the B-rep has.
+/// land on the same surfaces the B-rep has. All lengths in D, angles in radians.
+///
+/// Body of revolution (meridian r(x), θ = nose half-angle, r_n = tip radius, R = 1/2):
+///   sharp cone r = x·tan θ with its apex at x = 0; a sphere of radius r_n centred on the
+///   axis at x_c = r_n/sin θ touches the cone along the circle x_t = x_c − r_n·sin θ,
+///   r_t = r_n·cos θ (tangency); the sphere's front point x_c − r_n is the nose tip.
+///   cone to the junction x_n = R/tan θ, cylinder r = R to the flat base at x = length.
+///   With r_n = 0 the nose is the sharp cone (x_t = x_c = nose tip = 0).
+///
+/// Fin k (roll angle φk, see fin_roll_angle) in its own frame: ξ = x, ζ = radial along
+/// (0, sin φk, cos φk), η = along (0, cos φk, −sin φk) (normal to the fin plane). The
+/// section (ξ, η) is constant along the span: a leading-edge circle of radius r_le centred
+/// at (x_le + r_le, 0); two planar wedge faces η = ±h(ξ), tangent to that circle, through
+/// the trailing-edge corners (x_te, ±t_te/2); a flat trailing-edge face at ξ = x_te; a flat
+/// tip at ζ = R + span. The fin is cut by the cylinder r = R at its root.
 struct Shape {
   explicit Shape(const GeometryConfig& config);
 
-  /// x where the spherical tip meets the cone (tangency), D.
+  /// x of the sphere's front point (the body's foremost point): r_n(1/sin θ − 1), D.
+  double nose_tip_x() const;
+  /// x of the sphere's centre on the axis: r_n/sin θ, D.
+  double tip_center_x() const;
+  /// x where the spherical tip meets the cone (tangency): r_n·cos²θ/sin θ, D.
   double tip_tangent_x() const;
-  /// x of the cone–cylinder junction (nose length ≈ 2.84 D for the Basic Finner).
+  /// Radius of the tangency circle: r_n·cos θ, D.
+  double tip_tangent_radius() const;
+  /// x of the cone–cylinder junction: R/tan θ (nose length 2.836 D for the Basic Finner).
   double nose_length() const;
-  /// Radius of the body of revolution at station x in [0, length].
+  /// Radius of the body of revolution at station x: 0 ahead of the nose tip, the sphere,
+  /// the cone, then R; 0 behind the base (x > length).
   double body_radius_at(double x) const;
+
   /// Half-thickness of fin section at x: the planar wedge faces are at η = ±h(x) in the fin's
   /// frame (η normal to the fin plane). Valid between the leading-edge tangency and the TE.
+  /// h(x) = t_te/2 − (x_te − x)·tan β, β = fin_wedge_half_angle(); this is the plane's
+  /// equation, so it may also be evaluated ahead of the tangency (it stays > 0 there).
   double fin_half_thickness(double x) const;
-  /// x where the wedge faces touch the leading-edge circle.
+  /// Actual section half-thickness at x in [x_le, x_te]: the leading-edge circle ahead of
+  /// fin_le_tangent_x(), the wedge faces behind it; 0 outside the chord.
+  double fin_section_half_thickness(double x) const;
+  /// x where the wedge faces touch the leading-edge circle: x_le + r_le − r_le·sin β.
   double fin_le_tangent_x() const;
+  /// x of the leading-edge circle's centre: x_le + r_le.
+  double fin_le_center_x() const;
+  /// Half-angle β of the wedge: the angle between a wedge face and the fin's plane, radians.
+  /// Solves (t_te/2)·cos β − (c − r_le)·sin β = r_le (the face's distance from the circle's
+  /// centre is r_le), c = chord.
+  double fin_wedge_half_angle() const;
 
   GeometryConfig config;
 };

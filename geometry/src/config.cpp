@@ -1,0 +1,127 @@
+// [geometry] parameters: reading, cross-checks, canonical text (DESIGN §2, paper §2.2).
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <string>
+
+#include "dynstab/geometry.hpp"
+
+namespace dynstab::geometry {
+
+namespace {
+
+std::string num(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.12g", v);
+  return buf;
+}
+
+// Same form as Section::fail: "file: geometry.key = value: expected <what>".
+[[noreturn]] void fail(const std::string& where, const char* key, double value, const std::string& expected) {
+  throw InputError(where + ": geometry." + key + " = " + num(value) + ": expected " + expected);
+}
+
+}  // namespace
+
+GeometryConfig GeometryConfig::from_section(Section s) {
+  GeometryConfig c;
+  c.diameter_m = s.number("diameter_m", c.diameter_m, Bounds::positive());
+  c.length = s.number("length", c.length, Bounds::positive());
+  c.nose_half_angle_deg = s.number("nose_half_angle_deg", c.nose_half_angle_deg, Bounds::open(0.0, 45.0));
+  c.nose_tip_radius = s.number("nose_tip_radius", c.nose_tip_radius, Bounds::non_negative());
+  c.fin_count = static_cast<int>(s.integer("fin_count", c.fin_count, Bounds::closed(0, 16)));
+  c.fin_set = s.choice("fin_set", c.fin_set, {{"+", FinSet::plus}, {"x", FinSet::cross}});
+  c.fin_chord = s.number("fin_chord", c.fin_chord, Bounds::positive());
+  c.fin_span = s.number("fin_span", c.fin_span, Bounds::positive());
+  c.fin_le_radius = s.number("fin_le_radius", c.fin_le_radius, Bounds::non_negative());
+  c.fin_te_thickness = s.number("fin_te_thickness", c.fin_te_thickness, Bounds::positive());
+  c.fin_te_station = s.number("fin_te_station", c.fin_te_station, Bounds::positive());
+  c.cg_x = s.number("cg_x", c.cg_x, Bounds::open(0.0, c.length));
+  s.finish();
+  c.validate(s.file());
+  return c;
+}
+
+void GeometryConfig::validate(const std::string& where) const {
+  const double R = body_radius();
+  const double pi = std::numbers::pi;
+  if (!(diameter_m > 0) || !std::isfinite(diameter_m)) fail(where, "diameter_m", diameter_m, "a number > 0");
+  if (!(length > 0) || !std::isfinite(length)) fail(where, "length", length, "a number > 0");
+  if (!(nose_half_angle_deg > 0 && nose_half_angle_deg < 45))
+    fail(where, "nose_half_angle_deg", nose_half_angle_deg, "a number in (0, 45)");
+  const double theta = nose_half_angle_deg * pi / 180.0;
+  const double nose = R / std::tan(theta);
+  if (!(nose < length))
+    fail(where, "nose_half_angle_deg", nose_half_angle_deg,
+         "a cone that ends inside the body: its nose length 0.5/tan(angle) = " + num(nose) +
+             " D is not shorter than length = " + num(length) + " D");
+  if (!(nose_tip_radius >= 0) || !std::isfinite(nose_tip_radius))
+    fail(where, "nose_tip_radius", nose_tip_radius, "a number >= 0");
+  // The sphere touches the cone at radius r_n·cos θ, which must lie on the cone (< R).
+  if (!(nose_tip_radius * std::cos(theta) < R))
+    fail(where, "nose_tip_radius", nose_tip_radius,
+         "a tip radius the cone can take: r_n < 0.5/cos(nose_half_angle_deg) = " + num(R / std::cos(theta)) + " D");
+  if (!(cg_x > 0 && cg_x < length))
+    fail(where, "cg_x", cg_x, "a CG inside the body: a number in (0, " + num(length) + ")");
+
+  if (fin_count == 0) return;
+  if (fin_count < 2 || fin_count > 16)
+    fail(where, "fin_count", fin_count, "0 (no fins) or an integer in [2, 16]");
+  if (!(fin_span > 0) || !std::isfinite(fin_span)) fail(where, "fin_span", fin_span, "a number > 0");
+  if (!(fin_chord > 0) || !std::isfinite(fin_chord)) fail(where, "fin_chord", fin_chord, "a number > 0");
+  if (fin_te_station >= 0 && !(fin_te_station <= length))
+    fail(where, "fin_te_station", fin_te_station,
+         "a trailing edge on the body: a number in (0, " + num(length) + "] (length)");
+  if (!(fin_chord < length))
+    fail(where, "fin_chord", fin_chord, "fins shorter than the body: a chord < length = " + num(length) + " D");
+  if (!(fin_le_x() >= nose))
+    fail(where, "fin_chord", fin_chord,
+         "fins on the cylinder: the leading edge at x = " + num(fin_le_x()) +
+             " D is ahead of the nose-cylinder junction at x = " + num(nose) + " D (chord <= " +
+             num(fin_te_x() - nose) + " D with the trailing edge at x = " + num(fin_te_x()) + " D)");
+  if (!(fin_le_radius >= 0) || !std::isfinite(fin_le_radius))
+    fail(where, "fin_le_radius", fin_le_radius, "a number >= 0");
+  if (!(fin_te_thickness > 2 * fin_le_radius))
+    fail(where, "fin_te_thickness", fin_te_thickness,
+         "a wedge that opens from the leading edge: a thickness > 2 fin_le_radius = " + num(2 * fin_le_radius) + " D");
+  if (!(fin_te_thickness < fin_chord))
+    fail(where, "fin_te_thickness", fin_te_thickness,
+         "a trailing edge that fits the chord: a thickness < fin_chord = " + num(fin_chord) + " D");
+  if (!(fin_te_thickness < 2 * R))
+    fail(where, "fin_te_thickness", fin_te_thickness, "a fin thinner than the body: a thickness < 1 D");
+  if (!(fin_count * fin_te_thickness < pi * 2 * R))
+    fail(where, "fin_te_thickness", fin_te_thickness,
+         "fins that do not overlap at the root: fin_count * thickness < pi D, i.e. a thickness < " +
+             num(pi * 2 * R / fin_count) + " D for " + std::to_string(fin_count) + " fins");
+}
+
+std::string GeometryConfig::canonical() const {
+  std::string s;
+  auto put = [&s](const char* key, double v) {
+    char buf[80];
+    std::snprintf(buf, sizeof buf, "%s=%.17g\n", key, v);
+    s += buf;
+  };
+  put("diameter_m", diameter_m);
+  put("length", length);
+  put("nose_half_angle_deg", nose_half_angle_deg);
+  put("nose_tip_radius", nose_tip_radius);
+  put("fin_count", fin_count);
+  s += std::string("fin_set=") + (fin_set == FinSet::plus ? "+" : "x") + "\n";
+  put("fin_chord", fin_chord);
+  put("fin_span", fin_span);
+  put("fin_le_radius", fin_le_radius);
+  put("fin_te_thickness", fin_te_thickness);
+  put("fin_te_station", fin_te_x());
+  put("cg_x", cg_x);
+  return s;
+}
+
+double GeometryConfig::fin_roll_angle(int k) const {
+  if (fin_count <= 0) return 0.0;
+  const double step = 2.0 * std::numbers::pi / fin_count;
+  const double phi0 = fin_set == FinSet::plus ? 0.0 : 0.5 * step;
+  return phi0 + (k - 1) * step;
+}
+
+}  // namespace dynstab::geometry
