@@ -1,0 +1,146 @@
+// Prescribed rigid-body motions of the projectile (paper Chapter 3, DESIGN §5).
+//
+// Every motion is a pitch angle α(t) and a roll angle φ(t), each of the form
+//   a(t) = a0 + ȧ·t + A·sin(ω t)                                        (AngleSchedule)
+// composed into the attitude (body → inertial, active, quaternion convention in
+// dynstab/quaternion.hpp) in this order — first the roll about the body axis, then the
+// incidence:
+//   R(t) = R_y(α(t)) · R_x(−φ(t)).
+// R_y(α) pitches the nose (−x) up: the free stream V e_x seen in the body frame is then
+// Rᵀ V e_x = V(cos α, 0, sin α) at φ = 0, as in README "Conventions". R_x(−φ) rolls the body
+// right-handed about its forward axis −x, so a roll at α ≠ 0 turns the body about its own
+// (inclined) axis: rolling at incidence, the body axis stays fixed in space.
+// Body angular velocity, Rᵀ dR/dt = [ω_body]×:
+//   ω_body = α̇ (0, cos φ, sin φ) − φ̇ e_x,
+// so p = −ω_x = φ̇, q = ω_y = α̇ cos φ, r = −ω_z = −α̇ sin φ, and p* = pD/(2V), q* = qD/(2V),
+// r* = rD/(2V) (Eqs. 3.11, 3.15).
+//
+// Time is non-dimensional, t in D/c∞ (ρ∞ = c∞ = 1, lengths in D), so V = M∞ and
+//   harmonic pitch (Eq. 3.1):  α = α0 + αA sin(ω t),  ω = 2 k M∞      (k = ωD/(2V), Eq. 3.2)
+//   CPRM (Eqs. 3.10–3.12):     α = α_start + q t,     q = 2 q* M∞,  ends at t = Δα/q
+//   CRRM (Eqs. 3.14–3.15):     φ = φ_start + p t,     p = 2 p* M∞,  ends at t = Δφ/p
+// The CG is fixed in the inertial frame; at t = 0 each motion is at its initial attitude,
+// where the steady solution it starts from is computed.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "dynstab/case_file.hpp"
+#include "dynstab/quaternion.hpp"
+
+namespace dynstab::motion {
+
+/// a(t) = offset + rate·t + amplitude·sin(omega·t); radians, radians per unit time.
+struct AngleSchedule {
+  double offset = 0.0;
+  double rate = 0.0;
+  double amplitude = 0.0;
+  double omega = 0.0;
+
+  double value(double t) const;
+  double derivative(double t) const;
+};
+
+/// The body's kinematic state at one instant.
+struct Attitude {
+  double t = 0.0;                  // D/c∞
+  Quaternion q;                    // body → inertial
+  Eigen::Matrix3d R;               // = q.rotation_matrix()
+  Eigen::Vector3d omega_body;      // body angular velocity in body axes, rad per D/c∞
+  double alpha = 0.0;              // pitch angle (incidence), rad
+  double phi = 0.0;                // roll angle, rad
+  double p_star = 0.0, q_star = 0.0, r_star = 0.0;  // rates × D/(2V)
+};
+
+/// A prescribed motion at a given free-stream speed V = M∞ (units of c∞).
+class Motion {
+ public:
+  Motion(std::string name, AngleSchedule pitch, AngleSchedule roll, double speed, double duration);
+
+  /// Attitude at time t (closed form, no integration error).
+  Attitude at(double t) const;
+  Attitude initial() const { return at(0.0); }
+
+  const std::string& name() const { return name_; }
+  const AngleSchedule& pitch() const { return pitch_; }
+  const AngleSchedule& roll() const { return roll_; }
+  double speed() const { return speed_; }
+  /// Length of the run in D/c∞ (whole periods, or the time to travel the angle).
+  double duration() const { return duration_; }
+
+ private:
+  std::string name_;
+  AngleSchedule pitch_, roll_;
+  double speed_ = 1.0;
+  double duration_ = 0.0;
+};
+
+/// Rotation by angle (rad) about body x, y: R_x, R_y as quaternions (active).
+Quaternion rotation_x(double angle);
+Quaternion rotation_y(double angle);
+/// The attitude composition of this header: R_y(α)·R_x(−φ).
+Quaternion attitude_quaternion(double alpha, double phi);
+
+// ---- case-file configuration ([motion]) -------------------------------------------
+
+enum class MotionType { harmonic_pitch, constant_pitch_rate, constant_roll_rate };
+
+/// `type = "harmonic_pitch"`: α = α0 + αA sin(ωt), k = ωD/(2V) (Eqs. 3.1–3.2).
+/// A non-zero `roll_rate` p* rolls the body at the same time (a composed motion).
+struct HarmonicPitchConfig {
+  double alpha0_deg = 0.0;         // mean incidence
+  double amplitude_deg = 1.0;      // αA, > 0
+  double reduced_frequency = 0.1;  // k, > 0
+  double periods = 3.0;            // > 0
+  double phi_deg = 0.0;            // roll attitude at t = 0
+  double roll_rate = 0.0;          // p*, optional
+};
+
+/// `type = "constant_pitch_rate"` (CPRM): α from alpha_start to alpha_end at q* (Eqs.
+/// 3.10–3.13); `rate` is one q* or a list (one run each; Eq. 3.13 takes two). The sign of
+/// every rate must be that of alpha_end − alpha_start.
+struct ConstantPitchRateConfig {
+  double alpha_start_deg = 2.0;
+  double alpha_end_deg = 0.0;
+  std::vector<double> rates{-0.002, -0.003};  // q* (Table 4.8)
+  double phi_deg = 0.0;
+};
+
+/// `type = "constant_roll_rate"` (CRRM): roll through roll_angle at p* at incidence α
+/// (Eqs. 3.14–3.17); `rate` one p* or a list. At α ≠ 0 this is rolling at incidence.
+struct ConstantRollRateConfig {
+  double alpha_deg = 0.0;
+  double roll_angle_deg = 30.0;            // angle travelled, > 0 (Table 4.10)
+  double phi_start_deg = 0.0;
+  std::vector<double> rates{0.005, 0.01};  // p* (Table 4.10), each ≠ 0
+};
+
+/// One named motion of the case file: [motion] with a `type`, or each [motion.<name>].
+struct MotionConfig {
+  std::string name = "harmonic_pitch";  // names the run's output folder
+  std::variant<HarmonicPitchConfig, ConstantPitchRateConfig, ConstantRollRateConfig> params;
+  int frames = 24;  // solution snapshots written over each run (besides step 0), >= 1
+
+  MotionType type() const { return static_cast<MotionType>(params.index()); }
+  /// Runs of this motion (one per rate of CPRM / CRRM, one for harmonic pitch).
+  std::size_t n_runs() const;
+  /// Name of run i: the motion's name, with "_<i+1>" appended when it has several runs.
+  std::string run_name(std::size_t run) const;
+  /// The motion of run `run` at free-stream Mach `mach` (V = M∞ in units of c∞).
+  Motion motion(double mach, std::size_t run = 0) const;
+  /// Reads a table with a `type` key; `name` names the run. Errors name file and key.
+  static MotionConfig from_section(Section section, std::string name);
+  /// Canonical text of every parameter (for stage hashes).
+  std::string canonical() const;
+};
+
+/// The [motion] table: either one motion (`type` = ...) or named sub-tables
+/// [motion.<name>], each with a `type`. A missing table gives no motions.
+std::vector<MotionConfig> motions_from_section(Section section);
+
+std::string_view motion_type_name(MotionType type);
+
+}  // namespace dynstab::motion

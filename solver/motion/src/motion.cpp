@@ -1,0 +1,202 @@
+// Prescribed motions: attitude R(t) = R_y(α)·R_x(−φ), body rates and the [motion] table
+// (paper Eqs. 3.1–3.2, 3.10–3.15; conventions in dynstab/motion.hpp).
+#include "dynstab/motion.hpp"
+
+#include <cctype>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include "dynstab/errors.hpp"
+
+namespace dynstab::motion {
+
+namespace {
+constexpr double deg = std::numbers::pi / 180.0;
+}
+
+double AngleSchedule::value(double t) const {
+  return offset + rate * t + amplitude * std::sin(omega * t);
+}
+
+double AngleSchedule::derivative(double t) const {
+  return rate + amplitude * omega * std::cos(omega * t);
+}
+
+Quaternion rotation_x(double angle) { return Quaternion::from_axis_angle(Eigen::Vector3d::UnitX(), angle); }
+Quaternion rotation_y(double angle) { return Quaternion::from_axis_angle(Eigen::Vector3d::UnitY(), angle); }
+
+Quaternion attitude_quaternion(double alpha, double phi) {
+  return rotation_y(alpha) * rotation_x(-phi);
+}
+
+Motion::Motion(std::string name, AngleSchedule pitch, AngleSchedule roll, double speed, double duration)
+    : name_(std::move(name)), pitch_(pitch), roll_(roll), speed_(speed), duration_(duration) {
+  if (!(speed_ > 0.0)) throw InputError("motion " + name_ + ": free-stream speed must be > 0");
+  if (!(duration_ > 0.0) || !std::isfinite(duration_))
+    throw InputError("motion " + name_ + ": duration must be finite and > 0");
+}
+
+Attitude Motion::at(double t) const {
+  Attitude a;
+  a.t = t;
+  a.alpha = pitch_.value(t);
+  a.phi = roll_.value(t);
+  a.q = attitude_quaternion(a.alpha, a.phi);
+  a.R = a.q.rotation_matrix();
+  // ω_body = α̇ R_x(φ) e_y − φ̇ e_x (header comment).
+  const double alpha_dot = pitch_.derivative(t), phi_dot = roll_.derivative(t);
+  a.omega_body = Eigen::Vector3d(-phi_dot, alpha_dot * std::cos(a.phi), alpha_dot * std::sin(a.phi));
+  const double to_star = 1.0 / (2.0 * speed_);  // D/(2V), D = 1
+  a.p_star = -a.omega_body.x() * to_star;
+  a.q_star = a.omega_body.y() * to_star;
+  a.r_star = -a.omega_body.z() * to_star;
+  return a;
+}
+
+// ---- configuration ------------------------------------------------------------------
+
+std::string_view motion_type_name(MotionType type) {
+  switch (type) {
+    case MotionType::harmonic_pitch: return "harmonic_pitch";
+    case MotionType::constant_pitch_rate: return "constant_pitch_rate";
+    case MotionType::constant_roll_rate: return "constant_roll_rate";
+  }
+  return "?";
+}
+
+std::size_t MotionConfig::n_runs() const {
+  if (auto* c = std::get_if<ConstantPitchRateConfig>(&params)) return c->rates.size();
+  if (auto* c = std::get_if<ConstantRollRateConfig>(&params)) return c->rates.size();
+  return 1;
+}
+
+std::string MotionConfig::run_name(std::size_t run) const {
+  return n_runs() == 1 ? name : name + "_" + std::to_string(run + 1);
+}
+
+Motion MotionConfig::motion(double mach, std::size_t run) const {
+  if (!(mach > 0.0)) throw InputError("motion " + name + ": Mach number must be > 0");
+  if (run >= n_runs())
+    throw InputError("motion " + name + ": run " + std::to_string(run) + " of " + std::to_string(n_runs()));
+  const double speed = mach;  // V = M∞ c∞, c∞ = 1
+  const std::string label = run_name(run);
+  if (auto* h = std::get_if<HarmonicPitchConfig>(&params)) {
+    const double omega = 2.0 * h->reduced_frequency * speed;  // Eq. 3.2 with D = 1
+    const AngleSchedule pitch{h->alpha0_deg * deg, 0.0, h->amplitude_deg * deg, omega};
+    const AngleSchedule roll{h->phi_deg * deg, 2.0 * h->roll_rate * speed, 0.0, 0.0};
+    return Motion(label, pitch, roll, speed, h->periods * 2.0 * std::numbers::pi / omega);
+  }
+  if (auto* c = std::get_if<ConstantPitchRateConfig>(&params)) {
+    const double q = 2.0 * c->rates[run] * speed;  // Eq. 3.11
+    const double delta = (c->alpha_end_deg - c->alpha_start_deg) * deg;
+    const AngleSchedule pitch{c->alpha_start_deg * deg, q, 0.0, 0.0};
+    const AngleSchedule roll{c->phi_deg * deg, 0.0, 0.0, 0.0};
+    return Motion(label, pitch, roll, speed, delta / q);  // Eq. 3.10: Δα = q Δt
+  }
+  const auto& r = std::get<ConstantRollRateConfig>(params);
+  const double p = 2.0 * r.rates[run] * speed;  // Eq. 3.15
+  const AngleSchedule pitch{r.alpha_deg * deg, 0.0, 0.0, 0.0};
+  const AngleSchedule roll{r.phi_start_deg * deg, p, 0.0, 0.0};
+  return Motion(label, pitch, roll, speed, r.roll_angle_deg * deg / std::abs(p));
+}
+
+MotionConfig MotionConfig::from_section(Section s, std::string name) {
+  MotionConfig m;
+  m.name = std::move(name);
+  const Bounds angle = Bounds::closed(-90.0, 90.0);
+  if (!s.has("type"))
+    s.fail("type", "one of \"harmonic_pitch\", \"constant_pitch_rate\", \"constant_roll_rate\" (this key is required)");
+  const MotionType type = s.choice("type", MotionType::harmonic_pitch,
+                                   {{"harmonic_pitch", MotionType::harmonic_pitch},
+                                    {"constant_pitch_rate", MotionType::constant_pitch_rate},
+                                    {"constant_roll_rate", MotionType::constant_roll_rate}});
+  switch (type) {
+    case MotionType::harmonic_pitch: {
+      HarmonicPitchConfig h;
+      h.alpha0_deg = s.number("alpha0_deg", h.alpha0_deg, angle);
+      h.amplitude_deg = s.number("amplitude_deg", h.amplitude_deg, Bounds::left_open(0.0, 45.0));
+      h.reduced_frequency = s.number("reduced_frequency", h.reduced_frequency, Bounds::positive());
+      h.periods = s.number("periods", h.periods, Bounds::positive());
+      h.phi_deg = s.number("phi_deg", h.phi_deg, Bounds::closed(-360.0, 360.0));
+      h.roll_rate = s.number("roll_rate", h.roll_rate, Bounds::closed(-1.0, 1.0));
+      if (std::abs(h.alpha0_deg) + h.amplitude_deg > 90.0)
+        s.fail("amplitude_deg", "|alpha0_deg| + amplitude_deg <= 90");
+      m.params = h;
+      break;
+    }
+    case MotionType::constant_pitch_rate: {
+      ConstantPitchRateConfig c;
+      c.alpha_start_deg = s.number("alpha_start_deg", c.alpha_start_deg, angle);
+      c.alpha_end_deg = s.number("alpha_end_deg", c.alpha_end_deg, angle);
+      c.rates = s.numbers("rate", c.rates, Bounds::closed(-1.0, 1.0));
+      c.phi_deg = s.number("phi_deg", c.phi_deg, Bounds::closed(-360.0, 360.0));
+      const double delta = c.alpha_end_deg - c.alpha_start_deg;
+      if (delta == 0.0) s.fail("alpha_end_deg", "a value different from alpha_start_deg");
+      for (double q : c.rates)
+        if (!(q * delta > 0.0))
+          s.fail("rate", std::string("rates q* of the sign of alpha_end_deg - alpha_start_deg (") +
+                             (delta > 0 ? "> 0" : "< 0") + ")");
+      m.params = c;
+      break;
+    }
+    case MotionType::constant_roll_rate: {
+      ConstantRollRateConfig r;
+      r.alpha_deg = s.number("alpha_deg", r.alpha_deg, angle);
+      r.roll_angle_deg = s.number("roll_angle_deg", r.roll_angle_deg, Bounds::positive());
+      r.phi_start_deg = s.number("phi_start_deg", r.phi_start_deg, Bounds::closed(-360.0, 360.0));
+      r.rates = s.numbers("rate", r.rates, Bounds::closed(-1.0, 1.0));
+      for (double p : r.rates)
+        if (p == 0.0) s.fail("rate", "non-zero roll rates p*");
+      m.params = r;
+      break;
+    }
+  }
+  m.frames = static_cast<int>(s.integer("frames", m.frames, Bounds::closed(1, 100000)));
+  s.finish();
+  return m;
+}
+
+std::string MotionConfig::canonical() const {
+  std::ostringstream os;
+  os.precision(17);
+  os << "name=" << name << ";type=" << motion_type_name(type()) << ";frames=" << frames;
+  if (auto* h = std::get_if<HarmonicPitchConfig>(&params))
+    os << ";alpha0_deg=" << h->alpha0_deg << ";amplitude_deg=" << h->amplitude_deg
+       << ";reduced_frequency=" << h->reduced_frequency << ";periods=" << h->periods
+       << ";phi_deg=" << h->phi_deg << ";roll_rate=" << h->roll_rate;
+  if (auto* c = std::get_if<ConstantPitchRateConfig>(&params)) {
+    os << ";alpha_start_deg=" << c->alpha_start_deg << ";alpha_end_deg=" << c->alpha_end_deg
+       << ";phi_deg=" << c->phi_deg << ";rate=";
+    for (double q : c->rates) os << q << ",";
+  }
+  if (auto* r = std::get_if<ConstantRollRateConfig>(&params)) {
+    os << ";alpha_deg=" << r->alpha_deg << ";roll_angle_deg=" << r->roll_angle_deg
+       << ";phi_start_deg=" << r->phi_start_deg << ";rate=";
+    for (double p : r->rates) os << p << ",";
+  }
+  return os.str();
+}
+
+std::vector<MotionConfig> motions_from_section(Section s) {
+  std::vector<MotionConfig> out;
+  if (!s.present()) return out;
+  if (s.has("type")) {
+    // Single motion: [motion] type = "...". Named after its type.
+    Section copy = s;
+    const std::string type = copy.string("type");
+    out.push_back(MotionConfig::from_section(s, type));
+    return out;
+  }
+  for (const std::string& key : s.keys()) {
+    for (char ch : key)
+      if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-'))
+        s.fail(key, "a motion name of letters, digits, '_' or '-' (it names an output folder)");
+    out.push_back(MotionConfig::from_section(s.sub(key), key));
+  }
+  if (out.empty()) s.fail("type", "a motion type, or named [motion.<name>] tables");
+  s.finish();
+  return out;
+}
+
+}  // namespace dynstab::motion
