@@ -1,0 +1,355 @@
+// Post-processing: load histories (forces.csv) -> static and dynamic stability derivatives.
+//
+// Every function here is a pure function of saved data with an explicit reference point
+// (STYLE.md item 15): nothing reads the case file or the solver. Conventions (README,
+// DESIGN.md §5): lengths in D, x aft from the nose tip, standard body axes, Cm > 0 nose up,
+// CN > 0 up, rates q* = qD/(2V), p* = pD/(2V), angles in the history in degrees, derivatives
+// per radian. Solver time is non-dimensional (unit D/c∞), so V = M and ω = 2kM.
+//
+// Methods (paper Ch. 3):
+//   harmonic pitch   Eqs. 3.1–3.9   Cmα, Cmq+Cmα̇ (and CNα, CNq+CNα̇) by least squares and Fourier
+//   CPRM             Eqs. 3.10–3.13 Cmq+Cmα̇ from two constant pitch rates at a target α
+//   CRRM             Eqs. 3.14–3.17 Clp from the roll-averaged rolling moment
+//   CG transfer      rigid-body transfer of loads and derivatives between reference points
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <limits>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace dynstab::postproc {
+
+// ---------------------------------------------------------------------------------------
+// Load histories
+// ---------------------------------------------------------------------------------------
+
+/// A forces.csv in memory: named columns of equal length, one value per saved time step.
+/// Columns follow solver/include/dynstab/load_history.hpp: the 7 kinematic columns, the 6
+/// total coefficients, then 6 per wall patch ("<family>.<coef>").
+struct LoadHistory {
+  std::string source;                       // file it came from ("" when built in memory)
+  std::vector<std::string> names;           // column names, in file order
+  std::vector<std::vector<double>> values;  // values[column][row]
+  std::vector<std::string> components;      // groups added by with_components (not patches)
+
+  std::size_t n_rows() const { return values.empty() ? 0 : values.front().size(); }
+  bool has(std::string_view name) const;
+  /// The column called `name`; throws InputError naming the column and the file.
+  const std::vector<double>& column(std::string_view name) const;
+  std::vector<double>& column(std::string_view name);
+  /// Appends a column (throws InputError if the name exists or the length differs).
+  std::vector<double>& add_column(std::string name, std::vector<double> data);
+  /// Wall-patch families in file order, from the "<family>.CA" columns (not components).
+  std::vector<std::string> families() const;
+};
+
+/// An empty history with the contract's columns for the given wall families, `n_rows` rows
+/// of zeros (for writers and tests).
+LoadHistory make_load_history(const std::vector<std::string>& families, std::size_t n_rows);
+
+/// Parses forces.csv text. Checks the header against the contract (kinematic and total
+/// columns first, in order, then complete groups of 6 per patch), that every row has every
+/// field as a finite number and that time strictly increases. Errors (InputError) read
+/// "<source>:<line>: column <n> (<name>): ...".
+LoadHistory parse_load_history(std::string_view text, std::string source);
+/// Reads and parses a forces.csv; IoError if it cannot be read.
+LoadHistory read_load_history(const std::filesystem::path& path);
+/// forces.csv text, numbers in shortest round-trip form.
+std::string format_load_history(const LoadHistory& history);
+/// Writes the history atomically.
+void write_load_history(const std::filesystem::path& path, const LoadHistory& history);
+
+/// A named group of wall families whose loads are summed (paper Fig. 4.20).
+struct ComponentGroup {
+  std::string name;                   // e.g. "fins"
+  std::vector<std::string> families;  // e.g. fin1..fin4
+};
+/// The default split of the Basic Finner's families: "fins" (every family starting with
+/// "fin"), "nose_body" (nose, body) and "base"; any other family becomes its own group.
+/// Groups that would be empty are left out.
+std::vector<ComponentGroup> default_components(const std::vector<std::string>& families);
+/// Returns `history` with columns "<group>.<coef>" added for every group and coefficient:
+/// the sums of the groups' patch columns. Every method below then works on a component by
+/// naming its column (e.g. "fins.Cm"). Throws InputError for an unknown family.
+LoadHistory with_components(const LoadHistory& history, const std::vector<ComponentGroup>& groups);
+/// Largest |Σ_patches C − C_total| over rows and the six coefficients (0 without patches).
+double patch_sum_mismatch(const LoadHistory& history);
+
+// ---------------------------------------------------------------------------------------
+// Forced harmonic pitch (paper §3.1)
+// ---------------------------------------------------------------------------------------
+
+/// α(t) = α0 + αA sin(ω (t − t0)), ω = 2kM in solver time (Eq. 3.1 with V = M c∞).
+struct HarmonicMotion {
+  double alpha0_deg = 0.0;
+  double amplitude_deg = 1.0;       // αA
+  double reduced_frequency = 0.1;   // k = ωD/(2V), Eq. 3.2
+  double mach = 1.0;                // M: V = M in units of c∞
+  double t0 = 0.0;                  // start of the motion in the history's time
+  double omega() const { return 2.0 * reduced_frequency * mach; }
+  double period() const;
+};
+
+struct HarmonicOptions {
+  int skip_periods = 1;  // whole periods dropped at the start (the transient), ≥ 0
+  int max_periods = 0;   // use at most this many periods after the skipped ones (0: all)
+  /// Largest allowed |alpha_deg − α(t)| of the history against the motion, as a fraction
+  /// of αA (catches a wrong k, Mach or amplitude); negative disables the check.
+  double alpha_check = 0.01;
+};
+
+/// One fit of C(t) = A0 + A1 sin ω(t−t0) + A2 cos ω(t−t0) (Eq. 3.5) over a window, with the
+/// derivatives it implies: static = A1/αA (Cmα, CNα per rad), damping = A2/(k αA)
+/// (Cmq+Cmα̇, CNq+CNα̇; Eq. 3.8).
+struct HarmonicCoefficients {
+  double mean = 0.0;      // A0
+  double in_phase = 0.0;  // A1
+  double quadrature = 0.0;  // A2
+  double static_derivative = 0.0;
+  double damping = 0.0;
+};
+
+/// The fits of one window: least squares (Eqs. 3.6–3.7, samples inside the window) and
+/// Fourier (Eq. 3.9 and its sine and mean counterparts, trapezoidal rule, window ends
+/// interpolated linearly).
+struct HarmonicWindow {
+  int first_period = 0;  // 0-based index of the first period in the window
+  int n_periods = 0;
+  double t_begin = 0.0;
+  double t_end = 0.0;
+  std::size_t n_samples = 0;
+  HarmonicCoefficients lsq;
+  HarmonicCoefficients fourier;
+  double rms_residual = 0.0;  // of the LSQ fit
+};
+
+struct HarmonicResult {
+  std::string coefficient;             // the column fitted, e.g. "Cm", "CN", "fins.Cm"
+  HarmonicMotion motion;
+  HarmonicWindow all;                  // every used period together (the reported values)
+  std::vector<HarmonicWindow> periods; // each used period alone (convergence)
+  /// Fourier − LSQ of the reported damping and static derivative.
+  double damping_difference() const { return all.fourier.damping - all.lsq.damping; }
+  double static_difference() const {
+    return all.fourier.static_derivative - all.lsq.static_derivative;
+  }
+};
+
+/// Fits samples (t, c) of a harmonic pitch. Periods start at t0 + jT; the ones wholly
+/// inside [t.front(), t.back()] count, the first `skip_periods` are dropped. Throws
+/// InputError if no whole period is left (the message says how many there are).
+HarmonicResult fit_harmonic(std::span<const double> t, std::span<const double> c,
+                            const HarmonicMotion& motion, const HarmonicOptions& options = {});
+/// Same on a column of a history; checks alpha_deg against the motion (CheckError).
+HarmonicResult fit_harmonic(const LoadHistory& history, std::string_view coefficient,
+                            const HarmonicMotion& motion, const HarmonicOptions& options = {});
+
+// ---------------------------------------------------------------------------------------
+// Constant pitch rate (CPRM, paper §3.2, Eqs. 3.10–3.13)
+// ---------------------------------------------------------------------------------------
+
+/// A coefficient of a constant-rate history read at one angle of attack.
+struct CprmPoint {
+  double alpha_deg = 0.0;
+  double q_star = 0.0;   // mean q_star of the history around the target
+  double value = 0.0;    // C at the target: interpolated linearly in alpha_deg, or the
+                         // tangent line's value there if CprmOptions::smooth
+  double slope = 0.0;    // dC/dα per rad: least-squares line over ±half_width (tangent)
+  double time = 0.0;     // time at which the history crosses the target
+};
+
+struct CprmOptions {
+  double tangent_half_width_deg = 0.1;  // window of the tangent fit around the target
+  bool smooth = false;  // read C from the tangent line (noisy histories), not the two samples
+};
+
+/// Reads `coefficient` of a CPRM history at `alpha_deg` (alpha_deg must cross it exactly
+/// once, monotonically). Throws InputError naming the file if the target is not crossed.
+CprmPoint cprm_point(const LoadHistory& history, std::string_view coefficient, double alpha_deg,
+                     const CprmOptions& options = {});
+/// Eq. 3.13: (C1 − C2)/(q1* − q2*). Throws InputError if the rates are equal or the
+/// points are at different angles.
+double cprm_damping(const CprmPoint& run1, const CprmPoint& run2);
+
+/// A static curve C(α) (e.g. from static runs), interpolated linearly, for the single-run
+/// CPRM variant.
+struct StaticCurve {
+  std::vector<double> alpha_deg;  // strictly increasing
+  std::vector<double> value;
+  double at(double alpha) const;  // throws InputError outside the curve
+};
+/// Single run against a static curve: (C(α; q*) − C_static(α)) / q* (Eq. 3.11 with q2* = 0).
+double cprm_damping(const CprmPoint& run, const StaticCurve& static_curve);
+
+// ---------------------------------------------------------------------------------------
+// Constant roll rate (CRRM, paper Eqs. 3.14–3.17)
+// ---------------------------------------------------------------------------------------
+
+enum class RollWindow {
+  fin_passages,  // whole periods of 360°/n_fins of roll angle
+  revolutions,   // whole periods of 360°
+  after_angle,   // everything after skip_deg of roll (at α = 0 Cl does not depend on φ)
+};
+/// "fin_passages", "revolutions", "after_angle"; InputError listing them otherwise.
+RollWindow parse_roll_window(std::string_view name);
+std::string_view to_string(RollWindow window);
+
+struct RollOptions {
+  RollWindow window = RollWindow::fin_passages;
+  int n_fins = 4;
+  int skip_periods = 1;   // fin passages / revolutions dropped at the start (transient)
+  double skip_deg = 0.0;  // for after_angle
+};
+
+/// The time average of a coefficient over whole roll periods after the transient (time
+/// average = roll-angle average at constant p*), and the per-period averages.
+struct RollAverage {
+  std::string coefficient;
+  double p_star = 0.0;  // mean p_star over the window
+  double mean = 0.0;    // C̄ over the window
+  double phi_begin_deg = 0.0;
+  double phi_end_deg = 0.0;
+  std::vector<double> per_period;  // C̄ of each whole period in the window
+};
+
+/// Throws InputError naming the file if the history does not roll far enough.
+RollAverage roll_average(const LoadHistory& history, std::string_view coefficient = "Cl",
+                         const RollOptions& options = {});
+/// Eq. 3.16: (C̄2 − C̄1)/(p2* − p1*).
+double crrm_damping(const RollAverage& run1, const RollAverage& run2);
+/// Eq. 3.17 (Cl0 = 0 by roll symmetry): C̄/p*.
+double crrm_damping(const RollAverage& run);
+
+// ---------------------------------------------------------------------------------------
+// Static coefficients
+// ---------------------------------------------------------------------------------------
+
+/// Mean of a column over the last `n_last` rows (a converged steady run).
+double static_value(const LoadHistory& history, std::string_view coefficient, int n_last = 1);
+/// Finite-difference slope per radian between two static runs at different alpha_deg.
+double static_slope(const LoadHistory& run1, const LoadHistory& run2, std::string_view coefficient,
+                    int n_last = 1);
+
+// ---------------------------------------------------------------------------------------
+// Reference-point (CG) transfer
+// ---------------------------------------------------------------------------------------
+
+/// Moves the six body-axis coefficients from the point (x_a, 0, 0) to (x_b, 0, 0), x aft in
+/// D: M_b = M_a + (r_a − r_b) × F gives Cm_b = Cm_a + CN (x_b − x_a),
+/// Cn_b = Cn_a + CY (x_b − x_a), forces and Cl unchanged.
+struct Coefficients {
+  double CA = 0, CY = 0, CN = 0, Cl = 0, Cm = 0, Cn = 0;
+};
+Coefficients transfer_static(const Coefficients& about_a, double x_a, double x_b);
+/// Same transfer applied to every row of a history (totals and every patch/component):
+/// the loads of the same motion, about another point (the motion itself is unchanged).
+LoadHistory transfer_history(const LoadHistory& history, double x_a, double x_b);
+
+/// Longitudinal derivatives about one reference point, per rad and per q*.
+struct PitchDerivatives {
+  double x_ref = 0.0;      // reference point, D from the nose tip
+  double CN_alpha = 0.0;
+  double Cm_alpha = 0.0;
+  double CN_damping = 0.0;  // CNq + CNα̇
+  double Cm_damping = 0.0;  // Cmq + Cmα̇
+};
+/// Derivatives about x_b from those about x_a, linear model of Eqs. 3.3 and 3.11. With
+/// d = x_b − x_a, a pitch about b at rate q* is, seen from a, a pitch plus a plunge
+/// α_a = α_b − 2 d q*; then
+///   CNα_b = CNα_a,   Cmα_b = Cmα_a + d CNα_a,
+///   (CNq+CNα̇)_b = (CNq+CNα̇)_a − 2 d CNα_a,
+///   (Cmq+Cmα̇)_b = (Cmq+Cmα̇)_a + d [(CNq+CNα̇)_a − 2 Cmα_a] − 2 d² CNα_a.
+/// Needs one harmonic (or CPRM) pitch run about x_a with its Cm and CN responses; see
+/// docs/postproc.md for what it cannot give (the O(k²) in-phase terms).
+PitchDerivatives transfer_pitch(const PitchDerivatives& about_a, double x_b);
+
+// ---------------------------------------------------------------------------------------
+// The tidy derivative table (derivatives.csv, derivatives.json)
+// ---------------------------------------------------------------------------------------
+
+enum class Quantity { CA, CN, Cm, Cm_alpha, CN_alpha, Cmq_plus_Cmalphadot, Clp };
+enum class Method { static_run, harmonic_lsq, harmonic_fourier, cprm, crrm };
+std::string_view to_string(Quantity quantity);  // "CA", ..., "Cmq_plus_Cmalphadot", "Clp"
+std::string_view to_string(Method method);      // "static", "harmonic_lsq", ...
+Quantity parse_quantity(std::string_view name);  // InputError listing the choices
+Method parse_method(std::string_view name);
+
+/// One row: columns case, mach, alpha_deg, cg_xD, quantity, method, value, mesh_level,
+/// cells, wall_s. Unknown mesh_level (−1), cells (−1) and wall_s (NaN) are written empty
+/// in CSV and null in JSON.
+struct DerivativeRow {
+  std::string case_name;
+  double mach = 0.0;
+  double alpha_deg = 0.0;
+  double cg_xD = 0.0;
+  Quantity quantity = Quantity::Cm;
+  Method method = Method::static_run;
+  double value = 0.0;
+  int mesh_level = -1;
+  std::int64_t cells = -1;
+  double wall_s = std::numeric_limits<double>::quiet_NaN();
+};
+
+std::string format_derivatives_csv(std::span<const DerivativeRow> rows);
+std::string format_derivatives_json(std::span<const DerivativeRow> rows);
+/// Parses derivatives.csv text (as written above); InputError "<source>:<line>: ...".
+std::vector<DerivativeRow> parse_derivatives_csv(std::string_view text, const std::string& source);
+/// Writes <folder>/derivatives.csv and <folder>/derivatives.json atomically.
+void write_derivatives(const std::filesystem::path& folder, std::span<const DerivativeRow> rows);
+
+/// One reference value of shared/refdata (copied into postproc/refdata/, see its README).
+struct ReferencePoint {
+  double mach = 0.0;
+  std::string alpha;  // as printed ("0", "0 (small-yaw)")
+  std::string cg;     // "5.5", "6.1", "unknown", ""
+  std::string quantity_label;
+  Quantity quantity = Quantity::Cm;
+  double value = 0.0;
+  std::string source;
+  std::string kind;       // experiment_free_flight, cfd_rans_fluent, ...
+  std::string precision;
+};
+/// Reads one refdata CSV (mach, alpha_deg, cg_xD, quantity, value, source, table_fig, kind,
+/// precision, notes). Rows whose quantity maps to none of ours (e.g. Cmq alone) are skipped.
+std::vector<ReferencePoint> read_reference_csv(const std::filesystem::path& path);
+/// Every *.csv reference of a folder except geometry.csv.
+std::vector<ReferencePoint> read_references(const std::filesystem::path& folder);
+
+// ---------------------------------------------------------------------------------------
+// Plots (CSV + gnuplot script + PNG)
+// ---------------------------------------------------------------------------------------
+
+/// Writes <stem>.csv (period, time, alpha_deg, <coef>, one block of rows per used period),
+/// <stem>.gp and, if `png`, <stem>.png: the hysteresis loops C(α) of a harmonic run
+/// (paper Figs. 4.6, 4.8). Returns the files written.
+std::vector<std::filesystem::path> plot_hysteresis(const std::filesystem::path& stem,
+                                                   const LoadHistory& history,
+                                                   std::string_view coefficient,
+                                                   const HarmonicMotion& motion,
+                                                   const HarmonicOptions& options = {},
+                                                   bool png = true);
+/// C(α) of CPRM runs with their tangents at the target (paper Fig. 4.10):
+/// <stem>.csv (run, q_star, alpha_deg, <coef>, tangent), .gp, .png.
+std::vector<std::filesystem::path> plot_cprm(const std::filesystem::path& stem,
+                                             std::span<const LoadHistory> runs,
+                                             std::string_view coefficient, double alpha_deg,
+                                             const CprmOptions& options = {}, bool png = true);
+/// A derivative against Mach: every method of `rows` for `quantity` as one series, the
+/// references of that quantity overlaid (points, one series per kind and CG). Writes
+/// <stem>.csv (the plotted values), .gp, .png.
+std::vector<std::filesystem::path> plot_vs_mach(const std::filesystem::path& stem,
+                                                std::span<const DerivativeRow> rows,
+                                                Quantity quantity,
+                                                std::span<const ReferencePoint> references,
+                                                bool png = true);
+/// Runs `gnuplot <script>` (in the script's folder). Throws IoError if gnuplot is not on
+/// PATH (install gnuplot-nox) or fails, with its error output.
+void run_gnuplot(const std::filesystem::path& script);
+/// True if a gnuplot executable is on PATH.
+bool gnuplot_available();
+
+}  // namespace dynstab::postproc

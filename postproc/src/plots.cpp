@@ -1,0 +1,262 @@
+// Plots: a tidy CSV of the plotted values, a gnuplot script that reads it, and the PNG the
+// script makes (gnuplot from Debian's gnuplot-nox, run in the script's folder).
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <map>
+#include <sstream>
+
+#include "dynstab/atomic_file.hpp"
+#include "dynstab/errors.hpp"
+#include "dynstab/postproc.hpp"
+#include "signal.hpp"
+
+namespace dynstab::postproc {
+namespace fs = std::filesystem;
+namespace {
+
+using detail::deg;
+
+/// A gnuplot single-quoted string.
+std::string gp_string(std::string_view s) {
+  std::string out = "'";
+  for (char ch : s) {
+    if (ch == '\'') out += '\'';
+    out += ch;
+  }
+  return out + "'";
+}
+
+std::string preamble(const fs::path& stem, std::string_view what) {
+  const std::string png = stem.filename().string() + ".png";
+  std::string s;
+  s += "# " + std::string(what) + "\n";
+  s += "# Written by dynstab; run `gnuplot " + stem.filename().string() + ".gp` in this folder.\n";
+  s += "if (!exists(\"outfile\")) outfile = " + gp_string(png) + "\n";
+  s += "set terminal pngcairo size 960,680 enhanced font ',11'\n";
+  s += "set output outfile\n";
+  s += "set datafile separator ','\n";
+  s += "set grid\n";
+  s += "set key outside right top\n";
+  return s;
+}
+
+fs::path with_suffix(const fs::path& stem, std::string_view suffix) {
+  return stem.parent_path() / (stem.filename().string() + std::string(suffix));
+}
+
+std::vector<fs::path> emit(const fs::path& stem, const std::string& csv, const std::string& script, bool png) {
+  std::vector<fs::path> files = {with_suffix(stem, ".csv"), with_suffix(stem, ".gp")};
+  write_file_atomic(files[0], csv);
+  write_file_atomic(files[1], script);
+  if (png) {
+    AtomicOutput out(with_suffix(stem, ".png"));
+    // The script names the final PNG; point it at the temporary file for an atomic write.
+    const std::string set_out = "outfile=" + gp_string(out.temp_path().filename().string());
+    const fs::path dir = files[1].parent_path().empty() ? fs::path(".") : files[1].parent_path();
+    const std::string script_name = files[1].filename().string();
+    // Fork/exec rather than a shell: no quoting of paths.
+    int err_pipe[2];
+    if (::pipe(err_pipe) != 0) throw IoError("gnuplot: cannot create a pipe");
+    const pid_t pid = ::fork();
+    if (pid < 0) throw IoError("gnuplot: cannot fork");
+    if (pid == 0) {
+      ::close(err_pipe[0]);
+      ::dup2(err_pipe[1], STDERR_FILENO);
+      ::dup2(err_pipe[1], STDOUT_FILENO);
+      if (::chdir(dir.c_str()) != 0) ::_exit(126);
+      ::execlp("gnuplot", "gnuplot", "-e", set_out.c_str(), script_name.c_str(), static_cast<char*>(nullptr));
+      ::_exit(127);
+    }
+    ::close(err_pipe[1]);
+    std::string messages;
+    char buf[4096];
+    for (ssize_t n; (n = ::read(err_pipe[0], buf, sizeof buf)) > 0;) messages.append(buf, static_cast<std::size_t>(n));
+    ::close(err_pipe[0]);
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    const int rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    if (rc == 127) {
+      throw IoError(files[1].string() + ": gnuplot is not installed (apt-get install gnuplot-nox, see scripts/setup); "
+                    "the CSV and the script were written");
+    }
+    if (rc != 0 || !fs::exists(out.temp_path())) {
+      throw IoError(files[1].string() + ": gnuplot failed (exit " + std::to_string(rc) + "): " + messages);
+    }
+    out.commit();
+    files.push_back(out.target());
+  }
+  return files;
+}
+
+}  // namespace
+
+bool gnuplot_available() {
+  const char* path = std::getenv("PATH");
+  if (!path) return false;
+  std::string_view rest(path);
+  while (!rest.empty()) {
+    const std::size_t colon = rest.find(':');
+    const std::string dir(rest.substr(0, colon));
+    rest = colon == std::string_view::npos ? std::string_view() : rest.substr(colon + 1);
+    if (dir.empty()) continue;
+    const fs::path exe = fs::path(dir) / "gnuplot";
+    if (::access(exe.c_str(), X_OK) == 0) return true;
+  }
+  return false;
+}
+
+void run_gnuplot(const fs::path& script) {
+  if (!gnuplot_available()) {
+    throw IoError(script.string() + ": gnuplot is not on PATH (apt-get install gnuplot-nox, see scripts/setup)");
+  }
+  const fs::path dir = script.parent_path().empty() ? fs::path(".") : script.parent_path();
+  const pid_t pid = ::fork();
+  if (pid < 0) throw IoError("gnuplot: cannot fork");
+  if (pid == 0) {
+    if (::chdir(dir.c_str()) != 0) ::_exit(126);
+    ::execlp("gnuplot", "gnuplot", script.filename().c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  const int rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  if (rc != 0) throw IoError(script.string() + ": gnuplot failed (exit " + std::to_string(rc) + ")");
+}
+
+std::vector<fs::path> plot_hysteresis(const fs::path& stem, const LoadHistory& history, std::string_view coefficient,
+                                      const HarmonicMotion& motion, const HarmonicOptions& options, bool png) {
+  const HarmonicResult fit = fit_harmonic(history, coefficient, motion, options);
+  const auto& t = history.column("time");
+  const auto& a = history.column("alpha_deg");
+  const auto& c = history.column(coefficient);
+  const double T = motion.period();
+  const int used_first = fit.all.first_period;
+  const int used_end = used_first + fit.all.n_periods;
+
+  // 1. Every whole period from the start of the motion; the used ones flagged.
+  std::string csv = "period,used,time,alpha_deg," + detail::csv_field(coefficient) + "\n";
+  std::vector<int> shown;
+  for (int j = 0; motion.t0 + (j + 1) * T <= t.back() + 1e-9 * T; ++j) {
+    const auto [lo, hi] = detail::sample_range(t, motion.t0 + j * T, motion.t0 + (j + 1) * T);
+    if (hi <= lo) continue;
+    shown.push_back(j);
+    const bool used = j >= used_first && j < used_end;
+    for (std::size_t i = lo; i < hi; ++i) {
+      csv += std::to_string(j + 1) + ',' + (used ? "1" : "0") + ',' + detail::format_number(t[i]) + ',' +
+             detail::format_number(a[i]) + ',' + detail::format_number(c[i]) + '\n';
+    }
+  }
+
+  // 2. One loop per period (paper Figs. 4.6, 4.8).
+  std::ostringstream gp;
+  gp << preamble(stem, "Hysteresis loops " + std::string(coefficient) + "(alpha), one per period");
+  gp << "set xlabel 'alpha [deg]'\nset ylabel " << gp_string(coefficient) << "\n";
+  gp << "set title " << gp_string(std::string(coefficient) + "(alpha): k = " + detail::format_number(motion.reduced_frequency) +
+                                  ", M = " + detail::format_number(motion.mach) + ", damping LSQ " +
+                                  detail::format_number(fit.all.lsq.damping) + ", Fourier " +
+                                  detail::format_number(fit.all.fourier.damping))
+     << " noenhanced\n";
+  gp << "plot \\\n";
+  const std::string data = gp_string(with_suffix(stem, ".csv").filename().string());
+  for (std::size_t s = 0; s < shown.size(); ++s) {
+    const int j = shown[s];
+    const bool used = j >= used_first && j < used_end;
+    gp << "  " << data << " skip 1 using 4:(column(1) == " << j + 1 << " ? column(5) : NaN) with lines lw 2"
+       << (used ? "" : " dt 2") << " title " << gp_string("period " + std::to_string(j + 1) + (used ? "" : " (skipped)"))
+       << (s + 1 < shown.size() ? ", \\\n" : "\n");
+  }
+  return emit(stem, csv, gp.str(), png);
+}
+
+std::vector<fs::path> plot_cprm(const fs::path& stem, std::span<const LoadHistory> runs, std::string_view coefficient,
+                                double alpha_deg, const CprmOptions& options, bool png) {
+  if (runs.empty()) throw InputError("CPRM plot: no runs");
+  std::string csv = "run,q_star,alpha_deg," + detail::csv_field(coefficient) + ",tangent\n";
+  std::vector<CprmPoint> points;
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    const CprmPoint p = cprm_point(runs[r], coefficient, alpha_deg, options);
+    points.push_back(p);
+    const auto& a = runs[r].column("alpha_deg");
+    const auto& c = runs[r].column(coefficient);
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      csv += std::to_string(r + 1) + ',' + detail::format_number(p.q_star) + ',' + detail::format_number(a[i]) + ',' +
+             detail::format_number(c[i]) + ',' + detail::format_number(p.value + p.slope * (a[i] - alpha_deg) * deg) +
+             '\n';
+    }
+  }
+  std::ostringstream gp;
+  gp << preamble(stem, "CPRM " + std::string(coefficient) + "(alpha) with tangents at the target (paper Fig. 4.10)");
+  std::string title = std::string(coefficient) + "(alpha) of CPRM, target " + detail::format_number(alpha_deg) + " deg";
+  if (points.size() >= 2 && points[0].q_star != points[1].q_star) {
+    title += ", Eq. 3.13: " + detail::format_number(cprm_damping(points[0], points[1]));
+  }
+  gp << "set xlabel 'alpha [deg]'\nset ylabel " << gp_string(coefficient) << "\n";
+  gp << "set title " << gp_string(title) << " noenhanced\n";
+  gp << "set arrow from " << alpha_deg << ", graph 0 to " << alpha_deg << ", graph 1 nohead dt 3\n";
+  gp << "plot \\\n";
+  const std::string data = gp_string(with_suffix(stem, ".csv").filename().string());
+  for (std::size_t r = 0; r < points.size(); ++r) {
+    const std::string q = "q* = " + detail::format_number(points[r].q_star);
+    gp << "  " << data << " skip 1 using 3:(column(1) == " << r + 1 << " ? column(4) : NaN) with lines lw 2 lc " << r + 1
+       << " title " << gp_string(q) << ", \\\n";
+    gp << "  " << data << " skip 1 using 3:(column(1) == " << r + 1 << " ? column(5) : NaN) with lines dt 2 lc " << r + 1
+       << " title " << gp_string("tangent, " + q) << (r + 1 < points.size() ? ", \\\n" : "\n");
+  }
+  return emit(stem, csv, gp.str(), png);
+}
+
+std::vector<fs::path> plot_vs_mach(const fs::path& stem, std::span<const DerivativeRow> rows, Quantity quantity,
+                                   std::span<const ReferencePoint> references, bool png) {
+  // 1. Series: ours by (method, CG), references by (kind, label, CG); points sorted by Mach.
+  struct Series {
+    std::string label;
+    bool ours = false;
+    std::vector<std::pair<double, double>> points;
+  };
+  std::map<std::string, Series> series;
+  for (const auto& r : rows) {
+    if (r.quantity != quantity) continue;
+    const std::string label = "dynstab " + std::string(to_string(r.method)) + " (CG " + detail::format_number(r.cg_xD) + " D)";
+    auto& s = series["0" + label];
+    s.label = label;
+    s.ours = true;
+    s.points.push_back({r.mach, r.value});
+  }
+  for (const auto& r : references) {
+    if (r.quantity != quantity) continue;
+    std::string label = r.kind + ": " + r.quantity_label;
+    if (!r.cg.empty()) label += " (CG " + r.cg + ")";
+    auto& s = series["1" + label];
+    s.label = label;
+    s.points.push_back({r.mach, r.value});
+  }
+  if (series.empty()) throw InputError("plot of " + std::string(to_string(quantity)) + " vs Mach: nothing to plot");
+
+  std::string csv = "series,mach,value,label\n";  // label last: gnuplot splits on every comma
+  std::ostringstream gp;
+  gp << preamble(stem, std::string(to_string(quantity)) + " against Mach, with the references of postproc/refdata/");
+  gp << "set terminal pngcairo size 1280,680 enhanced font ',11'\nset output outfile\n";
+  gp << "set xlabel 'Mach'\nset ylabel " << gp_string(to_string(quantity)) << " noenhanced\n";
+  gp << "set key outside right top noenhanced\n";
+  gp << "plot \\\n";
+  const std::string data = gp_string(with_suffix(stem, ".csv").filename().string());
+  int index = 0;
+  for (auto& [key, s] : series) {
+    ++index;
+    std::sort(s.points.begin(), s.points.end());
+    for (const auto& [m, v] : s.points) {
+      csv += std::to_string(index) + ',' + detail::format_number(m) + ',' + detail::format_number(v) + ',' +
+             detail::csv_field(s.label) + '\n';
+    }
+    gp << "  " << data << " skip 1 using 2:(column(1) == " << index << " ? column(3) : NaN) "
+       << (s.ours ? "with linespoints lw 2 pt 7 ps 1.3" : "with points pt " + std::to_string(4 + index % 8))
+       << " title " << gp_string(s.label) << (index < static_cast<int>(series.size()) ? ", \\\n" : "\n");
+  }
+  return emit(stem, csv, gp.str(), png);
+}
+
+}  // namespace dynstab::postproc

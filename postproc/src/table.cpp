@@ -1,0 +1,272 @@
+// The tidy derivative table (derivatives.csv / derivatives.json) and the reference data.
+#include <algorithm>
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+#include "dynstab/atomic_file.hpp"
+#include "dynstab/errors.hpp"
+#include "dynstab/postproc.hpp"
+#include "signal.hpp"
+
+namespace dynstab::postproc {
+namespace {
+
+constexpr std::array<std::pair<Quantity, std::string_view>, 7> quantity_names = {{
+    {Quantity::CA, "CA"},
+    {Quantity::CN, "CN"},
+    {Quantity::Cm, "Cm"},
+    {Quantity::Cm_alpha, "Cm_alpha"},
+    {Quantity::CN_alpha, "CN_alpha"},
+    {Quantity::Cmq_plus_Cmalphadot, "Cmq_plus_Cmalphadot"},
+    {Quantity::Clp, "Clp"},
+}};
+constexpr std::array<std::pair<Method, std::string_view>, 5> method_names = {{
+    {Method::static_run, "static"},
+    {Method::harmonic_lsq, "harmonic_lsq"},
+    {Method::harmonic_fourier, "harmonic_fourier"},
+    {Method::cprm, "cprm"},
+    {Method::crrm, "crrm"},
+}};
+
+template <class Table>
+std::string choices(const Table& table) {
+  std::string out;
+  for (const auto& [v, n] : table) {
+    if (!out.empty()) out += ", ";
+    out += n;
+  }
+  return out;
+}
+
+constexpr std::array<std::string_view, 10> table_columns = {
+    "case", "mach", "alpha_deg", "cg_xD", "quantity", "method", "value", "mesh_level", "cells", "wall_s"};
+
+bool parse_double(std::string_view s, double& v) {
+  const char* e = s.data() + s.size();
+  auto r = std::from_chars(s.data(), e, v);
+  return !s.empty() && r.ec == std::errc() && r.ptr == e;
+}
+
+std::vector<std::string_view> lines_of(std::string_view text) {
+  std::vector<std::string_view> out;
+  std::size_t pos = 0;
+  while (pos < text.size()) {
+    const std::size_t nl = text.find('\n', pos);
+    out.push_back(text.substr(pos, nl == std::string_view::npos ? text.npos : nl - pos));
+    pos = nl == std::string_view::npos ? text.size() : nl + 1;
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string_view to_string(Quantity quantity) {
+  for (const auto& [q, n] : quantity_names) {
+    if (q == quantity) return n;
+  }
+  return "?";
+}
+
+std::string_view to_string(Method method) {
+  for (const auto& [m, n] : method_names) {
+    if (m == method) return n;
+  }
+  return "?";
+}
+
+Quantity parse_quantity(std::string_view name) {
+  for (const auto& [q, n] : quantity_names) {
+    if (n == name) return q;
+  }
+  throw InputError("quantity '" + std::string(name) + "': expected one of " + choices(quantity_names));
+}
+
+Method parse_method(std::string_view name) {
+  for (const auto& [m, n] : method_names) {
+    if (n == name) return m;
+  }
+  throw InputError("method '" + std::string(name) + "': expected one of " + choices(method_names));
+}
+
+std::string format_derivatives_csv(std::span<const DerivativeRow> rows) {
+  std::string out;
+  for (std::size_t i = 0; i < table_columns.size(); ++i) {
+    if (i) out += ',';
+    out += table_columns[i];
+  }
+  out += '\n';
+  for (const auto& r : rows) {
+    out += detail::csv_field(r.case_name) + ',' + detail::format_number(r.mach) + ',' +
+           detail::format_number(r.alpha_deg) + ',' + detail::format_number(r.cg_xD) + ',' +
+           std::string(to_string(r.quantity)) + ',' + std::string(to_string(r.method)) + ',' +
+           detail::format_number(r.value) + ',' + (r.mesh_level >= 0 ? std::to_string(r.mesh_level) : "") + ',' +
+           (r.cells >= 0 ? std::to_string(r.cells) : "") + ',' +
+           (std::isfinite(r.wall_s) ? detail::format_number(r.wall_s) : "") + '\n';
+  }
+  return out;
+}
+
+std::string format_derivatives_json(std::span<const DerivativeRow> rows) {
+  nlohmann::ordered_json arr = nlohmann::ordered_json::array();
+  for (const auto& r : rows) {
+    nlohmann::ordered_json j;
+    j["case"] = r.case_name;
+    j["mach"] = r.mach;
+    j["alpha_deg"] = r.alpha_deg;
+    j["cg_xD"] = r.cg_xD;
+    j["quantity"] = std::string(to_string(r.quantity));
+    j["method"] = std::string(to_string(r.method));
+    j["value"] = r.value;
+    j["mesh_level"] = r.mesh_level >= 0 ? nlohmann::ordered_json(r.mesh_level) : nlohmann::ordered_json();
+    j["cells"] = r.cells >= 0 ? nlohmann::ordered_json(r.cells) : nlohmann::ordered_json();
+    j["wall_s"] = std::isfinite(r.wall_s) ? nlohmann::ordered_json(r.wall_s) : nlohmann::ordered_json();
+    arr.push_back(std::move(j));
+  }
+  return arr.dump(2) + "\n";
+}
+
+std::vector<DerivativeRow> parse_derivatives_csv(std::string_view text, const std::string& source) {
+  const std::string src = source.empty() ? std::string("derivatives.csv") : source;
+  auto fail = [&](std::size_t line, const std::string& what) {
+    return InputError(src + ":" + std::to_string(line) + ": " + what);
+  };
+  const auto lines = lines_of(text);
+  if (lines.empty()) throw fail(1, "empty file, expected the header line");
+  std::vector<std::string> header;
+  try {
+    header = detail::split_csv(lines[0]);
+  } catch (const std::invalid_argument&) {
+    throw fail(1, "unclosed quote");
+  }
+  if (header.size() != table_columns.size() || !std::equal(header.begin(), header.end(), table_columns.begin())) {
+    throw fail(1, "header must be case,mach,alpha_deg,cg_xD,quantity,method,value,mesh_level,cells,wall_s");
+  }
+  std::vector<DerivativeRow> rows;
+  for (std::size_t l = 1; l < lines.size(); ++l) {
+    const std::size_t line_no = l + 1;
+    if (lines[l].find_first_not_of(" \t\r") == std::string_view::npos) continue;
+    std::vector<std::string> f;
+    try {
+      f = detail::split_csv(lines[l]);
+    } catch (const std::invalid_argument&) {
+      throw fail(line_no, "unclosed quote");
+    }
+    if (f.size() != table_columns.size()) {
+      throw fail(line_no, "has " + std::to_string(f.size()) + " fields, expected " + std::to_string(table_columns.size()));
+    }
+    DerivativeRow r;
+    r.case_name = f[0];
+    auto number = [&](std::size_t c, double& v) {
+      if (!parse_double(f[c], v) || !std::isfinite(v)) {
+        throw fail(line_no, "column " + std::to_string(c + 1) + " (" + std::string(table_columns[c]) + "): '" + f[c] +
+                                "' is not a finite number");
+      }
+    };
+    number(1, r.mach);
+    number(2, r.alpha_deg);
+    number(3, r.cg_xD);
+    try {
+      r.quantity = parse_quantity(f[4]);
+      r.method = parse_method(f[5]);
+    } catch (const InputError& e) {
+      throw fail(line_no, e.what());
+    }
+    number(6, r.value);
+    double v = 0.0;
+    if (!f[7].empty()) {
+      number(7, v);
+      r.mesh_level = static_cast<int>(v);
+    }
+    if (!f[8].empty()) {
+      number(8, v);
+      r.cells = static_cast<std::int64_t>(v);
+    }
+    if (!f[9].empty()) number(9, r.wall_s);
+    rows.push_back(std::move(r));
+  }
+  return rows;
+}
+
+void write_derivatives(const std::filesystem::path& folder, std::span<const DerivativeRow> rows) {
+  write_file_atomic(folder / "derivatives.csv", format_derivatives_csv(rows));
+  write_file_atomic(folder / "derivatives.json", format_derivatives_json(rows));
+}
+
+// ---- Reference data ---------------------------------------------------------------------
+
+namespace {
+
+/// Our quantity for a refdata label; false for labels we do not compare (Cmq alone, ...).
+bool reference_quantity(std::string_view label, Quantity& q) {
+  auto starts = [&](std::string_view p) { return label.substr(0, p.size()) == p; };
+  if (starts("Cmq+Cmalphadot")) q = Quantity::Cmq_plus_Cmalphadot;
+  else if (starts("Clp")) q = Quantity::Clp;
+  else if (starts("CN_alpha")) q = Quantity::CN_alpha;
+  else if (starts("Cm_alpha")) q = Quantity::Cm_alpha;
+  else if (starts("CX0") || starts("CX (") || starts("CD0")) q = Quantity::CA;  // zero-yaw axial force
+  else if (label == "CN") q = Quantity::CN;
+  else return false;
+  return true;
+}
+
+}  // namespace
+
+std::vector<ReferencePoint> read_reference_csv(const std::filesystem::path& path) {
+  const std::string text = read_file(path);
+  const std::string src = path.string();
+  auto fail = [&](std::size_t line, const std::string& what) {
+    return InputError(src + ":" + std::to_string(line) + ": " + what);
+  };
+  const auto lines = lines_of(text);
+  if (lines.empty()) throw fail(1, "empty file");
+  const auto header = detail::split_csv(lines[0]);
+  const std::vector<std::string> want = {"mach", "alpha_deg", "cg_xD", "quantity", "value",
+                                         "source", "table_fig", "kind", "precision", "notes"};
+  if (header != want) throw fail(1, "header must be " + std::string("mach,alpha_deg,cg_xD,quantity,value,source,table_fig,kind,precision,notes"));
+  std::vector<ReferencePoint> out;
+  for (std::size_t l = 1; l < lines.size(); ++l) {
+    if (lines[l].find_first_not_of(" \t\r") == std::string_view::npos) continue;
+    std::vector<std::string> f;
+    try {
+      f = detail::split_csv(lines[l]);
+    } catch (const std::invalid_argument&) {
+      throw fail(l + 1, "unclosed quote");
+    }
+    if (f.size() != want.size()) {
+      throw fail(l + 1, "has " + std::to_string(f.size()) + " fields, expected " + std::to_string(want.size()));
+    }
+    ReferencePoint r;
+    if (!reference_quantity(f[3], r.quantity)) continue;
+    if (!parse_double(f[0], r.mach)) throw fail(l + 1, "column 1 (mach): '" + f[0] + "' is not a number");
+    if (!parse_double(f[4], r.value)) throw fail(l + 1, "column 5 (value): '" + f[4] + "' is not a number");
+    r.alpha = f[1];
+    r.cg = f[2];
+    r.quantity_label = f[3];
+    r.source = f[5];
+    r.kind = f[7];
+    r.precision = f[8];
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+std::vector<ReferencePoint> read_references(const std::filesystem::path& folder) {
+  std::vector<std::filesystem::path> files;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(folder, ec)) {
+    if (e.path().extension() == ".csv" && e.path().filename() != "geometry.csv") files.push_back(e.path());
+  }
+  if (ec) throw IoError(folder.string() + ": cannot list the reference folder: " + ec.message());
+  std::sort(files.begin(), files.end());
+  std::vector<ReferencePoint> out;
+  for (const auto& f : files) {
+    auto part = read_reference_csv(f);
+    out.insert(out.end(), part.begin(), part.end());
+  }
+  return out;
+}
+
+}  // namespace dynstab::postproc
