@@ -1,6 +1,22 @@
 # Solver stage (issue 4) and moving mesh / motions (issue 5, in motion/).
 add_library(dynstab_solver_headers INTERFACE)
 target_include_directories(dynstab_solver_headers INTERFACE include)
+
+# dynstab::solver — cell-centred KNP Euler finite volumes on a rigidly moving mesh.
+add_library(dynstab_solver
+  src/parallel.cpp
+  src/fv_mesh.cpp
+  src/residual.cpp
+  src/time_integrator.cpp
+  src/loads.cpp)
+add_library(dynstab::solver ALIAS dynstab_solver)
+target_include_directories(dynstab_solver PUBLIC include)
+target_link_libraries(dynstab_solver
+  PUBLIC dynstab::common dynstab_mesh_headers Eigen3::Eigen OpenMP::OpenMP_CXX
+  PRIVATE dynstab_options)
+# sqrt/pow need not set errno in the kernels.
+target_compile_options(dynstab_solver PRIVATE -fno-math-errno)
+
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/motion/CMakeLists.txt)
   add_subdirectory(motion)
 endif()
