@@ -7,7 +7,8 @@ add_library(dynstab_postproc
   src/rates.cpp
   src/transfer.cpp
   src/table.cpp
-  src/plots.cpp)
+  src/plots.cpp
+  src/report.cpp)
 add_library(dynstab::postproc ALIAS dynstab_postproc)
 target_include_directories(dynstab_postproc PUBLIC include)
 if(TARGET dynstab_solver_headers)

@@ -35,6 +35,18 @@ CprmPoint cprm_point(const LoadHistory& history, std::string_view coefficient, d
     if (alpha_deg == a[i] && i > 0 && !hits.empty() && hits.back() == i - 1) continue;  // on a sample
     hits.push_back(i);
   }
+  // A run that ends (or starts) within one step of the target, e.g. the last step just
+  // short of alpha_end: extrapolate the end interval by at most one step.
+  if (hits.empty() && a.size() >= 2) {
+    const std::size_t n = a.size();
+    auto within_one_step = [&](std::size_t i0, std::size_t i1) {  // beyond a[i1], away from a[i0]
+      const double step = a[i1] - a[i0];
+      const double over = alpha_deg - a[i1];
+      return step != 0.0 && over * step > 0.0 && std::abs(over) <= std::abs(step);
+    };
+    if (within_one_step(n - 2, n - 1)) hits.push_back(n - 2);
+    else if (within_one_step(1, 0)) hits.push_back(0);
+  }
   if (hits.empty()) {
     const auto [mn, mx] = std::minmax_element(a.begin(), a.end());
     std::ostringstream msg;

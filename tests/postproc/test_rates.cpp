@@ -200,3 +200,16 @@ TEST(StaticRuns, GiveValuesAndFiniteDifferenceSlopes) {
   EXPECT_THROW(pp::static_slope(a, a, "Cm"), dynstab::InputError);
   EXPECT_THROW(pp::static_value(a, "Cm", 4), dynstab::InputError);
 }
+
+TEST(Cprm, ReadsATargetJustBeyondTheLastStep) {
+  // A run whose last step stops a fraction of a step short of alpha_end = 0.
+  const auto m = finner();
+  auto run = cprm_run(m, 0.002);
+  const auto& a = run.column("alpha_deg");
+  const double step = a[1] - a[0];
+  for (auto& col : run.values) col.pop_back();  // now ends one step before 0°
+  EXPECT_NEAR(run.column("alpha_deg").back(), -step, 1e-12);
+  const auto p = pp::cprm_point(run, "Cm", 0.0);
+  EXPECT_NEAR(p.value, m.Cm0 + (m.Cm_q + m.Cm_alphadot) * 0.002, 1e-9);
+  EXPECT_THROW(pp::cprm_point(run, "Cm", 3.0 * step), dynstab::InputError);  // 4 steps beyond
+}

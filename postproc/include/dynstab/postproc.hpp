@@ -168,7 +168,9 @@ struct CprmOptions {
 };
 
 /// Reads `coefficient` of a CPRM history at `alpha_deg` (alpha_deg must cross it exactly
-/// once, monotonically). Throws InputError naming the file if the target is not crossed.
+/// once; a target up to one step beyond either end is extrapolated from the end interval,
+/// for a run whose last step stops just short of alpha_end). Throws InputError naming the
+/// file if the target is not reached.
 CprmPoint cprm_point(const LoadHistory& history, std::string_view coefficient, double alpha_deg,
                      const CprmOptions& options = {});
 /// Eq. 3.13: (C1 − C2)/(q1* − q2*). Throws InputError if the rates are equal or the
@@ -300,6 +302,48 @@ std::string format_derivatives_json(std::span<const DerivativeRow> rows);
 std::vector<DerivativeRow> parse_derivatives_csv(std::string_view text, const std::string& source);
 /// Writes <folder>/derivatives.csv and <folder>/derivatives.json atomically.
 void write_derivatives(const std::filesystem::path& folder, std::span<const DerivativeRow> rows);
+
+/// What a row says about the run it came from (the table columns other than quantity,
+/// method and value).
+struct RunInfo {
+  std::string case_name;
+  double mach = 0.0;
+  double alpha_deg = 0.0;
+  double cg_xD = 0.0;
+  int mesh_level = -1;
+  std::int64_t cells = -1;
+  double wall_s = std::numeric_limits<double>::quiet_NaN();
+};
+DerivativeRow make_row(const RunInfo& run, Quantity quantity, Method method, double value);
+/// The six rows of one harmonic run: Cm_alpha, CN_alpha, Cmq_plus_Cmalphadot by
+/// harmonic_lsq and harmonic_fourier, from the fits of its Cm and CN.
+std::vector<DerivativeRow> harmonic_rows(const RunInfo& run, const HarmonicResult& cm, const HarmonicResult& cn);
+/// The derivatives about x_ref of one harmonic run's Cm and CN fits, for transfer_pitch;
+/// `method` harmonic_lsq or harmonic_fourier.
+PitchDerivatives pitch_derivatives(const HarmonicResult& cm, const HarmonicResult& cn, double x_ref, Method method);
+
+/// One component's share of a derivative (paper Fig. 4.20). The methods are linear in
+/// the loads, so the shares of a complete split sum to the total.
+struct ComponentValue {
+  std::string component;  // "total" or a ComponentGroup name
+  Quantity quantity = Quantity::Cm;
+  Method method = Method::static_run;
+  double value = 0.0;
+};
+/// Cm_alpha, CN_alpha, Cmq_plus_Cmalphadot (LSQ and Fourier) of the total and each group.
+std::vector<ComponentValue> harmonic_components(const LoadHistory& history, const std::vector<ComponentGroup>& groups,
+                                                const HarmonicMotion& motion, const HarmonicOptions& options = {});
+/// Cmq_plus_Cmalphadot (Eq. 3.13) of the total and each group from two CPRM runs.
+std::vector<ComponentValue> cprm_components(const LoadHistory& run1, const LoadHistory& run2,
+                                            const std::vector<ComponentGroup>& groups, double alpha_deg,
+                                            const CprmOptions& options = {});
+/// Clp (Eq. 3.16, or 3.17 when `run2` is null) of the total and each group.
+std::vector<ComponentValue> crrm_components(const LoadHistory& run1, const LoadHistory* run2,
+                                            const std::vector<ComponentGroup>& groups, const RollOptions& options = {});
+/// CSV with columns case, mach, alpha_deg, cg_xD, component, quantity, method, value.
+std::string format_components_csv(const RunInfo& run, std::span<const ComponentValue> values);
+/// Writes <folder>/derivative_components.csv atomically.
+void write_components(const std::filesystem::path& folder, const RunInfo& run, std::span<const ComponentValue> values);
 
 /// One reference value of shared/refdata (copied into postproc/refdata/, see its README).
 struct ReferencePoint {
