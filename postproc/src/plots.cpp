@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <map>
 #include <sstream>
@@ -46,6 +47,35 @@ std::string preamble(const fs::path& stem, std::string_view what) {
 
 fs::path with_suffix(const fs::path& stem, std::string_view suffix) {
   return stem.parent_path() / (stem.filename().string() + std::string(suffix));
+}
+
+/// Six significant digits, for titles.
+std::string short_number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+/// The first `n` blank-separated words of `s`.
+std::string words(std::string_view s, int n) {
+  std::size_t pos = 0;
+  for (int i = 0; i < n; ++i) {
+    pos = s.find(' ', i == 0 ? 0 : pos + 1);
+    if (pos == std::string_view::npos) return std::string(s);
+  }
+  return std::string(s.substr(0, pos));
+}
+
+/// "Dupuis&Hathaway 1997, Table IX (experiment_free_flight, CG 5.5)": one series per
+/// source, table and kind (Table VIII single shots, Table IX per-Mach fits, ...).
+std::string reference_label(const ReferencePoint& r) {
+  const bool table = r.table_fig.rfind("Table ", 0) == 0;
+  const bool et_al = words(r.source, 2).ends_with(" et");  // "Bunescu et al. 2024"
+  std::string label = words(r.source, et_al ? 4 : 2) + ", " + words(r.table_fig, table ? 2 : 1);
+  if (r.quantity_label.find("linear theory") != std::string::npos) label += " linear theory";
+  label += " (" + r.kind;
+  if (!r.cg.empty()) label += ", CG " + r.cg;
+  return label + ")";
 }
 
 std::vector<fs::path> emit(const fs::path& stem, const std::string& csv, const std::string& script, bool png) {
@@ -157,8 +187,8 @@ std::vector<fs::path> plot_hysteresis(const fs::path& stem, const LoadHistory& h
   gp << "set xlabel 'alpha [deg]'\nset ylabel " << gp_string(coefficient) << "\n";
   gp << "set title " << gp_string(std::string(coefficient) + "(alpha): k = " + detail::format_number(motion.reduced_frequency) +
                                   ", M = " + detail::format_number(motion.mach) + ", damping LSQ " +
-                                  detail::format_number(fit.all.lsq.damping) + ", Fourier " +
-                                  detail::format_number(fit.all.fourier.damping))
+                                  short_number(fit.all.lsq.damping) + ", Fourier " +
+                                  short_number(fit.all.fourier.damping))
      << " noenhanced\n";
   gp << "plot \\\n";
   const std::string data = gp_string(with_suffix(stem, ".csv").filename().string());
@@ -192,7 +222,7 @@ std::vector<fs::path> plot_cprm(const fs::path& stem, std::span<const LoadHistor
   gp << preamble(stem, "CPRM " + std::string(coefficient) + "(alpha) with tangents at the target (paper Fig. 4.10)");
   std::string title = std::string(coefficient) + "(alpha) of CPRM, target " + detail::format_number(alpha_deg) + " deg";
   if (points.size() >= 2 && points[0].q_star != points[1].q_star) {
-    title += ", Eq. 3.13: " + detail::format_number(cprm_damping(points[0], points[1]));
+    title += ", Eq. 3.13: " + short_number(cprm_damping(points[0], points[1]));
   }
   gp << "set xlabel 'alpha [deg]'\nset ylabel " << gp_string(coefficient) << "\n";
   gp << "set title " << gp_string(title) << " noenhanced\n";
@@ -228,8 +258,7 @@ std::vector<fs::path> plot_vs_mach(const fs::path& stem, std::span<const Derivat
   }
   for (const auto& r : references) {
     if (r.quantity != quantity) continue;
-    std::string label = r.kind + ": " + r.quantity_label;
-    if (!r.cg.empty()) label += " (CG " + r.cg + ")";
+    const std::string label = reference_label(r);
     auto& s = series["1" + label];
     s.label = label;
     s.points.push_back({r.mach, r.value});
@@ -239,9 +268,9 @@ std::vector<fs::path> plot_vs_mach(const fs::path& stem, std::span<const Derivat
   std::string csv = "series,mach,value,label\n";  // label last: gnuplot splits on every comma
   std::ostringstream gp;
   gp << preamble(stem, std::string(to_string(quantity)) + " against Mach, with the references of postproc/refdata/");
-  gp << "set terminal pngcairo size 1280,680 enhanced font ',11'\nset output outfile\n";
+  gp << "set terminal pngcairo size 1000,820 enhanced font ',11'\nset output outfile\n";
   gp << "set xlabel 'Mach'\nset ylabel " << gp_string(to_string(quantity)) << " noenhanced\n";
-  gp << "set key outside right top noenhanced\n";
+  gp << "set key below left Left reverse noenhanced\n";
   gp << "plot \\\n";
   const std::string data = gp_string(with_suffix(stem, ".csv").filename().string());
   int index = 0;

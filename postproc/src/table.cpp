@@ -246,6 +246,7 @@ std::vector<ReferencePoint> read_reference_csv(const std::filesystem::path& path
     r.cg = f[2];
     r.quantity_label = f[3];
     r.source = f[5];
+    r.table_fig = f[6];
     r.kind = f[7];
     r.precision = f[8];
     out.push_back(std::move(r));

@@ -2,3 +2,8 @@
 dynstab_add_test(test_postproc LABELS unit TIMEOUT 120
   SOURCES test_load_history.cpp test_harmonic.cpp test_rates.cpp test_transfer.cpp test_table.cpp test_components.cpp
   LIBS dynstab::postproc nlohmann_json::nlohmann_json)
+
+# Example plots on synthetic data for docs/postproc.md (not a test).
+add_executable(postproc_examples postproc_examples.cpp)
+target_link_libraries(postproc_examples PRIVATE dynstab::postproc dynstab_options)
+target_compile_definitions(postproc_examples PRIVATE DYNSTAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -354,6 +354,7 @@ struct ReferencePoint {
   Quantity quantity = Quantity::Cm;
   double value = 0.0;
   std::string source;
+  std::string table_fig;  // "Table IX multi-fit group", "Fig.7 ...", ...
   std::string kind;       // experiment_free_flight, cfd_rans_fluent, ...
   std::string precision;
 };

@@ -1,0 +1,74 @@
+// Writes the post-processing plots for synthetic load histories (a linear model with the
+// Table IX values at M 1.832 plus noise and a start-up transient) into a folder, to show
+// what `dynstab derive` draws: postproc_examples <folder>. Not a test; docs/postproc.md
+// shows its output.
+#include <cstdio>
+#include <exception>
+
+#include "dynstab/postproc.hpp"
+#include "synthetic.hpp"
+
+namespace pp = dynstab::postproc;
+
+int main(int argc, char** argv) {
+  if (argc != 2) {
+    std::fprintf(stderr, "usage: postproc_examples <folder>\n");
+    return 2;
+  }
+  const std::filesystem::path dir = argv[1];
+  try {
+    synth::LinearModel m;
+    m.x_ref = 5.5;
+    m.CN_alpha = 11.78;
+    m.CN_q = 90.0;
+    m.CN_alphadot = 30.0;
+    m.Cm_alpha = -28.0;
+    m.Cm_q = -300.0;
+    m.Cm_alphadot = -78.0;
+
+    // Harmonic pitch, k = 0.1, αA = 1°, M 1.89 (paper §4.3), 3 periods, transient in period 1.
+    pp::HarmonicMotion h;
+    h.amplitude_deg = 1.0;
+    h.reduced_frequency = 0.1;
+    h.mach = 1.89;
+    auto hist = synth::pitch_history(m, synth::harmonic_pitch(5.5, 1.89, 0.0, 1.0, 0.1), h.period() / 600.0, 1800);
+    const auto& t = hist.column("time");
+    auto& cm = hist.column("Cm");
+    for (std::size_t i = 0; i < t.size(); ++i) cm[i] += 0.15 * std::exp(-t[i] / 3.0);
+    synth::add_noise(hist, "Cm", 0.004, 7u);
+    pp::plot_hysteresis(dir / "example_hysteresis_Cm", hist, "Cm", h);
+    const auto fit = pp::fit_harmonic(hist, "Cm", h);
+    std::printf("harmonic: Cmq+Cmalphadot LSQ %.2f Fourier %.2f (model %.2f), per period:", fit.all.lsq.damping,
+                fit.all.fourier.damping, m.Cm_q + m.Cm_alphadot);
+    for (const auto& p : fit.periods) std::printf(" %.2f/%.2f", p.lsq.damping, p.fourier.damping);
+    std::printf("\n");
+
+    // CPRM 2° → 0° at q* = −0.002, −0.003 (Table 4.8) with a start-up transient.
+    std::vector<pp::LoadHistory> runs;
+    for (double q : {-0.002, -0.003}) {
+      const double duration = 2.0 * synth::deg / (2.0 * 1.89 * std::abs(q));
+      auto r = synth::pitch_history(m, synth::constant_pitch(5.5, 1.89, 2.0, q), duration / 800, 800);
+      const auto& tr = r.column("time");
+      auto& c = r.column("Cm");
+      for (std::size_t i = 0; i < tr.size(); ++i) c[i] += 0.3 * q / 0.002 * std::exp(-tr[i] / (0.1 * duration));
+      runs.push_back(std::move(r));
+    }
+    pp::plot_cprm(dir / "example_cprm_Cm", runs, "Cm", 0.5);
+
+    // Derivative against Mach with the references: a made-up dynstab series.
+    std::vector<pp::DerivativeRow> rows;
+    const double machs[] = {1.5, 1.89, 2.5, 3.0};
+    const double values[] = {-420.0, -370.0, -320.0, -290.0};
+    for (int i = 0; i < 4; ++i) {
+      rows.push_back(pp::make_row({"example", machs[i], 0.0, 5.5}, pp::Quantity::Cmq_plus_Cmalphadot,
+                                  pp::Method::harmonic_lsq, values[i]));
+    }
+    const auto refs = pp::read_references(std::filesystem::path(DYNSTAB_SOURCE_DIR) / "postproc" / "refdata");
+    pp::plot_vs_mach(dir / "example_damping_vs_mach", rows, pp::Quantity::Cmq_plus_Cmalphadot, refs);
+    std::printf("wrote %s\n", dir.c_str());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "postproc_examples: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
