@@ -11,8 +11,12 @@
 // forward axis −x turns +z towards +y).
 #pragma once
 
+#include <array>
+#include <cstddef>
 #include <filesystem>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include "dynstab/case_file.hpp"
@@ -110,21 +114,83 @@ struct GeometryReport {
   double stl_volume = 0.0;                      // from the triangulation (CGAL)
   std::vector<std::pair<std::string, double>> component_area;      // "nose", "body", "base", "fin1".. -> D² (B-rep)
   std::vector<std::pair<std::string, double>> component_stl_area;  // same from the triangulation
-  double wetted_area = 0.0;                     // sum of component areas, D²
+  double wetted_area = 0.0;                     // sum of component areas (base included), D²
   double reference_area = 0.0;                  // πD²/4 in D² = π/4
   double reference_length = 1.0;                // D
+  std::size_t n_triangles = 0;                  // triangles in surface.stl
   double wall_s = 0.0;
 };
 
 /// File names this stage writes in its output folder (readers use these constants).
+///
+/// geometry.step  the fused solid (one volume), OpenCASCADE B-rep, lengths in D (a CAD tool
+///                reads them as mm: scale by diameter_m·1000 for a dimensional model).
+/// surface.stl    ASCII STL, lengths in D, body frame. One `solid <name>` … `endsolid <name>`
+///                block per component, in the order of component_names(): nose (spherical
+///                tip and cone, x < nose_length), body (the cylinder), base (the flat disk at
+///                x = length), fin1 … finN (every face of fin k: leading edge, wedge faces,
+///                trailing-edge face, tip). Facets are oriented outward (counter-clockwise
+///                seen from outside; the facet normal points out of the body); the blocks
+///                together form one closed, manifold surface once vertices are welded by
+///                position (shared vertices are written with identical digits).
+/// geometry.json  volume, areas per component, reference values, CG and every parameter,
+///                in D units and dimensional (m, m², m³); read back by read_geometry_json.
 inline constexpr const char* step_file = "geometry.step";
 inline constexpr const char* stl_file = "surface.stl";
 inline constexpr const char* json_file = "geometry.json";
 
+/// Component names in surface.stl order: "nose", "body", "base", "fin1" … "fin<n>".
+std::vector<std::string> component_names(int fin_count);
+
+/// A triangulated surface with one component index per triangle (surface.stl in memory).
+struct TriangleSurface {
+  std::vector<std::array<double, 3>> points;           // [point][x, y, z], D
+  std::vector<std::array<std::size_t, 3>> triangles;   // [triangle][3 point indices], outward
+  std::vector<std::size_t> component;                  // [triangle] index into component_names
+  std::vector<std::string> component_names;
+};
+
+/// ASCII STL text of `surface`, one solid block per component (see stl_file).
+std::string format_stl(const TriangleSurface& surface);
+/// Parses ASCII STL text (any number of solids, each a component) and welds vertices that
+/// have identical coordinates. `where` names the source in errors (IoError).
+TriangleSurface parse_stl(std::string_view text, const std::string& where);
+TriangleSurface read_stl(const std::filesystem::path& path);
+
+/// What check_surface measured.
+struct SurfaceMeasures {
+  double volume = 0.0;               // enclosed volume, D³ (CGAL::Polygon_mesh_processing::volume)
+  double area = 0.0;                 // total area, D²
+  std::vector<double> component_area;  // [component] area, D²
+};
+
+/// Checks with CGAL::Polygon_mesh_processing that `surface` is a valid solid boundary and
+/// measures it. The checks, in order: no degenerate triangle; closed (every edge shared by
+/// two triangles); manifold (no edge shared by more than two triangles, every vertex's
+/// triangles form one fan); consistently oriented (the two triangles of an edge traverse it
+/// in opposite directions); no self-intersection; outward orientation (positive enclosed
+/// volume). A failure throws CheckError "<where>: surface check '<check>' failed at
+/// (x, y, z) in <component>: …".
+SurfaceMeasures check_surface(const TriangleSurface& surface, const std::string& where);
+
+/// Triangulation settings of build_geometry. The defaults give B-rep and triangulation
+/// volumes and areas that agree within 0.05 % for the Basic Finner; the check tolerance is
+/// `tolerance`.
+struct BuildOptions {
+  int points_per_circle = 120;   // segments per full turn of any curved edge
+  double max_size = 0.1;         // largest triangle edge, D
+  double tolerance = 1e-3;       // relative: triangulation vs B-rep volume and component areas
+  bool write_files = true;       // false: build and check only (tests)
+};
+
 /// Builds the geometry with Gmsh's OpenCASCADE kernel, triangulates it, checks the surface
 /// with CGAL and writes geometry.step, surface.stl and geometry.json into `out_dir`
 /// atomically. Throws InputError on bad parameters and CheckError on a failed surface check.
+/// Gmsh is initialised and finalised inside (Gmsh keeps global state: one call at a time per
+/// process); the OpenMP thread count, which gmsh::initialize() sets to 1, is restored.
 GeometryReport build_geometry(const GeometryConfig& config, const std::filesystem::path& out_dir);
+GeometryReport build_geometry(const GeometryConfig& config, const std::filesystem::path& out_dir,
+                              const BuildOptions& options);
 
 /// Reads the parameters back from a geometry.json written by build_geometry.
 GeometryConfig read_geometry_json(const std::filesystem::path& json_path);
