@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 namespace dynstab::solver {
 
@@ -33,14 +34,16 @@ Residual::Residual(const FvMesh& mesh, const FreeStream& free_stream, Scheme sch
   if (patch_bc_.size() != mesh_.patches.size())
     throw InputError("solver: " + std::to_string(patch_bc_.size()) + " boundary conditions given for " +
                      std::to_string(mesh_.patches.size()) + " patches");
-  cell_.assign(sz(mesh_.n_cells) * stride, 0.0);
+  prim_.assign(sz(mesh_.n_cells) * n_prim, 0.0);
+  grad_.assign(sz(mesh_.n_cells) * n_grad, 0.0f);
   bstate_.assign(sz(mesh_.n_boundary_faces()) * 5, 0.0);
   flux_.assign(sz(mesh_.n_faces) * 6, 0.0);
   wave_sum_.assign(sz(mesh_.n_cells), 0.0);
 }
 
 std::size_t Residual::memory_bytes() const {
-  return (cell_.capacity() + bstate_.capacity() + flux_.capacity() + wave_sum_.capacity()) * sizeof(double);
+  return (prim_.capacity() + bstate_.capacity() + flux_.capacity() + wave_sum_.capacity()) * sizeof(double) +
+         grad_.capacity() * sizeof(float);
 }
 
 Primitive Residual::boundary_state(index_t b) const {
@@ -59,13 +62,13 @@ void Residual::primitives(const State& u, const Eigen::Matrix3d& rt) {
   const double* my = u.my.data();
   const double* mz = u.mz.data();
   const double* e = u.energy.data();
-  double* cell = cell_.data();
+  double* cell = prim_.data();
   const double bad = parallel_min(mesh_.n_cells, [&](index_t c) {
     const std::size_t i = sz(c);
     const double r = rho[i], inv = 1.0 / r;
     const double ux = mx[i] * inv, uy = my[i] * inv, uz = mz[i] * inv;
     const double p = (g - 1.0) * (e[i] - 0.5 * r * (ux * ux + uy * uy + uz * uz));
-    double* q = cell + i * stride;
+    double* q = cell + i * n_prim;
     q[0] = r;
     q[1] = r00 * ux + r01 * uy + r02 * uz;
     q[2] = r10 * ux + r11 * uy + r12 * uz;
@@ -103,7 +106,7 @@ void Residual::boundary_states(const Primitive& inf, const Eigen::Vector3d& vo, 
           moving ? (vo.x() * sxf + vo.y() * syf + vo.z() * szf + om.x() * mesh_.gx[f] + om.y() * mesh_.gy[f] +
                     om.z() * mesh_.gz[f]) / mag
                  : 0.0;
-      const double* q = &cell_[sz(mesh_.owner[f]) * stride];
+      const double* q = &prim_[sz(mesh_.owner[f]) * n_prim];
       const Primitive in{q[0], q[1], q[2], q[3], q[0] * q[4] / g};
       Primitive b;
       switch (bc) {
@@ -127,10 +130,11 @@ void Residual::gradients() {
   const index_t* nei = mesh_.neighbour.data();
   const double* w = mesh_.weight.data();
   const double *sx = mesh_.sx.data(), *sy = mesh_.sy.data(), *szv = mesh_.sz.data();
-  double* cell = cell_.data();
+  const double* cell = prim_.data();
+  float* grad = grad_.data();
   const double* bs = bstate_.data();
   parallel_for(mesh_.n_cells, [&](index_t c) {
-    double* q = cell + sz(c) * stride;
+    const double* q = cell + sz(c) * n_prim;
     double g[15] = {};
     for (index_t e = off[c]; e < off[c + 1]; ++e) {
       const index_t ef = cf[e];
@@ -141,7 +145,7 @@ void Residual::gradients() {
         f = sz(ef);
         sgn = 1.0;
         if (ef < ni) {  // owner side: Ψ_f − Ψ_P = (1 − w)(Ψ_N − Ψ_P)
-          const double* qn = cell + sz(nei[f]) * stride;
+          const double* qn = cell + sz(nei[f]) * n_prim;
           const double a = 1.0 - w[f];
           for (int k = 0; k < 5; ++k) dq[k] = a * (qn[k] - q[k]);
         } else {
@@ -151,7 +155,7 @@ void Residual::gradients() {
       } else {  // neighbour side: Ψ_f − Ψ_N = w (Ψ_P − Ψ_N)
         f = sz(~ef);
         sgn = -1.0;
-        const double* qo = cell + sz(own[f]) * stride;
+        const double* qo = cell + sz(own[f]) * n_prim;
         const double a = w[f];
         for (int k = 0; k < 5; ++k) dq[k] = a * (qo[k] - q[k]);
       }
@@ -163,50 +167,60 @@ void Residual::gradients() {
       }
     }
     const double inv_v = 1.0 / mesh_.volume[sz(c)];
-    for (int k = 0; k < 15; ++k) q[5 + k] = g[k] * inv_v;
+    float* gc = grad + sz(c) * n_grad;
+    for (int k = 0; k < 15; ++k) gc[k] = static_cast<float>(g[k] * inv_v);
+    gc[15] = 0.0f;
   });
 }
 
 // 4. Interior faces: TVD face values on both sides (Eqs. 2.11–2.12), then the flux.
 template <class Lim, class FluxTag, bool Moving>
 void Residual::interior_faces(const Eigen::Vector3d& vo, const Eigen::Vector3d& om) {
-  const double g = free_stream_.gas.gamma;
+  const double g = free_stream_.gas.gamma, inv_g = 1.0 / g;
   const index_t* own = mesh_.owner.data();
   const index_t* nei = mesh_.neighbour.data();
   const double* w = mesh_.weight.data();
   const double *sx = mesh_.sx.data(), *sy = mesh_.sy.data(), *szv = mesh_.sz.data();
   const double *gx = mesh_.gx.data(), *gy = mesh_.gy.data(), *gz = mesh_.gz.data();
   const double *cx = mesh_.cx.data(), *cy = mesh_.cy.data(), *cz = mesh_.cz.data();
-  const double* cell = cell_.data();
+  const double* cell = prim_.data();
+  const float* grad = grad_.data();
   double* out = flux_.data();
   const double vox = vo.x(), voy = vo.y(), voz = vo.z(), omx = om.x(), omy = om.y(), omz = om.z();
   parallel_for(mesh_.n_interior_faces, [&](index_t fi) {
     const std::size_t f = sz(fi);
     const std::size_t o = sz(own[f]), n = sz(nei[f]);
-    const double* qp = cell + o * stride;
-    const double* qn = cell + n * stride;
-    const double dx = cx[n] - cx[o], dy = cy[n] - cy[o], dz = cz[n] - cz[o];
+    const double* qp = cell + o * n_prim;
+    const double* qn = cell + n * n_prim;
     const double wo = w[f], wn = 1.0 - wo;
     double lv[5], rv[5];
-    for (int k = 0; k < 5; ++k) {
-      const double delta = qn[k] - qp[k];
-      const double* gp = qp + 5 + 3 * k;
-      const double* gn = qn + 5 + 3 * k;
-      const double dp = dx * gp[0] + dy * gp[1] + dz * gp[2];
-      const double dn = dx * gn[0] + dy * gn[1] + dz * gn[2];
-      lv[k] = qp[k] + Lim::psi(limiter_ratio(dp, delta)) * wn * delta;
-      rv[k] = qn[k] - Lim::psi(limiter_ratio(dn, delta)) * wo * delta;
+    if constexpr (std::is_same_v<Lim, LimiterNone>) {
+      // Unlimited: both sides take the linear interpolate.
+      for (int k = 0; k < 5; ++k) lv[k] = rv[k] = qp[k] + wn * (qn[k] - qp[k]);
+    } else {
+      const float* gp = grad + o * n_grad;
+      const float* gn = grad + n * n_grad;
+      const double dx = cx[n] - cx[o], dy = cy[n] - cy[o], dz = cz[n] - cz[o];
+      for (int k = 0; k < 5; ++k) {
+        const double delta = qn[k] - qp[k];
+        const double dp = dx * gp[3 * k] + dy * gp[3 * k + 1] + dz * gp[3 * k + 2];
+        const double dn = dx * gn[3 * k] + dy * gn[3 * k + 1] + dz * gn[3 * k + 2];
+        // ψ(r)Δ with rΔ = 2d·∇Ψ − Δ (Eqs. 2.11–2.12).
+        lv[k] = qp[k] + wn * Lim::increment(2.0 * dp - delta, delta);
+        rv[k] = qn[k] - wo * Lim::increment(2.0 * dn - delta, delta);
+      }
     }
-    const Primitive l{lv[0], lv[1], lv[2], lv[3], lv[0] * lv[4] / g};
-    const Primitive r{rv[0], rv[1], rv[2], rv[3], rv[0] * rv[4] / g};
+    const Primitive l{lv[0], lv[1], lv[2], lv[3], lv[0] * lv[4] * inv_g};
+    const Primitive r{rv[0], rv[1], rv[2], rv[3], rv[0] * rv[4] * inv_g};
     const double s0 = sx[f], s1 = sy[f], s2 = szv[f];
     const double mag = std::sqrt(s0 * s0 + s1 * s1 + s2 * s2);
     double phi_s = 0.0;
     if constexpr (Moving) phi_s = vox * s0 + voy * s1 + voz * s2 + omx * gx[f] + omy * gy[f] + omz * gz[f];
-    const FaceFlux ff = flux_central_upwind<FluxTag>(l, r, s0, s1, s2, mag, phi_s, g);
+    // T = c² in solver units, so c = √T.
+    const FaceFlux ff = flux_central_upwind<FluxTag>(l, r, std::sqrt(lv[4]), std::sqrt(rv[4]), s0, s1, s2, mag, phi_s, g);
     double* o6 = out + f * 6;
     o6[0] = ff.mass, o6[1] = ff.mom_x, o6[2] = ff.mom_y, o6[3] = ff.mom_z, o6[4] = ff.energy;
-    o6[5] = ff.wave_speed * mag;
+    o6[5] = ff.wave_area;
   });
 }
 
@@ -233,7 +247,7 @@ void Residual::boundary_faces(const Eigen::Vector3d& vo, const Eigen::Vector3d& 
       } else {
         const FaceFlux ff = flux_euler_area(b, s0, s1, s2, mag, phi_s, g);
         o6[0] = ff.mass, o6[1] = ff.mom_x, o6[2] = ff.mom_y, o6[3] = ff.mom_z, o6[4] = ff.energy;
-        o6[5] = ff.wave_speed * mag;
+        o6[5] = ff.wave_area;
       }
     });
   }

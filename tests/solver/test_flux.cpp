@@ -136,6 +136,20 @@ TEST(Limiters, AreSymmetricPsiOfROverREqualsPsiOfInverse) {
       EXPECT_NEAR(limiter_value(l, r) / r, limiter_value(l, 1.0 / r), 1e-13) << limiter_name(l) << " r=" << r;
 }
 
+TEST(Limiters, DivisionFreeIncrementEqualsPsiTimesTheDifference) {
+  auto check = [](auto tag, const char* name) {
+    using L = decltype(tag);
+    for (double d : {-2.0, -0.3, 0.7, 1.9})
+      for (double r = -4.0; r <= 6.0; r += 0.05)
+        EXPECT_NEAR(L::increment(r * d, d), L::psi(r) * d, 1e-13) << name << " r=" << r << " d=" << d;
+    EXPECT_EQ(L::increment(0.3, 0.0), 0.0) << name;
+  };
+  check(LimiterMinmod{}, "minmod");
+  check(LimiterVanLeer{}, "van_leer");
+  check(LimiterVanAlbada{}, "van_albada");
+  check(LimiterSuperbee{}, "superbee");
+}
+
 TEST(Limiters, RatioIsTheClassicalUpwindRatioOnAUniformMesh) {
   // Ψ_W, Ψ_P, Ψ_N at x = −1, 0, 1: central gradient (Ψ_N − Ψ_W)/2, d = 1.
   const double w = 0.3, p = 0.7, e = 1.9;

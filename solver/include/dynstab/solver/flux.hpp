@@ -28,22 +28,25 @@ inline std::string_view flux_scheme_name(FluxScheme f) { return flux_scheme_name
 /// the velocities given), energy; and the largest wave speed relative to the face.
 struct FaceFlux {
   double mass = 0.0, mom_x = 0.0, mom_y = 0.0, mom_z = 0.0, energy = 0.0;
-  double wave_speed = 0.0;  // max |a±| / |S|, for the CFL condition
+  double wave_speed = 0.0;  // λ = max |a±| / |S|, for the CFL condition
+  double wave_area = 0.0;   // λ|S|
 };
 
 struct FluxKnpTag { static constexpr bool tadmor = false; };
 struct FluxKtTag { static constexpr bool tadmor = true; };
 
-/// The kernel: states q+ (side the area vector S leaves) and q−, area vector S = n̂|S|,
-/// |S| and the grid volume flux φ_s = ∫ U_s·n dA. γ the ratio of specific heats.
+/// The kernel: states q+ (side the area vector S leaves) and q− with their sound speeds,
+/// area vector S = n̂|S|, |S| and the grid volume flux φ_s = ∫ U_s·n dA; γ the ratio of
+/// specific heats.
 template <class Tag>
-inline FaceFlux flux_central_upwind(const Primitive& l, const Primitive& r, double sx, double sy,
-                                    double sz, double mag_s, double phi_s, double gamma) {
+inline FaceFlux flux_central_upwind(const Primitive& l, const Primitive& r, double c_l, double c_r,
+                                    double sx, double sy, double sz, double mag_s, double phi_s,
+                                    double gamma) {
   // 1. Volume fluxes relative to the moving face and sound speeds times |S|.
   const double phi_l = l.u * sx + l.v * sy + l.w * sz - phi_s;
   const double phi_r = r.u * sx + r.v * sy + r.w * sz - phi_s;
-  const double cs_l = std::sqrt(gamma * l.p / l.rho) * mag_s;
-  const double cs_r = std::sqrt(gamma * r.p / r.rho) * mag_s;
+  const double cs_l = c_l * mag_s;
+  const double cs_r = c_r * mag_s;
   // 2. One-sided local speeds (Eq. 2.8) and weights (Eqs. 2.9–2.10).
   const double ap = std::max({phi_l + cs_l, phi_r + cs_r, 0.0});
   const double am = std::min({phi_l - cs_l, phi_r - cs_r, 0.0});
@@ -60,16 +63,26 @@ inline FaceFlux flux_central_upwind(const Primitive& l, const Primitive& r, doub
   const double aphi_l = a_pos * phi_l - a_sf;
   const double aphi_r = a_neg * phi_r + a_sf;
   const double p_face = a_pos * l.p + a_neg * r.p;
-  const double e_l = l.p / (gamma - 1.0) + 0.5 * l.rho * (l.u * l.u + l.v * l.v + l.w * l.w);
-  const double e_r = r.p / (gamma - 1.0) + 0.5 * r.rho * (r.u * r.u + r.v * r.v + r.w * r.w);
+  const double inv_gm1 = 1.0 / (gamma - 1.0);  // loop-invariant once inlined
+  const double e_l = l.p * inv_gm1 + 0.5 * l.rho * (l.u * l.u + l.v * l.v + l.w * l.w);
+  const double e_r = r.p * inv_gm1 + 0.5 * r.rho * (r.u * r.u + r.v * r.v + r.w * r.w);
   FaceFlux f;
   f.mass = aphi_l * l.rho + aphi_r * r.rho;
   f.mom_x = aphi_l * l.rho * l.u + aphi_r * r.rho * r.u + p_face * sx;
   f.mom_y = aphi_l * l.rho * l.v + aphi_r * r.rho * r.v + p_face * sy;
   f.mom_z = aphi_l * l.rho * l.w + aphi_r * r.rho * r.w + p_face * sz;
   f.energy = aphi_l * (e_l + l.p) + aphi_r * (e_r + r.p) + a_sf * (l.p - r.p) + phi_s * p_face;
-  f.wave_speed = std::max(ap, -am) / mag_s;
+  f.wave_area = std::max(ap, -am);
+  f.wave_speed = f.wave_area / mag_s;
   return f;
+}
+
+/// The kernel with the sound speeds computed from the states.
+template <class Tag>
+inline FaceFlux flux_central_upwind(const Primitive& l, const Primitive& r, double sx, double sy,
+                                    double sz, double mag_s, double phi_s, double gamma) {
+  return flux_central_upwind<Tag>(l, r, std::sqrt(gamma * l.p / l.rho), std::sqrt(gamma * r.p / r.rho),
+                                  sx, sy, sz, mag_s, phi_s, gamma);
 }
 
 /// KNP flux through a face of unit normal n̂ (from `left` to `right`) and `area`, moving
@@ -101,6 +114,7 @@ inline FaceFlux flux_euler_area(const Primitive& q, double sx, double sy, double
   f.mom_z = q.rho * q.w * phi + q.p * sz;
   f.energy = (e + q.p) * phi + q.p * phi_s;
   f.wave_speed = std::abs(phi) / mag_s + std::sqrt(gamma * q.p / q.rho);
+  f.wave_area = f.wave_speed * mag_s;
   return f;
 }
 

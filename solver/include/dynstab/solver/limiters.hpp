@@ -5,6 +5,7 @@
 // d = C_N − C_P (OpenFOAM's limitedScheme / NVDTVD form). On a uniform 1-D mesh r is the
 // classical ratio of successive gradients. ψ ≡ 1 is unlimited linear interpolation.
 // Sweby's TVD region: ψ = 0 for r ≤ 0, 0 ≤ ψ ≤ min(2r, 2); ψ(1) = 1 for second order.
+// The kernels evaluate ψ(r)·(Ψ_N − Ψ_P) as increment(rΔ, Δ), with no division by Δ.
 #pragma once
 
 #include <algorithm>
@@ -24,11 +25,37 @@ inline double limiter_superbee(double r) {
 inline double limiter_none(double) { return 1.0; }
 
 /// Tag types for the templated face loops: the limiter is chosen once per residual.
-struct LimiterMinmod { static double psi(double r) { return limiter_minmod(r); } };
-struct LimiterVanLeer { static double psi(double r) { return limiter_van_leer(r); } };
-struct LimiterVanAlbada { static double psi(double r) { return limiter_van_albada(r); } };
-struct LimiterSuperbee { static double psi(double r) { return limiter_superbee(r); } };
-struct LimiterNone { static double psi(double) { return 1.0; } };
+/// increment(a, Δ) = ψ(a/Δ)·Δ with a = rΔ = 2d·∇Ψ − Δ, the same function of r written
+/// without the division (0 when aΔ ≤ 0, which covers Δ = 0), as the kernels use it.
+struct LimiterMinmod {
+  static double psi(double r) { return limiter_minmod(r); }
+  static double increment(double a, double d) {
+    return a * d > 0.0 ? (d > 0.0 ? std::min(a, d) : std::max(a, d)) : 0.0;
+  }
+};
+struct LimiterVanLeer {
+  static double psi(double r) { return limiter_van_leer(r); }
+  static double increment(double a, double d) { return a * d > 0.0 ? 2.0 * a * d / (a + d) : 0.0; }
+};
+struct LimiterVanAlbada {
+  static double psi(double r) { return limiter_van_albada(r); }
+  static double increment(double a, double d) {
+    return a * d > 0.0 ? a * (a + d) * d / (a * a + d * d) : 0.0;
+  }
+};
+struct LimiterSuperbee {
+  static double psi(double r) { return limiter_superbee(r); }
+  static double increment(double a, double d) {
+    if (!(a * d > 0.0)) return 0.0;
+    const double aa = std::abs(a), ad = std::abs(d);
+    const double m = std::max(std::min(2.0 * aa, ad), std::min(aa, 2.0 * ad));
+    return d > 0.0 ? m : -m;
+  }
+};
+struct LimiterNone {
+  static double psi(double) { return 1.0; }
+  static double increment(double, double d) { return d; }
+};
 
 /// Calls f(tag) with the tag type of `limiter`.
 template <class F>

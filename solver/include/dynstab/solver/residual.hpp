@@ -86,7 +86,8 @@ class Residual {
   std::size_t memory_bytes() const;
 
  private:
-  static constexpr int stride = 20;  // cell record: ρ, u, v, w, T, then ∇ of each (3 each)
+  static constexpr int n_prim = 5;   // per cell: ρ, u, v, w (body axes), T
+  static constexpr int n_grad = 16;  // per cell: ∇ρ, ∇u, ∇v, ∇w, ∇T (x, y, z each), 1 pad
 
   void primitives(const State& u, const Eigen::Matrix3d& rt);
   void boundary_states(const Primitive& inf_body, const Eigen::Vector3d& vo, const Eigen::Vector3d& omega, bool moving);
@@ -100,8 +101,12 @@ class Residual {
   FreeStream free_stream_;
   Scheme scheme_;
   std::vector<BoundaryCondition> patch_bc_;
-  std::vector<double> cell_;      // [n_cells × stride] primitives and gradients (AoS: the
-                                  // face loop reads all of them for two cells at once)
+  // Cell records are interleaved (AoS), not SoA: the face loop reads all of them for two
+  // cells at once. Gradients are stored in single precision: they only enter the limiter
+  // ratio r and the limited increment (Eqs. 2.11–2.12); every flux is summed in double, so
+  // conservation, free-stream preservation and determinism are unaffected.
+  std::vector<double> prim_;      // [n_cells × n_prim]
+  std::vector<float> grad_;       // [n_cells × n_grad]
   std::vector<double> bstate_;    // [n_boundary_faces × 5] ρ, u, v, w (body), T
   std::vector<double> flux_;      // [n_faces × 6] mass, momentum (body), energy, λ|S|
   std::vector<double> wave_sum_;  // [n_cells]

@@ -14,6 +14,7 @@
 #include <span>
 #include <string_view>
 
+#include "dynstab/solver/residual.hpp"
 #include "dynstab/solver/state.hpp"
 
 namespace dynstab::solver {
@@ -34,21 +35,31 @@ struct StepSize {
 
 class TimeIntegrator {
  public:
-  explicit TimeIntegrator(TimeScheme scheme) : scheme_(scheme) {}
+  /// `cell_from_mesh` (optional, FvMesh::cell_from_mesh) names cells in the input mesh's
+  /// numbering in BadStateError.
+  explicit TimeIntegrator(TimeScheme scheme, Gas gas = {}, std::span<const index_t> cell_from_mesh = {})
+      : scheme_(scheme), gas_(gas), cell_from_mesh_(cell_from_mesh) {}
 
   TimeScheme scheme() const { return scheme_; }
   int n_stages() const { return static_cast<int>(scheme_) + 1; }
 
   /// Advances u from t to t + Δt. On entry dudt = L(u, t); on exit dudt holds the last
-  /// stage's derivative (not L at the new state). On a throw from rhs, u is restored to its
-  /// value on entry (the last good state) before the error propagates.
+  /// stage's derivative (not L at the new state). The new state is checked: a cell with
+  /// ρ ≤ 0 or p ≤ 0 throws BadStateError, as does rhs on an intermediate stage; u is then
+  /// restored to its value on entry (the last good state; for forward Euler, which keeps
+  /// no copy, u − Δt·L(u), equal to it to round-off) before the error propagates.
   void step(State& u, double t, const StepSize& dt, State& dudt, const RhsFunction& rhs);
 
+  /// Bytes of the stage copy u⁰ (none for forward Euler).
   std::size_t memory_bytes() const { return u0_.memory_bytes(); }
 
  private:
+  BadStateError bad_state(const State& u, index_t cell) const;
+
   TimeScheme scheme_;
-  State u0_;  // the state at the start of the step (RK), or the backup (Euler)
+  Gas gas_;
+  std::span<const index_t> cell_from_mesh_;
+  State u0_;  // the state at the start of the step (SSP-RK only)
 };
 
 }  // namespace dynstab::solver
