@@ -22,7 +22,7 @@ int main(int argc, char** argv) {
     std::printf("%-18s %8.2f s\n", what, std::chrono::duration<double>(now - t).count());
     t = now;
   };
-  const auto mesh = test::distorted_box_mesh(n, n, n, 0.2, 1);
+  const auto mesh = test::distorted_box_mesh(n, n, n, 0.1, 1);
   std::printf("cells %d, nodes %d\n", mesh.n_cells(), mesh.n_nodes());
   lap("make mesh");
   const MeshFaces faces = build_faces(mesh);
@@ -38,7 +38,7 @@ int main(int argc, char** argv) {
   const auto back = read_cgns(out / "bench_mesh.cgns");
   lap("read_cgns");
   if (argc > 3) {
-    write_polymesh(out / "bench_polyMesh", mesh);
+    write_polymesh(out / "bench_polyMesh", mesh, faces);
     lap("write_polymesh");
   }
   return back.n_cells() == mesh.n_cells() ? 0 : 1;

@@ -110,6 +110,24 @@ TEST(MeshQuality, AnInvertedCellIsRejectedWithItsIndexAndLabel) {
   }
 }
 
+TEST(MeshQuality, CellValidityCheckWithoutAFaceListNamesTheInvertedCells) {
+  auto m = box_mesh(4, 4, 4);
+  EXPECT_NO_THROW(check_cell_validity(m));
+  for (index_t bad : {21, 42}) {
+    index_t* nodes = m.cell_nodes.data() + m.cell_offsets[bad];
+    std::swap_ranges(nodes, nodes + 4, nodes + 4);
+  }
+  try {
+    check_cell_validity(m, [](index_t c) { return "label " + std::to_string(c); });
+    FAIL() << "expected CheckError";
+  } catch (const CheckError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("mesh has 2 invalid cells"), std::string::npos) << what;
+    EXPECT_NE(what.find("cell 21 (label 21)"), std::string::npos) << what;
+    EXPECT_NE(what.find("cell 42 (label 42)"), std::string::npos) << what;
+  }
+}
+
 TEST(MeshQuality, ACollapsedHexIsRejected) {
   auto m = box_mesh(2, 1, 1);
   // Move node (1,1,1) onto node (1,0,1): cell 0 and cell 1 both get a zero-length edge.

@@ -58,6 +58,10 @@ using CellLabel = std::function<std::string(index_t)>;
 void check_cells(const UnstructuredMesh& mesh, const MeshQuality& quality,
                  const CellLabel& label = {});
 
+/// The same check straight from the mesh (volumes and scaled Jacobians only, no face list):
+/// for the mesher to reject a bad mesh before anything else is computed.
+void check_cell_validity(const UnstructuredMesh& mesh, const CellLabel& label = {});
+
 /// The report as a JSON object (keys as the member names, faces_per_patch an object).
 std::string quality_json(const MeshQuality& quality);
 /// A short human-readable summary, one quantity per line.

@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "dynstab/mesh.hpp"
+#include "dynstab/mesh_metrics.hpp"
 
 namespace dynstab::mesh {
 
@@ -16,5 +17,8 @@ namespace dynstab::mesh {
 /// written beside the target under a temporary name and then renamed onto it, replacing an
 /// existing one. Throws IoError, or CheckError if the face list cannot be built.
 void write_polymesh(const std::filesystem::path& folder, const UnstructuredMesh& mesh);
+/// Same, with the face list already built (build_faces(mesh)).
+void write_polymesh(const std::filesystem::path& folder, const UnstructuredMesh& mesh,
+                    const MeshFaces& faces);
 
 }  // namespace dynstab::mesh

@@ -150,9 +150,39 @@ MeshQuality compute_quality(const UnstructuredMesh& mesh, const MeshFaces& faces
   return q;
 }
 
+namespace {
+
+[[noreturn]] void throw_invalid(const UnstructuredMesh& mesh, const MeshQuality& quality,
+                                const CellLabel& label);
+
+}  // namespace
+
 void check_cells(const UnstructuredMesh& mesh, const MeshQuality& quality,
                  const CellLabel& label) {
-  if (quality.n_invalid_cells == 0) return;
+  if (quality.n_invalid_cells > 0) throw_invalid(mesh, quality, label);
+}
+
+void check_cell_validity(const UnstructuredMesh& mesh, const CellLabel& label) {
+  const index_t n_cells = mesh.n_cells();
+  for (index_t c = 0; c < n_cells; ++c)  // sizes first: no exception inside the parallel loop
+    if (mesh.cell_size(c) != 8 && mesh.cell_size(c) != 6) local_faces(mesh.cell_size(c));
+  std::vector<char> bad(static_cast<std::size_t>(n_cells), 0);
+#pragma omp parallel for schedule(static)
+  for (index_t c = 0; c < n_cells; ++c)
+    bad[c] = !(cell_metrics(mesh, c).volume > 0.0) || !(scaled_jacobian(mesh, c) > 0.0);
+  MeshQuality q;
+  for (index_t c = 0; c < n_cells; ++c) {
+    if (!bad[c]) continue;
+    ++q.n_invalid_cells;
+    if (q.invalid_cells.size() < max_listed_invalid) q.invalid_cells.push_back(c);
+  }
+  if (q.n_invalid_cells > 0) throw_invalid(mesh, q, label);
+}
+
+namespace {
+
+void throw_invalid(const UnstructuredMesh& mesh, const MeshQuality& quality,
+                   const CellLabel& label) {
   std::ostringstream os;
   os << "mesh has " << quality.n_invalid_cells
      << " invalid cells (volume <= 0 or scaled Jacobian <= 0):";
@@ -168,6 +198,8 @@ void check_cells(const UnstructuredMesh& mesh, const MeshQuality& quality,
        << " more";
   throw CheckError(os.str());
 }
+
+}  // namespace
 
 std::string quality_json(const MeshQuality& q) {
   nlohmann::ordered_json j;

@@ -34,37 +34,60 @@ std::string foam_header(const char* cls, const char* object, const std::string& 
   return s;
 }
 
-void append_number(std::string& s, double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);  // shortest round-trip form
-  s.append(buf, r.ptr);
-}
-void append_number(std::string& s, index_t v) {
-  char buf[16];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  s.append(buf, r.ptr);
-}
-
-void write_text(const fs::path& path, const std::string& text) {
-  std::ofstream os(path, std::ios::binary | std::ios::trunc);
-  if (!os) throw IoError(path.string() + ": cannot open for writing");
-  os.write(text.data(), static_cast<std::streamsize>(text.size()));
-  os.flush();
-  if (!os) throw IoError(path.string() + ": write failed");
-}
-
-std::string label_list(const char* object, const std::vector<index_t>& v,
-                       const std::string& note) {
-  std::string s = foam_header("labelList", object, note);
-  s.reserve(s.size() + v.size() * 9 + 32);
-  append_number(s, static_cast<index_t>(v.size()));
-  s += "\n(\n";
-  for (index_t x : v) {
-    append_number(s, x);
-    s += '\n';
+// A text file written through a buffer flushed every few MiB (the faces file of a 2.5 M
+// cell mesh is ~250 MB: never held whole in memory).
+class TextFile {
+ public:
+  explicit TextFile(fs::path path) : path_(std::move(path)), os_(path_, std::ios::binary) {
+    if (!os_) throw IoError(path_.string() + ": cannot open for writing");
+    buf_.reserve(chunk + 64);
   }
-  s += ")\n";
-  return s;
+  TextFile& operator<<(std::string_view s) {
+    buf_ += s;
+    return maybe_flush();
+  }
+  TextFile& operator<<(char c) {
+    buf_ += c;
+    return maybe_flush();
+  }
+  TextFile& operator<<(double v) { return put(v); }
+  TextFile& operator<<(index_t v) { return put(v); }
+  void close() {
+    flush();
+    os_.close();
+    if (!os_) throw IoError(path_.string() + ": write failed");
+  }
+
+ private:
+  static constexpr std::size_t chunk = std::size_t{1} << 22;
+  template <class T>
+  TextFile& put(T v) {
+    char tmp[32];
+    const auto r = std::to_chars(tmp, tmp + sizeof tmp, v);  // doubles: shortest round trip
+    buf_.append(tmp, r.ptr);
+    return maybe_flush();
+  }
+  TextFile& maybe_flush() {
+    if (buf_.size() >= chunk) flush();
+    return *this;
+  }
+  void flush() {
+    os_.write(buf_.data(), static_cast<std::streamsize>(buf_.size()));
+    if (!os_) throw IoError(path_.string() + ": write failed");
+    buf_.clear();
+  }
+  fs::path path_;
+  std::ofstream os_;
+  std::string buf_;
+};
+
+void write_label_list(const fs::path& path, const char* object,
+                      const std::vector<index_t>& v, const std::string& note) {
+  TextFile out(path);
+  out << foam_header("labelList", object, note) << static_cast<index_t>(v.size()) << "\n(\n";
+  for (index_t x : v) out << x << '\n';
+  out << ")\n";
+  out.close();
 }
 
 fs::path sibling(const fs::path& folder, const char* tag) {
@@ -91,7 +114,14 @@ struct TempFolder {
 }  // namespace
 
 void write_polymesh(const fs::path& folder, const UnstructuredMesh& mesh) {
-  const MeshFaces faces = build_faces(mesh);
+  write_polymesh(folder, mesh, build_faces(mesh));
+}
+
+void write_polymesh(const fs::path& folder, const UnstructuredMesh& mesh,
+                    const MeshFaces& faces) {
+  if (faces.patch_start.size() != mesh.patches.size() + 1 ||
+      static_cast<std::size_t>(faces.n_faces()) != faces.owner.size())
+    throw CheckError(folder.string() + ": the face list does not belong to this mesh");
   const fs::path target = folder.filename().empty() ? folder.parent_path() : folder;
   std::error_code ec;
   if (target.has_parent_path()) fs::create_directories(target.parent_path(), ec);
@@ -106,58 +136,46 @@ void write_polymesh(const fs::path& folder, const UnstructuredMesh& mesh) {
                            "  nFaces:" + std::to_string(n_faces) +
                            "  nInternalFaces:" + std::to_string(faces.n_internal());
   {
-    std::string s = foam_header("vectorField", "points");
-    s.reserve(s.size() + static_cast<std::size_t>(mesh.n_nodes()) * 60);
-    append_number(s, mesh.n_nodes());
-    s += "\n(\n";
-    for (index_t n = 0; n < mesh.n_nodes(); ++n) {
-      s += '(';
-      append_number(s, mesh.x[n]);
-      s += ' ';
-      append_number(s, mesh.y[n]);
-      s += ' ';
-      append_number(s, mesh.z[n]);
-      s += ")\n";
-    }
-    s += ")\n";
-    write_text(tmp.path / "points", s);
+    TextFile out(tmp.path / "points");
+    out << foam_header("vectorField", "points") << mesh.n_nodes() << "\n(\n";
+    for (index_t n = 0; n < mesh.n_nodes(); ++n)
+      out << '(' << mesh.x[n] << ' ' << mesh.y[n] << ' ' << mesh.z[n] << ")\n";
+    out << ")\n";
+    out.close();
   }
   {
-    std::string s = foam_header("faceList", "faces");
-    s.reserve(s.size() + static_cast<std::size_t>(n_faces) * 40);
-    append_number(s, n_faces);
-    s += "\n(\n";
+    TextFile out(tmp.path / "faces");
+    out << foam_header("faceList", "faces") << n_faces << "\n(\n";
     for (index_t f = 0; f < n_faces; ++f) {
       const auto nodes = faces.nodes(f);
-      append_number(s, static_cast<index_t>(nodes.size()));
-      s += '(';
+      out << static_cast<index_t>(nodes.size()) << '(';
       for (std::size_t i = 0; i < nodes.size(); ++i) {
-        if (i > 0) s += ' ';
-        append_number(s, nodes[i]);
+        if (i > 0) out << ' ';
+        out << nodes[i];
       }
-      s += ")\n";
+      out << ")\n";
     }
-    s += ")\n";
-    write_text(tmp.path / "faces", s);
+    out << ")\n";
+    out.close();
   }
-  write_text(tmp.path / "owner", label_list("owner", faces.owner, note));
-  write_text(tmp.path / "neighbour", label_list("neighbour", faces.neighbour, note));
+  write_label_list(tmp.path / "owner", "owner", faces.owner, note);
+  write_label_list(tmp.path / "neighbour", "neighbour", faces.neighbour, note);
   {
-    std::string s = foam_header("polyBoundaryMesh", "boundary");
-    s += std::to_string(mesh.patches.size()) + "\n(\n";
+    TextFile out(tmp.path / "boundary");
+    out << foam_header("polyBoundaryMesh", "boundary")
+        << static_cast<index_t>(mesh.patches.size()) << "\n(\n";
     for (std::size_t p = 0; p < mesh.patches.size(); ++p) {
       const Patch& patch = mesh.patches[p];
-      const bool wall = patch.kind == PatchKind::wall;
-      s += "    " + patch.family + "\n    {\n";
-      s += std::string("        type            ") + (wall ? "wall" : "patch") + ";\n";
-      s += std::string("        inGroups        List<word> 1(") + (wall ? "wall" : "patch") +
-           ");\n";
-      s += "        nFaces          " + std::to_string(patch.n_faces()) + ";\n";
-      s += "        startFace       " +
-           std::to_string(faces.n_internal() + faces.patch_start[p]) + ";\n    }\n";
+      const std::string_view type = patch.kind == PatchKind::wall ? "wall" : "patch";
+      out << "    " << patch.family << "\n    {\n"
+          << "        type            " << type << ";\n"
+          << "        inGroups        List<word> 1(" << type << ");\n"
+          << "        nFaces          " << patch.n_faces() << ";\n"
+          << "        startFace       " << faces.n_internal() + faces.patch_start[p]
+          << ";\n    }\n";
     }
-    s += ")\n";
-    write_text(tmp.path / "boundary", s);
+    out << ")\n";
+    out.close();
   }
 
   // Swap the finished folder in: move an old one aside, rename, then delete the old one.
