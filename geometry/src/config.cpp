@@ -74,10 +74,11 @@ void GeometryConfig::validate(const std::string& where) const {
          "a trailing edge on the body: a number in (0, " + num(length) + "] (length)");
   if (!(fin_chord < length))
     fail(where, "fin_chord", fin_chord, "fins shorter than the body: a chord < length = " + num(length) + " D");
-  if (!(fin_le_x() >= nose))
+  // Strictly behind: a fin touching the junction circle would split the cone's faces.
+  if (!(fin_le_x() > nose))
     fail(where, "fin_chord", fin_chord,
          "fins on the cylinder: the leading edge at x = " + num(fin_le_x()) +
-             " D is ahead of the nose-cylinder junction at x = " + num(nose) + " D (chord <= " +
+             " D is not behind the nose-cylinder junction at x = " + num(nose) + " D (chord < " +
              num(fin_te_x() - nose) + " D with the trailing edge at x = " + num(fin_te_x()) + " D)");
   if (!(fin_le_radius >= 0) || !std::isfinite(fin_le_radius))
     fail(where, "fin_le_radius", fin_le_radius, "a number >= 0");

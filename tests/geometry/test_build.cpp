@@ -146,6 +146,66 @@ TEST_F(GeometryBuild, StlPutsFinLeadingEdgesAtNineAndTheNoseJunctionAtHalfOverTa
   EXPECT_NEAR(base.hi[0], 10.0, 1e-12);
 }
 
+TEST_F(GeometryBuild, CgalChecksPassOnTheWrittenStlAndCatchBrokenCopies) {
+  const GeometryReport r = build_geometry(GeometryConfig{}, dir_);
+  const TriangleSurface s = read_stl(dir_ / stl_file);
+  const SurfaceMeasures m = check_surface(s, "surface.stl");
+  EXPECT_NEAR(m.volume, r.stl_volume, 1e-12);
+  EXPECT_NEAR(m.volume / r.volume, 1.0, 1e-3);
+  EXPECT_EQ(s.triangles.size(), r.n_triangles);
+
+  // A triangle of fin2 away from its edges (all three neighbours in fin2) removed: a hole.
+  const std::size_t fin2 = 4;
+  std::vector<int> uses_other(s.points.size(), 0);
+  for (std::size_t t = 0; t < s.triangles.size(); ++t)
+    if (s.component[t] != fin2)
+      for (std::size_t i : s.triangles[t]) uses_other[i] = 1;
+  std::size_t victim = 0;
+  while (s.component[victim] != fin2 || uses_other[s.triangles[victim][0]] || uses_other[s.triangles[victim][1]] ||
+         uses_other[s.triangles[victim][2]])
+    ++victim;
+  TriangleSurface holed = s;
+  holed.triangles.erase(holed.triangles.begin() + static_cast<long>(victim));
+  holed.component.erase(holed.component.begin() + static_cast<long>(victim));
+  try {
+    check_surface(holed, "surface.stl");
+    ADD_FAILURE() << "a hole passed the check";
+  } catch (const CheckError& e) {
+    const std::string msg = e.what();
+    EXPECT_EQ(msg.rfind("surface.stl: surface check 'closed' failed at (", 0), 0u) << msg;
+    EXPECT_NE(msg.find(") in fin2: an edge with one triangle"), std::string::npos) << msg;
+  }
+
+  // Every normal reversed: inward orientation.
+  TriangleSurface inward = s;
+  for (auto& t : inward.triangles) std::swap(t[1], t[2]);
+  try {
+    check_surface(inward, "surface.stl");
+    ADD_FAILURE() << "inward normals passed the check";
+  } catch (const CheckError& e) {
+    EXPECT_NE(std::string(e.what()).find("surface check 'outward orientation' failed at (10, "), std::string::npos)
+        << e.what();
+  }
+
+  // One vertex on top of the cylinder pushed through the body: self-intersection.
+  TriangleSurface dented = s;
+  std::size_t top = 0;
+  for (std::size_t i = 0; i < s.points.size(); ++i)
+    if (std::abs(s.points[i][0] - 6.0) + std::abs(s.points[i][2] - 0.5) <
+        std::abs(s.points[top][0] - 6.0) + std::abs(s.points[top][2] - 0.5))
+      top = i;
+  ASSERT_NEAR(s.points[top][2], 0.5, 1e-9);
+  dented.points[top][2] = -0.7;
+  try {
+    check_surface(dented, "surface.stl");
+    ADD_FAILURE() << "a self-intersection passed the check";
+  } catch (const CheckError& e) {
+    EXPECT_NE(std::string(e.what()).find("surface check 'no self-intersection' failed at ("), std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find(") in body: "), std::string::npos) << e.what();
+  }
+}
+
 TEST_F(GeometryBuild, CrossSetIsThePlusSetRotatedByFortyFiveDegrees) {
   GeometryConfig plus, cross;
   cross.fin_set = FinSet::cross;

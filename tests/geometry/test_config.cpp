@@ -117,7 +117,7 @@ TEST(GeometryConfig, RejectsFinsReachingOntoTheNose) {
   // Leading edge at x = 2 is ahead of the junction 0.5/tan 10° = 2.8356 D.
   const std::string e = error_of("fin_chord = 8\n");
   EXPECT_EQ(e.rfind("cases/x.toml: geometry.fin_chord = 8: expected fins on the cylinder: the leading edge at "
-                    "x = 2 D is ahead of the nose-cylinder junction at x = 2.83564",
+                    "x = 2 D is not behind the nose-cylinder junction at x = 2.83564",
                     0),
             0u)
       << e;
