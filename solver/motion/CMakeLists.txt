@@ -1,7 +1,10 @@
 # Rigid-body moving mesh and prescribed motions (issue 5; paper §2.4, Chapter 3).
 add_library(dynstab_motion
   src/quaternion.cpp
-  src/motion.cpp)
+  src/motion.cpp
+  src/solution_series.cpp
+  src/motion_run.cpp)
 add_library(dynstab::motion ALIAS dynstab_motion)
 target_include_directories(dynstab_motion PUBLIC include)
-target_link_libraries(dynstab_motion PUBLIC dynstab::common Eigen3::Eigen PRIVATE dynstab_options)
+target_link_libraries(dynstab_motion PUBLIC dynstab::common dynstab::meshio dynstab::solver Eigen3::Eigen
+                      PRIVATE CGNS::cgns OpenMP::OpenMP_CXX dynstab_options)

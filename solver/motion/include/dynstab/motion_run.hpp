@@ -1,0 +1,80 @@
+// A prescribed-motion run: the explicit time loop on the rigidly moving mesh (paper §2.4,
+// Chapter 3; DESIGN §4–5).
+//
+// Starting from the converged steady state at the motion's initial attitude, step k is at
+// t = k·Δt (step 0 is the initial state). At every stage time τ of the integrator the
+// residual sees the frame of the motion at τ: R(τ), ω_body(τ), the CG fixed in the
+// inertial frame (RigidFrame, Eqs. 2.16–2.19). Δt is fixed for the run and divides the
+// motion's duration into whole steps: either the case's Δt, or the smallest CFL time step
+// over attitudes sampled along the motion (grid speeds raise the wave speeds relative to
+// the faces), rounded down to divide the duration.
+// Outputs per run: the load history (forces.csv, dynstab/load_history.hpp: every step,
+// α, φ, p*, q*, r* and the six coefficients about the CG, total and per wall patch) and a
+// CGNS time series of `frames` + 1 solution frames (dynstab/solution_series.hpp).
+#pragma once
+
+#include <Eigen/Core>
+#include <filesystem>
+#include <functional>
+
+#include "dynstab/mesh.hpp"
+#include "dynstab/motion.hpp"
+#include "dynstab/solver/loads.hpp"
+#include "dynstab/solver/residual.hpp"
+#include "dynstab/solver/rigid_frame.hpp"
+#include "dynstab/solver/time_integrator.hpp"
+
+namespace dynstab::motion {
+
+/// The residual's frame for an attitude of the body rotating about `cg_body` (fixed in the
+/// inertial frame): R, ω_body from the attitude, v_cg = 0.
+solver::RigidFrame rigid_frame(const Attitude& attitude, const Eigen::Vector3d& cg_body);
+
+struct RunSettings {
+  solver::TimeScheme time_scheme = solver::TimeScheme::euler;  // the paper's scheme
+  double cfl = 0.5;        // Courant number of Δt when time_step = 0
+  double time_step = 0.0;  // Δt in D/c∞ (> 0: used, rounded to divide the duration)
+  int frames = 24;         // solution frames written besides step 0 (0: no solution file)
+  int cfl_samples = 32;    // attitudes sampled along the motion for the CFL Δt
+  long max_steps = 0;      // > 0: stop after this many steps (tests, benchmarks)
+};
+
+struct RunOutputs {
+  std::filesystem::path forces_csv;     // empty: not written
+  std::filesystem::path solution_cgns;  // empty: not written (needs the mesh)
+  const mesh::UnstructuredMesh* mesh = nullptr;  // the mesh the FvMesh was built from
+};
+
+/// What on_step sees after every step (and for step 0).
+struct StepRecord {
+  long step = 0;
+  double time = 0.0;
+  const Attitude* attitude = nullptr;
+  const solver::Loads* loads = nullptr;
+  const solver::State* state = nullptr;
+};
+
+struct RunStats {
+  long steps = 0;             // steps taken
+  long steps_planned = 0;     // steps of the whole motion
+  double dt = 0.0;            // Δt, D/c∞
+  double max_courant = 0.0;   // largest Courant number met (Δt / Δt at Courant 1)
+  double wall_s = 0.0;        // whole loop
+  double step_s = 0.0;        // time steps only (residuals + update), without loads and output
+  double output_s = 0.0;      // loads, history and solution frames
+};
+
+/// Time step of the run (see the header comment), without running it.
+double motion_time_step(const Motion& motion, solver::Residual& residual, const solver::State& u,
+                        const Eigen::Vector3d& cg_body, const RunSettings& settings, long* n_steps = nullptr);
+
+/// Runs `motion` from state `u` (the steady state at motion.initial()), advancing u in
+/// place. Loads about ref.cg_body, which is also the centre of rotation. Throws what the
+/// residual throws (BadStateError) with the history written so far kept in
+/// "<forces_csv>.partial".
+RunStats run_motion(const Motion& motion, solver::Residual& residual, solver::State& u,
+                    const solver::LoadReference& ref, const RunSettings& settings,
+                    const RunOutputs& outputs,
+                    const std::function<void(const StepRecord&)>& on_step = {});
+
+}  // namespace dynstab::motion

@@ -1,0 +1,74 @@
+// A CGNS time series of a moving-mesh run that ParaView plays back (DESIGN §1).
+//
+// One file, one base, one unstructured zone: the mesh as the mesher wrote it (sections,
+// BC_t, families; GridCoordinates at the reference attitude, body frame), then per output
+// frame k
+//   GridCoordinates_k   the nodes moved rigidly to their inertial position at that step,
+//                       r_i = r_cg + d_cg + R (r_b − r_cg)
+//   FlowSolution_k      cell-centred fields (GridLocation CellCenter)
+// and, rewritten after every frame so that an interrupted run still plays back,
+//   BaseIterativeData   TimeValues (t in D/c∞), IterationValues (steps, 32-bit integers:
+//                       VTK's reader needs them so)
+//   ZoneIterativeData   FlowSolutionPointers, GridCoordinatesPointers (ParaView ignores
+//                       RigidGridMotion_t, so the moved coordinates are stored)
+//   SimulationType      TimeAccurate.
+// The file is written under a temporary name and renamed onto its target by close().
+#pragma once
+
+#include <Eigen/Core>
+#include <filesystem>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "dynstab/atomic_file.hpp"
+#include "dynstab/mesh.hpp"
+
+namespace dynstab::motion {
+
+/// One cell-centred field, values in the mesh's cell order [n_cells].
+struct CellField {
+  std::string name;  // CGNS SIDS name where there is one: Density, VelocityX, Pressure, ...
+  std::span<const double> values;
+};
+
+/// The rigid placement of the mesh at one output frame.
+struct Placement {
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();          // body → inertial
+  Eigen::Vector3d cg_body = Eigen::Vector3d::Zero();        // rotation centre, D
+  Eigen::Vector3d cg_displacement = Eigen::Vector3d::Zero();  // CG travel since t = 0, D
+};
+
+class SolutionSeries {
+ public:
+  /// Starts the file `path` (a temporary beside it until close()) with `mesh`.
+  SolutionSeries(const std::filesystem::path& path, const mesh::UnstructuredMesh& mesh);
+  SolutionSeries(const SolutionSeries&) = delete;
+  SolutionSeries& operator=(const SolutionSeries&) = delete;
+  ~SolutionSeries();
+
+  /// Appends a frame at step `step`, time `time`. Throws IoError, or InputError when a
+  /// field's size is not the mesh's cell count or the field names change between frames.
+  void add_frame(int step, double time, const Placement& placement, std::span<const CellField> fields);
+  /// Number of frames written so far.
+  int frames() const { return static_cast<int>(steps_.size()); }
+  /// Renames the file onto its target. Without close(), the temporary file is removed.
+  void close();
+
+  /// Names used inside the file for frame k (0-based).
+  static std::string grid_name(int frame);
+  static std::string solution_name(int frame);
+
+ private:
+  void write_iterative_data(int fn);
+
+  const mesh::UnstructuredMesh& mesh_;
+  std::unique_ptr<AtomicOutput> out_;
+  std::string shown_;
+  std::vector<int> steps_;
+  std::vector<double> times_;
+  std::vector<std::string> field_names_;
+};
+
+}  // namespace dynstab::motion

@@ -1,0 +1,173 @@
+// CGNS time series of a moving-mesh run (layout in dynstab/solution_series.hpp), libcgns 3.4
+// mid-level API. Each frame opens the file in modify mode, appends, and closes it again.
+#include "dynstab/solution_series.hpp"
+
+#include <cgnslib.h>
+
+#include <cstdio>
+#include <cstring>
+
+#include "dynstab/errors.hpp"
+
+namespace dynstab::motion {
+
+namespace {
+
+constexpr int name_width = 32;  // CGNS names and the *Pointers arrays: char[32] each
+
+class File {
+ public:
+  File(const std::filesystem::path& path, std::string shown) : shown_(std::move(shown)) {
+    check(cg_open(path.c_str(), CG_MODE_MODIFY, &fn_), "open");
+  }
+  ~File() {
+    if (fn_ >= 0) cg_close(fn_);
+  }
+  File(const File&) = delete;
+  File& operator=(const File&) = delete;
+  void close() {
+    const int fn = fn_;
+    fn_ = -1;
+    check(cg_close(fn), "close");
+  }
+  int fn() const { return fn_; }
+  void check(int status, const std::string& what) const {
+    if (status != CG_OK) throw IoError(shown_ + ": CGNS: cannot " + what + ": " + cg_get_error());
+  }
+
+ private:
+  int fn_ = -1;
+  std::string shown_;
+};
+
+std::vector<char> pointer_array(const std::vector<std::string>& names) {
+  std::vector<char> out(names.size() * name_width, ' ');
+  for (std::size_t k = 0; k < names.size(); ++k)
+    std::memcpy(out.data() + k * name_width, names[k].data(), std::min<std::size_t>(names[k].size(), name_width));
+  return out;
+}
+
+}  // namespace
+
+std::string SolutionSeries::grid_name(int frame) {
+  char buf[name_width + 1];
+  std::snprintf(buf, sizeof buf, "GridCoordinates_%06d", frame);
+  return buf;
+}
+
+std::string SolutionSeries::solution_name(int frame) {
+  char buf[name_width + 1];
+  std::snprintf(buf, sizeof buf, "FlowSolution_%06d", frame);
+  return buf;
+}
+
+SolutionSeries::SolutionSeries(const std::filesystem::path& path, const mesh::UnstructuredMesh& mesh)
+    : mesh_(mesh), out_(std::make_unique<AtomicOutput>(path)), shown_(path.string()) {
+  mesh::write_cgns(out_->temp_path(), mesh_);
+}
+
+SolutionSeries::~SolutionSeries() = default;
+
+void SolutionSeries::add_frame(int step, double time, const Placement& placement,
+                               std::span<const CellField> fields) {
+  if (!out_) throw IoError(shown_ + ": time series already closed");
+  const auto n_cells = static_cast<std::size_t>(mesh_.n_cells());
+  std::vector<std::string> names;
+  for (const CellField& f : fields) {
+    if (f.values.size() != n_cells)
+      throw InputError(shown_ + ": field " + f.name + " has " + std::to_string(f.values.size()) +
+                       " values for " + std::to_string(n_cells) + " cells");
+    if (f.name.empty() || f.name.size() > name_width)
+      throw InputError(shown_ + ": field name '" + f.name + "' must have 1 to 32 characters");
+    names.push_back(f.name);
+  }
+  if (!steps_.empty() && names != field_names_)
+    throw InputError(shown_ + ": every frame must carry the same fields");
+  field_names_ = names;
+
+  const int frame = frames();
+  File file(out_->temp_path(), shown_);
+  const int fn = file.fn(), base = 1, zone = 1;
+
+  // 1. Moved coordinates: r_i = r_cg + d_cg + R (r_b − r_cg).
+  const cgsize_t n_nodes = mesh_.n_nodes();
+  std::vector<double> xyz[3];
+  for (auto& v : xyz) v.resize(static_cast<std::size_t>(n_nodes));
+  const Eigen::Vector3d shift = placement.cg_body + placement.cg_displacement;
+  for (cgsize_t i = 0; i < n_nodes; ++i) {
+    const Eigen::Vector3d r(mesh_.x[i], mesh_.y[i], mesh_.z[i]);
+    const Eigen::Vector3d moved = shift + placement.R * (r - placement.cg_body);
+    for (int d = 0; d < 3; ++d) xyz[d][static_cast<std::size_t>(i)] = moved[d];
+  }
+  int grid = 0;
+  const std::string gname = grid_name(frame);
+  file.check(cg_grid_write(fn, base, zone, gname.c_str(), &grid), "write " + gname);
+  file.check(cg_goto(fn, base, "Zone_t", zone, "GridCoordinates_t", grid, "end"), "go to " + gname);
+  const char* coord_names[3] = {"CoordinateX", "CoordinateY", "CoordinateZ"};
+  for (int d = 0; d < 3; ++d)
+    file.check(cg_array_write(coord_names[d], CGNS_ENUMV(RealDouble), 1, &n_nodes, xyz[d].data()),
+               "write " + gname + "/" + coord_names[d]);
+
+  // 2. Cell-centred fields.
+  int sol = 0;
+  const std::string sname = solution_name(frame);
+  file.check(cg_sol_write(fn, base, zone, sname.c_str(), CGNS_ENUMV(CellCenter), &sol), "write " + sname);
+  for (const CellField& f : fields) {
+    int field = 0;
+    file.check(cg_field_write(fn, base, zone, sol, CGNS_ENUMV(RealDouble), f.name.c_str(),
+                              f.values.data(), &field),
+               "write " + sname + "/" + f.name);
+  }
+
+  steps_.push_back(step);
+  times_.push_back(time);
+  write_iterative_data(fn);
+  file.close();
+}
+
+void SolutionSeries::write_iterative_data(int fn) {
+  const int base = 1, zone = 1;
+  auto check = [&](int status, const std::string& what) {
+    if (status != CG_OK) throw IoError(shown_ + ": CGNS: cannot " + what + ": " + cg_get_error());
+  };
+  const int n = frames();
+  // Replace what the previous frame wrote.
+  check(cg_goto(fn, base, "end"), "go to the base");
+  char name[name_width + 1];
+  int n_steps = 0;
+  if (cg_biter_read(fn, base, name, &n_steps) == CG_OK) check(cg_delete_node(name), "replace BaseIterativeData");
+  check(cg_goto(fn, base, "Zone_t", zone, "end"), "go to the zone");
+  if (cg_ziter_read(fn, base, zone, name) == CG_OK) check(cg_delete_node(name), "replace ZoneIterativeData");
+
+  check(cg_simulation_type_write(fn, base, CGNS_ENUMV(TimeAccurate)), "write SimulationType");
+  check(cg_biter_write(fn, base, "BaseIterativeData", n), "write BaseIterativeData");
+  check(cg_goto(fn, base, "BaseIterativeData_t", 1, "end"), "go to BaseIterativeData");
+  const cgsize_t len = n;
+  check(cg_array_write("TimeValues", CGNS_ENUMV(RealDouble), 1, &len, times_.data()), "write TimeValues");
+  // 32-bit integers (CGNS "Integer"): VTK's reader needs IterationValues so.
+  std::vector<int> iterations(steps_.begin(), steps_.end());
+  check(cg_array_write("IterationValues", CGNS_ENUMV(Integer), 1, &len, iterations.data()),
+        "write IterationValues");
+
+  check(cg_ziter_write(fn, base, zone, "ZoneIterativeData"), "write ZoneIterativeData");
+  check(cg_goto(fn, base, "Zone_t", zone, "ZoneIterativeData_t", 1, "end"), "go to ZoneIterativeData");
+  std::vector<std::string> sols, grids;
+  for (int k = 0; k < n; ++k) {
+    sols.push_back(solution_name(k));
+    grids.push_back(grid_name(k));
+  }
+  const cgsize_t dims[2] = {name_width, n};
+  const auto sol_chars = pointer_array(sols), grid_chars = pointer_array(grids);
+  check(cg_array_write("FlowSolutionPointers", CGNS_ENUMV(Character), 2, dims, sol_chars.data()),
+        "write FlowSolutionPointers");
+  check(cg_array_write("GridCoordinatesPointers", CGNS_ENUMV(Character), 2, dims, grid_chars.data()),
+        "write GridCoordinatesPointers");
+}
+
+void SolutionSeries::close() {
+  if (!out_) return;
+  out_->commit();
+  out_.reset();
+}
+
+}  // namespace dynstab::motion

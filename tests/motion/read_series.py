@@ -1,0 +1,44 @@
+#!/usr/bin/python3
+"""Opens a CGNS time series with VTK's vtkCGNSReader (ParaView's CGNS reader) and prints,
+per time step, what the reader sees: the time, the cell count, the bounds of the points and
+the mean of each cell array. Usage: read_series.py FILE. The C++ test compares."""
+import sys
+
+import vtk
+
+
+def blocks(data):
+    if isinstance(data, vtk.vtkMultiBlockDataSet):
+        for i in range(data.GetNumberOfBlocks()):
+            yield from blocks(data.GetBlock(i))
+    elif data is not None:
+        yield data
+
+
+def main(path):
+    reader = vtk.vtkCGNSReader()
+    reader.SetFileName(path)
+    reader.UpdateInformation()
+    reader.EnableAllCellArrays()
+    reader.EnableAllPointArrays()
+    info = reader.GetOutputInformation(0)
+    key = vtk.vtkStreamingDemandDrivenPipeline.TIME_STEPS()
+    times = [info.Get(key, i) for i in range(info.Length(key))] if info.Has(key) else []
+    print("steps", len(times))
+    for t in times:
+        reader.UpdateTimeStep(t)
+        out = reader.GetOutput()
+        grids = [b for b in blocks(out) if isinstance(b, vtk.vtkUnstructuredGrid)]
+        cells = sum(g.GetNumberOfCells() for g in grids)
+        b = grids[0].GetBounds()
+        print("time %.17g cells %d bounds %s" % (t, cells, " ".join("%.17g" % v for v in b)))
+        cd = grids[0].GetCellData()
+        for a in range(cd.GetNumberOfArrays()):
+            arr = cd.GetArray(a)
+            n = arr.GetNumberOfTuples()
+            mean = sum(arr.GetTuple1(i) for i in range(n)) / max(n, 1)
+            print("field %s %.17g" % (arr.GetName(), mean))
+
+
+if __name__ == "__main__":
+    main(sys.argv[1])
