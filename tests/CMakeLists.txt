@@ -1,5 +1,7 @@
 # Tests mirror the source tree; labels: unit, verification, pipeline.
-# dynstab_add_test(<name> LABELS <labels...> SOURCES <files...> LIBS <targets...>)
+# dynstab_add_test(<name> LABELS <label> SOURCES <files...> LIBS <targets...>)
+# One label per test executable: gtest_discover_tests passes PROPERTIES through a generated
+# script where a list value would split into separate arguments.
 function(dynstab_add_test name)
   cmake_parse_arguments(T "" "TIMEOUT" "LABELS;SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
