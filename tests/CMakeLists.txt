@@ -15,7 +15,7 @@ function(dynstab_add_test name)
                        DISCOVERY_TIMEOUT 60)
 endfunction()
 
-foreach(dir common geometry mesh_io mesher solver motion postproc app)
+foreach(dir common geometry mesh_io mesher solver motion implicit postproc app)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
