@@ -133,8 +133,15 @@ struct GeometryReport {
 ///                seen from outside; the facet normal points out of the body); the blocks
 ///                together form one closed, manifold surface once vertices are welded by
 ///                position (shared vertices are written with identical digits).
-/// geometry.json  volume, areas per component, reference values, CG and every parameter,
-///                in D units and dimensional (m, m², m³); read back by read_geometry_json.
+/// geometry.json  (format "dynstab geometry 1") keys: parameters (every [geometry] key,
+///                fin_te_station written out), derived (nose_tip_x, tip_tangent_x,
+///                nose_length, cylinder_length, fin_le_x, fin_te_x, fin_le_tangent_x,
+///                fin_wedge_half_angle_deg, fin_roll_angles_deg), volume (D³, B-rep),
+///                wetted_area (per component, total, total_without_base; D²), reference
+///                (area π/4, length 1, cg [x, 0, 0]; D units), dimensional (D_m, volume_m3,
+///                wetted_area_m2, reference_area_m2, reference_length_m, cg_m), triangulation
+///                (triangles, volume, wetted_area, settings), wall_s. read_geometry_json reads
+///                the parameters back.
 inline constexpr const char* step_file = "geometry.step";
 inline constexpr const char* stl_file = "surface.stl";
 inline constexpr const char* json_file = "geometry.json";
