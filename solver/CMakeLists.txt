@@ -20,3 +20,8 @@ target_compile_options(dynstab_solver PRIVATE -fno-math-errno)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/motion/CMakeLists.txt)
   add_subdirectory(motion)
 endif()
+
+# Fast paths (issue 7): implicit steady, dual time, rotating frame, time-spectral.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/implicit/CMakeLists.txt)
+  add_subdirectory(implicit)
+endif()

@@ -1,7 +1,7 @@
 # Solver tests (issue 4): unit tests of the kernels, verification against exact solutions.
 dynstab_add_test(test_solver_unit LABELS unit
-  SOURCES test_flux.cpp test_fv_mesh.cpp
+  SOURCES one_thread.cpp test_flux.cpp test_fv_mesh.cpp
   LIBS dynstab::solver)
 dynstab_add_test(test_solver_verification LABELS verification
-  SOURCES test_freestream.cpp test_sod.cpp
+  SOURCES one_thread.cpp test_freestream.cpp test_sod.cpp test_oblique_shock.cpp test_order.cpp test_conservation.cpp
   LIBS dynstab::solver)

@@ -1,0 +1,13 @@
+// The solver's tests run on one OpenMP thread (CI runs two test binaries at once on two
+// cores, and oversubscribed barriers cost more than the small meshes' work); the test of
+// thread-count independence sets its own counts.
+#include <gtest/gtest.h>
+
+#include "dynstab/solver/parallel.hpp"
+
+namespace {
+struct OneThread : ::testing::Environment {
+  void SetUp() override { dynstab::solver::set_threads(1); }
+};
+[[maybe_unused]] const auto* const one_thread = ::testing::AddGlobalTestEnvironment(new OneThread);
+}  // namespace
