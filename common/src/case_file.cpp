@@ -40,6 +40,7 @@ std::string type_name(const toml::node& n) {
 }
 
 std::string value_text(const toml::node& n) {
+  if (auto d = n.value_exact<double>()) return format_number(*d);  // -0.1, not -0.10000000000000001
   std::ostringstream os;
   n.visit([&](auto&& v) { os << v; });
   return os.str();
