@@ -8,7 +8,8 @@ add_library(dynstab_postproc
   src/transfer.cpp
   src/table.cpp
   src/plots.cpp
-  src/report.cpp)
+  src/report.cpp
+  src/derive.cpp)
 add_library(dynstab::postproc ALIAS dynstab_postproc)
 target_include_directories(dynstab_postproc PUBLIC include)
 if(TARGET dynstab_solver_headers)

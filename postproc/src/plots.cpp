@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -239,19 +240,51 @@ std::vector<fs::path> plot_cprm(const fs::path& stem, std::span<const LoadHistor
   return emit(stem, csv, gp.str(), png);
 }
 
+namespace {
+
+struct Series {
+  std::string label;
+  bool ours = false;  // a line through our values; references are points
+  std::vector<std::pair<double, double>> points;
+};
+
+/// Curves y(x): <stem>.csv (series, x, value, label), .gp, .png.
+std::vector<fs::path> plot_lines(const fs::path& stem, const std::string& what, const std::string& xlabel,
+                                 const std::string& ylabel, std::vector<Series> series, bool png) {
+  if (series.empty()) throw InputError("plot " + stem.string() + ": nothing to plot");
+  std::string csv = "series," + xlabel + ",value,label\n";  // label last: gnuplot splits on every comma
+  std::ostringstream gp;
+  gp << preamble(stem, what);
+  gp << "set terminal pngcairo size 1000,820 enhanced font ',11'\nset output outfile\n";
+  gp << "set xlabel " << gp_string(xlabel) << " noenhanced\nset ylabel " << gp_string(ylabel) << " noenhanced\n";
+  gp << "set key below left Left reverse noenhanced\n";
+  gp << "plot \\\n";
+  const std::string data = gp_string(with_suffix(stem, ".csv").filename().string());
+  for (std::size_t i = 0; i < series.size(); ++i) {
+    auto& s = series[i];
+    const std::size_t index = i + 1;
+    std::sort(s.points.begin(), s.points.end());
+    for (const auto& [x, v] : s.points) {
+      csv += std::to_string(index) + ',' + detail::format_number(x) + ',' + detail::format_number(v) + ',' +
+             detail::csv_field(s.label) + '\n';
+    }
+    gp << "  " << data << " skip 1 using 2:(column(1) == " << index << " ? column(3) : NaN) "
+       << (s.ours ? "with linespoints lw 2 pt 7 ps 1.3" : "with points pt " + std::to_string(4 + index % 8))
+       << " title " << gp_string(s.label) << (index < series.size() ? ", \\\n" : "\n");
+  }
+  return emit(stem, csv, gp.str(), png);
+}
+
+}  // namespace
+
 std::vector<fs::path> plot_vs_mach(const fs::path& stem, std::span<const DerivativeRow> rows, Quantity quantity,
                                    std::span<const ReferencePoint> references, bool png) {
-  // 1. Series: ours by (method, CG), references by (kind, label, CG); points sorted by Mach.
-  struct Series {
-    std::string label;
-    bool ours = false;
-    std::vector<std::pair<double, double>> points;
-  };
-  std::map<std::string, Series> series;
+  // Ours by (method, CG), references by (source, table, kind, CG); ours first.
+  std::map<std::string, Series> by_key;
   for (const auto& r : rows) {
     if (r.quantity != quantity) continue;
     const std::string label = "dynstab " + std::string(to_string(r.method)) + " (CG " + detail::format_number(r.cg_xD) + " D)";
-    auto& s = series["0" + label];
+    auto& s = by_key["0" + label];
     s.label = label;
     s.ours = true;
     s.points.push_back({r.mach, r.value});
@@ -259,33 +292,29 @@ std::vector<fs::path> plot_vs_mach(const fs::path& stem, std::span<const Derivat
   for (const auto& r : references) {
     if (r.quantity != quantity) continue;
     const std::string label = reference_label(r);
-    auto& s = series["1" + label];
+    auto& s = by_key["1" + label];
     s.label = label;
     s.points.push_back({r.mach, r.value});
   }
+  std::vector<Series> series;
+  for (auto& [key, s] : by_key) series.push_back(std::move(s));
   if (series.empty()) throw InputError("plot of " + std::string(to_string(quantity)) + " vs Mach: nothing to plot");
+  return plot_lines(stem, std::string(to_string(quantity)) + " against Mach, with the references of postproc/refdata/",
+                    "mach", std::string(to_string(quantity)), std::move(series), png);
+}
 
-  std::string csv = "series,mach,value,label\n";  // label last: gnuplot splits on every comma
-  std::ostringstream gp;
-  gp << preamble(stem, std::string(to_string(quantity)) + " against Mach, with the references of postproc/refdata/");
-  gp << "set terminal pngcairo size 1000,820 enhanced font ',11'\nset output outfile\n";
-  gp << "set xlabel 'Mach'\nset ylabel " << gp_string(to_string(quantity)) << " noenhanced\n";
-  gp << "set key below left Left reverse noenhanced\n";
-  gp << "plot \\\n";
-  const std::string data = gp_string(with_suffix(stem, ".csv").filename().string());
-  int index = 0;
-  for (auto& [key, s] : series) {
-    ++index;
-    std::sort(s.points.begin(), s.points.end());
-    for (const auto& [m, v] : s.points) {
-      csv += std::to_string(index) + ',' + detail::format_number(m) + ',' + detail::format_number(v) + ',' +
-             detail::csv_field(s.label) + '\n';
+std::vector<fs::path> plot_vs_cg(const fs::path& stem, Quantity quantity, std::span<const CgPoint> points, bool png) {
+  std::vector<Series> series;
+  for (const auto& p : points) {
+    auto it = std::find_if(series.begin(), series.end(), [&](const Series& s) { return s.label == p.series; });
+    if (it == series.end()) {
+      series.push_back({p.series, true, {}});
+      it = series.end() - 1;
     }
-    gp << "  " << data << " skip 1 using 2:(column(1) == " << index << " ? column(3) : NaN) "
-       << (s.ours ? "with linespoints lw 2 pt 7 ps 1.3" : "with points pt " + std::to_string(4 + index % 8))
-       << " title " << gp_string(s.label) << (index < static_cast<int>(series.size()) ? ", \\\n" : "\n");
+    it->points.push_back({p.cg_xD, p.value});
   }
-  return emit(stem, csv, gp.str(), png);
+  return plot_lines(stem, std::string(to_string(quantity)) + " against the CG station (paper Fig. 4.20)", "cg_xD",
+                    std::string(to_string(quantity)), std::move(series), png);
 }
 
 }  // namespace dynstab::postproc

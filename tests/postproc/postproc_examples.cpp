@@ -4,6 +4,7 @@
 // shows its output.
 #include <cstdio>
 #include <exception>
+#include <limits>
 
 #include "dynstab/postproc.hpp"
 #include "synthetic.hpp"
@@ -65,6 +66,42 @@ int main(int argc, char** argv) {
     }
     const auto refs = pp::read_references(std::filesystem::path(DYNSTAB_SOURCE_DIR) / "postproc" / "refdata");
     pp::plot_vs_mach(dir / "example_damping_vs_mach", rows, pp::Quantity::Cmq_plus_Cmalphadot, refs);
+    // The derive stage on the harmonic run split into patches (fins 85 % of the damping
+    // about 5.5 D), moved to the CG stations of paper Table 4.13.
+    pp::HarmonicInput hi{"harmonic", {}, h, std::numeric_limits<double>::quiet_NaN()};
+    hi.history = pp::make_load_history({"nose", "body", "base", "fin1", "fin2", "fin3", "fin4"}, hist.n_rows());
+    for (std::size_t c = 0; c < 13; ++c) hi.history.values[c] = hist.values[c];
+    synth::LinearModel fin = m, front = m;  // fins: normal force at 9.5 D; the rest at 2 D
+    fin.CN_alpha = 8.5;
+    fin.Cm_alpha = -8.5 * 4.0;
+    fin.CN_q = 8.5 * 2 * 4.0;
+    fin.CN_alphadot = 0.0;
+    fin.Cm_q = -8.5 * 2 * 16.0;
+    fin.Cm_alphadot = 0.0;
+    front.CN_alpha = m.CN_alpha - fin.CN_alpha;
+    front.Cm_alpha = front.CN_alpha * 3.5;
+    front.CN_q = front.CN_alpha * 2 * -3.5;
+    front.Cm_q = front.CN_alpha * 2 * -12.25;
+    front.CN_alphadot = front.Cm_alphadot = 0.0;
+    const auto hf = synth::pitch_history(fin, synth::harmonic_pitch(5.5, 1.89, 0.0, 1.0, 0.1), h.period() / 600.0, 1800);
+    const auto hn = synth::pitch_history(front, synth::harmonic_pitch(5.5, 1.89, 0.0, 1.0, 0.1), h.period() / 600.0, 1800);
+    for (const char* c : {"CA", "CY", "CN", "Cl", "Cm", "Cn"}) {
+      auto& total = hi.history.column(c);
+      for (std::size_t r = 0; r < total.size(); ++r) {
+        for (int f = 1; f <= 4; ++f) hi.history.column("fin" + std::to_string(f) + "." + c)[r] = hf.column(c)[r] / 4;
+        hi.history.column(std::string("nose.") + c)[r] = 0.8 * hn.column(c)[r];
+        hi.history.column(std::string("body.") + c)[r] = 0.2 * hn.column(c)[r];
+        total[r] = hf.column(c)[r] + hn.column(c)[r];
+      }
+    }
+    pp::DeriveInputs in;
+    in.run = {"example", 1.89, 0.0, 5.5};
+    in.harmonic.push_back(hi);
+    pp::DeriveConfig config;
+    config.cg_stations = {5.0, 6.0, 6.5, 7.0, 7.5, 8.0, 8.5};
+    const auto dd = dir / "derive";
+    const auto res = pp::derive(in, config, dd);
+    std::fputs(pp::format_derivatives_text(res.rows).c_str(), stdout);
     std::printf("wrote %s\n", dir.c_str());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "postproc_examples: %s\n", e.what());

@@ -180,3 +180,34 @@ TEST(CgTransfer, ComposesAndInverts) {
   EXPECT_NEAR(back.CN_damping, a.CN_damping, 1e-10);
   EXPECT_NEAR(back.Cm_alpha, a.Cm_alpha, 1e-12);
 }
+
+TEST(CgTransfer, ReproducesTheQuasiSteadyDampingOfALiftingSurface) {
+  // Independent of the linear-model derivation: a surface at x_f with normal-force slope
+  // CNα_f sees, in a pitch about x at rate q*, α_f = θ + 2 (x_f − x) q*, so about x
+  //   CNα = CNα_f, Cmα = −CNα_f (x_f − x), CNq = 2 CNα_f (x_f − x), Cmq = −2 CNα_f (x_f − x)².
+  // Fins at 9.5 D and a nose load at 2 D (Basic Finner-like magnitudes).
+  struct Surface {
+    double x, cn_alpha;
+  };
+  const Surface surfaces[] = {{9.5, 8.5}, {2.0, 3.3}};
+  auto about = [&](double x) {
+    pp::PitchDerivatives d{x, 0, 0, 0, 0};
+    for (const auto& s : surfaces) {
+      const double l = s.x - x;
+      d.CN_alpha += s.cn_alpha;
+      d.Cm_alpha += -s.cn_alpha * l;
+      d.CN_damping += 2.0 * s.cn_alpha * l;
+      d.Cm_damping += -2.0 * s.cn_alpha * l * l;
+    }
+    return d;
+  };
+  const auto from = about(5.5);
+  for (double x : {5.0, 6.0, 6.5, 8.5, 12.0}) {
+    const auto moved = pp::transfer_pitch(from, x);
+    const auto exact = about(x);
+    EXPECT_NEAR(moved.CN_alpha, exact.CN_alpha, 1e-12);
+    EXPECT_NEAR(moved.Cm_alpha, exact.Cm_alpha, 1e-12);
+    EXPECT_NEAR(moved.CN_damping, exact.CN_damping, 1e-11);
+    EXPECT_NEAR(moved.Cm_damping, exact.Cm_damping, 1e-10);
+  }
+}

@@ -16,10 +16,13 @@
 #include <cstdint>
 #include <filesystem>
 #include <limits>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include "dynstab/case_file.hpp"
 
 namespace dynstab::postproc {
 
@@ -391,10 +394,93 @@ std::vector<std::filesystem::path> plot_vs_mach(const std::filesystem::path& ste
                                                 Quantity quantity,
                                                 std::span<const ReferencePoint> references,
                                                 bool png = true);
+/// One point of a curve against the CG station.
+struct CgPoint {
+  std::string series;  // e.g. "fins, harmonic_lsq"
+  double cg_xD = 0.0;
+  double value = 0.0;
+};
+/// A derivative against the CG station (paper Fig. 4.20), one line per series.
+/// Writes <stem>.csv, .gp, .png.
+std::vector<std::filesystem::path> plot_vs_cg(const std::filesystem::path& stem, Quantity quantity,
+                                              std::span<const CgPoint> points, bool png = true);
+
 /// Runs `gnuplot <script>` (in the script's folder). Throws IoError if gnuplot is not on
 /// PATH (install gnuplot-nox) or fails, with its error output.
 void run_gnuplot(const std::filesystem::path& script);
 /// True if a gnuplot executable is on PATH.
 bool gnuplot_available();
+
+// ---------------------------------------------------------------------------------------
+// The derive stage: every method on the runs of one case (`dynstab derive`)
+// ---------------------------------------------------------------------------------------
+
+/// The [derive] table of a case file.
+struct DeriveConfig {
+  HarmonicOptions harmonic;                 // skip_periods, max_periods
+  CprmOptions cprm;                         // tangent_half_width_deg, smooth
+  /// Target α of CPRM; NaN: where the runs end (the angle of interest, paper Table 4.5).
+  double cprm_alpha_deg = std::numeric_limits<double>::quiet_NaN();
+  RollOptions roll{RollWindow::fin_passages, 4, 1, 10.0};  // window, skip_periods, skip_deg
+                                                           // (n_fins comes from the geometry)
+  bool roll_auto = true;                    // roll_window = "auto": whole fin passages when the
+                                            // run has enough, else after_angle
+  int static_last_rows = 1;                 // rows averaged for the static coefficients
+  std::vector<double> cg_stations;          // CG stations (D) to transfer the derivatives to
+  bool components = true;                   // per-component shares (Fig. 4.20)
+  bool plots = true;                        // PNGs (gnuplot); CSV and scripts always
+
+  /// Reads [derive]: skip_periods, max_periods, cprm_alpha_deg, tangent_half_width_deg,
+  /// cprm_smooth, roll_window ("auto", "fin_passages", "revolutions", "after_angle"),
+  /// roll_skip_periods, roll_skip_deg, static_last_rows, cg_stations, components, plots.
+  static DeriveConfig from_section(Section section);
+  /// Canonical text of every parameter (for stage hashes).
+  std::string canonical() const;
+};
+
+/// One harmonic pitch run: its history and the motion it follows.
+struct HarmonicInput {
+  std::string name;  // the motion's name (file names, and the case column if several)
+  LoadHistory history;
+  HarmonicMotion motion;
+  double wall_s = std::numeric_limits<double>::quiet_NaN();
+};
+/// The runs of one constant-rate motion (CPRM or CRRM): two rates, or one.
+struct RateInput {
+  std::string name;
+  std::vector<LoadHistory> runs;
+  double wall_s = std::numeric_limits<double>::quiet_NaN();  // all runs together
+};
+
+struct DeriveInputs {
+  RunInfo run;                       // case, Mach, α, CG, mesh level, cells (wall_s unused)
+  std::optional<LoadHistory> steady; // the converged steady run at the case's attitude
+  double steady_wall_s = std::numeric_limits<double>::quiet_NaN();
+  std::vector<HarmonicInput> harmonic;
+  std::vector<RateInput> cprm;
+  std::vector<RateInput> crrm;
+  int n_fins = 4;
+};
+
+struct DeriveResult {
+  std::vector<DerivativeRow> rows;         // derivatives.csv / .json
+  std::vector<DerivativeRow> transferred;  // cg_transfer.csv: the rows moved to cg_stations
+  std::vector<ComponentValue> components;  // derivative_components.csv
+  std::vector<std::filesystem::path> files;  // everything written
+};
+
+/// Applies every method to the inputs and writes into `folder`: derivatives.csv/.json,
+/// derivative_components.csv, cg_transfer.csv (with cg_stations), <harmonic>_periods.csv
+/// (per-period values), and the plots (<harmonic>_hysteresis_Cm, <cprm>_Cm,
+/// cg_components_damping). Errors name the run. Every file is written atomically.
+DeriveResult derive(const DeriveInputs& inputs, const DeriveConfig& config, const std::filesystem::path& folder);
+
+/// The table as aligned text for the terminal.
+std::string format_derivatives_text(std::span<const DerivativeRow> rows);
+
+/// For a sweep: <quantity>_vs_mach plots of every quantity in `rows` with the references.
+std::vector<std::filesystem::path> plot_sweep(const std::filesystem::path& folder,
+                                              std::span<const DerivativeRow> rows,
+                                              std::span<const ReferencePoint> references, bool png = true);
 
 }  // namespace dynstab::postproc

@@ -1,0 +1,285 @@
+// The derive stage: every method of this library applied to the runs of one case, written
+// as the tidy table, per-component shares, CG transfer, per-period values and plots.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "dynstab/atomic_file.hpp"
+#include "dynstab/errors.hpp"
+#include "dynstab/postproc.hpp"
+#include "signal.hpp"
+
+namespace dynstab::postproc {
+namespace fs = std::filesystem;
+
+DeriveConfig DeriveConfig::from_section(Section s) {
+  DeriveConfig c;
+  c.harmonic.skip_periods = static_cast<int>(s.integer("skip_periods", 1, Bounds::closed(0, 1000)));
+  c.harmonic.max_periods = static_cast<int>(s.integer("max_periods", 0, Bounds::closed(0, 1000000)));
+  if (s.has("cprm_alpha_deg")) c.cprm_alpha_deg = s.number("cprm_alpha_deg", Bounds::closed(-90.0, 90.0));
+  c.cprm.tangent_half_width_deg = s.number("tangent_half_width_deg", 0.1, Bounds::left_open(0.0, 45.0));
+  c.cprm.smooth = s.boolean("cprm_smooth", false);
+  enum class Window { automatic, fin_passages, revolutions, after_angle };
+  const Window w = s.choice("roll_window", Window::automatic,
+                            {{"auto", Window::automatic},
+                             {"fin_passages", Window::fin_passages},
+                             {"revolutions", Window::revolutions},
+                             {"after_angle", Window::after_angle}});
+  c.roll_auto = w == Window::automatic;
+  c.roll.window = w == Window::revolutions   ? RollWindow::revolutions
+                  : w == Window::after_angle ? RollWindow::after_angle
+                                             : RollWindow::fin_passages;
+  c.roll.skip_periods = static_cast<int>(s.integer("roll_skip_periods", 1, Bounds::closed(0, 1000)));
+  c.roll.skip_deg = s.number("roll_skip_deg", 10.0, Bounds::closed(0.0, 3600.0));
+  c.static_last_rows = static_cast<int>(s.integer("static_last_rows", 1, Bounds::closed(1, 1000000)));
+  c.cg_stations = s.numbers("cg_stations", {}, Bounds::closed(-100.0, 100.0));
+  c.components = s.boolean("components", true);
+  c.plots = s.boolean("plots", true);
+  s.finish();
+  return c;
+}
+
+std::string DeriveConfig::canonical() const {
+  std::ostringstream os;
+  os.precision(17);
+  os << "skip_periods=" << harmonic.skip_periods << ";max_periods=" << harmonic.max_periods
+     << ";cprm_alpha_deg=" << (std::isnan(cprm_alpha_deg) ? std::string("end") : detail::format_number(cprm_alpha_deg))
+     << ";tangent_half_width_deg=" << cprm.tangent_half_width_deg << ";cprm_smooth=" << cprm.smooth
+     << ";roll_window=" << (roll_auto ? std::string_view("auto") : to_string(roll.window))
+     << ";roll_skip_periods=" << roll.skip_periods << ";roll_skip_deg=" << roll.skip_deg
+     << ";static_last_rows=" << static_last_rows << ";cg_stations=";
+  for (double x : cg_stations) os << x << ',';
+  os << ";components=" << components << ";plots=" << plots;
+  return os.str();
+}
+
+namespace {
+
+/// The case column: the case, with the motion's name when a case has several of a kind.
+RunInfo info_for(const RunInfo& run, const std::string& name, std::size_t n_of_kind, double wall_s) {
+  RunInfo r = run;
+  if (n_of_kind > 1) r.case_name += "/" + name;
+  r.wall_s = wall_s;
+  return r;
+}
+
+/// Per-period (and all-period) values of the Cm and CN fits, one row each.
+std::string periods_csv(const std::string& motion, const HarmonicResult& cm, const HarmonicResult& cn) {
+  std::string out =
+      "motion,coefficient,period,t_begin,t_end,n_samples,mean_lsq,static_lsq,damping_lsq,mean_fourier,static_fourier,"
+      "damping_fourier,rms_residual\n";
+  for (const HarmonicResult* r : {&cm, &cn}) {
+    auto row = [&](const std::string& period, const HarmonicWindow& w) {
+      out += detail::csv_field(motion) + ',' + r->coefficient + ',' + period + ',' + detail::format_number(w.t_begin) +
+             ',' + detail::format_number(w.t_end) + ',' + std::to_string(w.n_samples) + ',' +
+             detail::format_number(w.lsq.mean) + ',' + detail::format_number(w.lsq.static_derivative) + ',' +
+             detail::format_number(w.lsq.damping) + ',' + detail::format_number(w.fourier.mean) + ',' +
+             detail::format_number(w.fourier.static_derivative) + ',' + detail::format_number(w.fourier.damping) +
+             ',' + detail::format_number(w.rms_residual) + '\n';
+    };
+    for (const auto& w : r->periods) row(std::to_string(w.first_period + 1), w);
+    row("all", r->all);
+  }
+  return out;
+}
+
+template <class F>
+auto naming(const std::string& what, F&& f) -> decltype(f()) {
+  try {
+    return f();
+  } catch (const InputError& e) {
+    throw InputError(what + ": " + e.what());
+  } catch (const CheckError& e) {
+    throw CheckError(what + ": " + e.what());
+  }
+}
+
+}  // namespace
+
+DeriveResult derive(const DeriveInputs& in, const DeriveConfig& config, const fs::path& folder) {
+  DeriveResult res;
+  auto add_files = [&](const std::vector<fs::path>& f) { res.files.insert(res.files.end(), f.begin(), f.end()); };
+  auto write = [&](const fs::path& path, const std::string& text) {
+    write_file_atomic(path, text);
+    res.files.push_back(path);
+  };
+  std::vector<CgPoint> cg_points;  // damping of each component against the CG (Fig. 4.20)
+
+  // 1. Static coefficients of the steady run.
+  if (in.steady) {
+    const RunInfo info = info_for(in.run, "steady", 1, in.steady_wall_s);
+    naming("steady run", [&] {
+      const std::pair<Quantity, const char*> statics[] = {{Quantity::CA, "CA"}, {Quantity::CN, "CN"}, {Quantity::Cm, "Cm"}};
+      for (const auto& [q, col] : statics) {
+        res.rows.push_back(make_row(info, q, Method::static_run, static_value(*in.steady, col, config.static_last_rows)));
+      }
+      return 0;
+    });
+  }
+
+  // 2. Harmonic pitch: Cm and CN by LSQ and Fourier, per period, loops, components, CG.
+  for (const auto& h : in.harmonic) {
+    const RunInfo info = info_for(in.run, h.name, in.harmonic.size(), h.wall_s);
+    naming("harmonic motion '" + h.name + "'", [&] {
+      const auto cm = fit_harmonic(h.history, "Cm", h.motion, config.harmonic);
+      const auto cn = fit_harmonic(h.history, "CN", h.motion, config.harmonic);
+      const auto rows = harmonic_rows(info, cm, cn);
+      res.rows.insert(res.rows.end(), rows.begin(), rows.end());
+      write(folder / (h.name + "_periods.csv"), periods_csv(h.name, cm, cn));
+      add_files(plot_hysteresis(folder / (h.name + "_hysteresis_Cm"), h.history, "Cm", h.motion, config.harmonic,
+                                config.plots));
+
+      // CG transfer of the total (one run about the case's CG; transfer.cpp).
+      for (auto method : {Method::harmonic_lsq, Method::harmonic_fourier}) {
+        const auto about = pitch_derivatives(cm, cn, in.run.cg_xD, method);
+        for (double x : config.cg_stations) {
+          const auto moved = transfer_pitch(about, x);
+          RunInfo at = info;
+          at.cg_xD = x;
+          res.transferred.push_back(make_row(at, Quantity::Cm_alpha, method, moved.Cm_alpha));
+          res.transferred.push_back(make_row(at, Quantity::CN_alpha, method, moved.CN_alpha));
+          res.transferred.push_back(make_row(at, Quantity::Cmq_plus_Cmalphadot, method, moved.Cm_damping));
+        }
+      }
+
+      // Components, and their damping against the CG.
+      const auto families = h.history.families();
+      if (config.components && !families.empty()) {
+        const auto groups = default_components(families);
+        auto shares = harmonic_components(h.history, groups, h.motion, config.harmonic);
+        for (auto& v : shares) {
+          if (in.harmonic.size() > 1) v.component = h.name + "/" + v.component;
+        }
+        res.components.insert(res.components.end(), shares.begin(), shares.end());
+        if (!config.cg_stations.empty()) {
+          const LoadHistory with = with_components(h.history, groups);
+          std::vector<std::string> names = {"total"};
+          for (const auto& g : groups) names.push_back(g.name);
+          std::vector<double> stations = config.cg_stations;
+          stations.push_back(in.run.cg_xD);
+          std::sort(stations.begin(), stations.end());
+          stations.erase(std::unique(stations.begin(), stations.end()), stations.end());
+          for (const auto& name : names) {
+            const std::string pre = name == "total" ? "" : name + ".";
+            const auto ccm = fit_harmonic(with, pre + "Cm", h.motion, config.harmonic);
+            const auto ccn = fit_harmonic(with, pre + "CN", h.motion, config.harmonic);
+            const auto about = pitch_derivatives(ccm, ccn, in.run.cg_xD, Method::harmonic_lsq);
+            for (double x : stations) {
+              cg_points.push_back({name + (in.harmonic.size() > 1 ? " (" + h.name + ")" : ""), x,
+                                   transfer_pitch(about, x).Cm_damping});
+            }
+          }
+        }
+      }
+      return 0;
+    });
+  }
+
+  // 3. CPRM: Eq. 3.13 at the target α (two runs), or one run against the steady Cm.
+  for (const auto& c : in.cprm) {
+    const RunInfo info = info_for(in.run, c.name, in.cprm.size(), c.wall_s);
+    naming("CPRM motion '" + c.name + "'", [&] {
+      if (c.runs.empty()) throw InputError("no runs");
+      const double target =
+          std::isnan(config.cprm_alpha_deg) ? c.runs.front().column("alpha_deg").back() : config.cprm_alpha_deg;
+      double damping = 0.0;
+      if (c.runs.size() >= 2) {
+        damping = cprm_damping(cprm_point(c.runs[0], "Cm", target, config.cprm),
+                               cprm_point(c.runs[1], "Cm", target, config.cprm));
+        const auto families = c.runs[0].families();
+        if (config.components && !families.empty()) {
+          auto shares = cprm_components(c.runs[0], c.runs[1], default_components(families), target, config.cprm);
+          for (auto& v : shares) {
+            if (in.cprm.size() > 1) v.component = c.name + "/" + v.component;
+          }
+          res.components.insert(res.components.end(), shares.begin(), shares.end());
+        }
+      } else if (in.steady) {
+        const StaticCurve st{{static_value(*in.steady, "alpha_deg", config.static_last_rows)},
+                             {static_value(*in.steady, "Cm", config.static_last_rows)}};
+        damping = cprm_damping(cprm_point(c.runs[0], "Cm", target, config.cprm), st);
+      } else {
+        throw InputError("one run and no steady run: Eq. 3.13 needs two rates or a static Cm at the target");
+      }
+      res.rows.push_back(make_row(info, Quantity::Cmq_plus_Cmalphadot, Method::cprm, damping));
+      add_files(plot_cprm(folder / (c.name + "_Cm"), c.runs, "Cm", target, config.cprm, config.plots));
+      return 0;
+    });
+  }
+
+  // 4. CRRM: Eq. 3.16 (two rates) or 3.17 (one).
+  for (const auto& c : in.crrm) {
+    const RunInfo info = info_for(in.run, c.name, in.crrm.size(), c.wall_s);
+    naming("CRRM motion '" + c.name + "'", [&] {
+      if (c.runs.empty()) throw InputError("no runs");
+      RollOptions o = config.roll;
+      o.n_fins = std::max(1, in.n_fins);
+      if (config.roll_auto) {
+        // Whole fin passages when every run has enough of them, else after an angle.
+        o.window = RollWindow::fin_passages;
+        for (const auto& r : c.runs) {
+          const auto& phi = r.column("phi_deg");
+          const double travel = std::abs(phi.back() - phi.front());
+          if (in.n_fins < 1 || travel < (o.skip_periods + 1) * 360.0 / o.n_fins - 1e-9) o.window = RollWindow::after_angle;
+        }
+      }
+      const auto a1 = roll_average(c.runs[0], "Cl", o);
+      const double clp = c.runs.size() >= 2 ? crrm_damping(a1, roll_average(c.runs[1], "Cl", o)) : crrm_damping(a1);
+      res.rows.push_back(make_row(info, Quantity::Clp, Method::crrm, clp));
+      const auto families = c.runs[0].families();
+      if (config.components && !families.empty()) {
+        auto shares = crrm_components(c.runs[0], c.runs.size() >= 2 ? &c.runs[1] : nullptr,
+                                      default_components(families), o);
+        for (auto& v : shares) {
+          if (in.crrm.size() > 1) v.component = c.name + "/" + v.component;
+        }
+        res.components.insert(res.components.end(), shares.begin(), shares.end());
+      }
+      return 0;
+    });
+  }
+
+  // 5. Tables and the Fig. 4.20 plot.
+  if (!cg_points.empty()) add_files(plot_vs_cg(folder / "cg_components_damping", Quantity::Cmq_plus_Cmalphadot, cg_points, config.plots));
+  if (!res.transferred.empty()) write(folder / "cg_transfer.csv", format_derivatives_csv(res.transferred));
+  if (!res.components.empty()) {
+    write_components(folder, in.run, res.components);
+    res.files.push_back(folder / "derivative_components.csv");
+  }
+  write_derivatives(folder, res.rows);
+  res.files.push_back(folder / "derivatives.csv");
+  res.files.push_back(folder / "derivatives.json");
+  return res;
+}
+
+std::string format_derivatives_text(std::span<const DerivativeRow> rows) {
+  std::string out;
+  char line[256];
+  std::snprintf(line, sizeof line, "%-24s %-17s %14s %6s %7s %6s %9s\n", "quantity", "method", "value", "mach",
+                "alpha", "cg", "wall_s");
+  out += line;
+  for (const auto& r : rows) {
+    char wall[32] = "-";
+    if (std::isfinite(r.wall_s)) std::snprintf(wall, sizeof wall, "%.1f", r.wall_s);
+    std::snprintf(line, sizeof line, "%-24s %-17s %14.6g %6.3g %7.3g %6.3g %9s\n",
+                  std::string(to_string(r.quantity)).c_str(), std::string(to_string(r.method)).c_str(), r.value, r.mach,
+                  r.alpha_deg, r.cg_xD, wall);
+    out += line;
+  }
+  return out;
+}
+
+std::vector<fs::path> plot_sweep(const fs::path& folder, std::span<const DerivativeRow> rows,
+                                 std::span<const ReferencePoint> references, bool png) {
+  std::vector<fs::path> files;
+  for (auto q : {Quantity::CA, Quantity::CN, Quantity::Cm, Quantity::Cm_alpha, Quantity::CN_alpha,
+                 Quantity::Cmq_plus_Cmalphadot, Quantity::Clp}) {
+    if (std::none_of(rows.begin(), rows.end(), [&](const DerivativeRow& r) { return r.quantity == q; })) continue;
+    auto f = plot_vs_mach(folder / (std::string(to_string(q)) + "_vs_mach"), rows, q, references, png);
+    files.insert(files.end(), f.begin(), f.end());
+  }
+  return files;
+}
+
+}  // namespace dynstab::postproc

@@ -1,0 +1,215 @@
+// The derive stage on a synthetic case: steady, harmonic pitch, CPRM and CRRM runs of a
+// linear model with per-patch loads; and the [derive] table.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "dynstab/atomic_file.hpp"
+#include "dynstab/case_file.hpp"
+#include "dynstab/errors.hpp"
+#include "dynstab/load_history.hpp"
+#include "dynstab/postproc.hpp"
+#include "synthetic.hpp"
+
+namespace pp = dynstab::postproc;
+namespace fs = std::filesystem;
+
+namespace {
+
+synth::LinearModel model() {
+  synth::LinearModel m;
+  m.x_ref = 5.5;
+  m.CA0 = 0.45;
+  m.CN_alpha = 11.78;
+  m.CN_q = 90.0;
+  m.CN_alphadot = 30.0;
+  m.Cm_alpha = -28.0;
+  m.Cm_q = -300.0;
+  m.Cm_alphadot = -78.0;
+  return m;
+}
+
+/// Splits every total of `h` into patches: fins carry `fin_share`, the rest nose and body.
+pp::LoadHistory with_patches(const pp::LoadHistory& h, double fin_share) {
+  const std::vector<std::string> fam = {"nose", "body", "base", "fin1", "fin2", "fin3", "fin4"};
+  auto out = pp::make_load_history(fam, h.n_rows());
+  for (std::size_t c = 0; c < 13; ++c) out.values[c] = h.values[c];
+  for (auto coef : dynstab::loads::coefficient_names) {
+    const auto& total = h.column(coef);
+    for (std::size_t r = 0; r < total.size(); ++r) {
+      for (int f = 1; f <= 4; ++f) out.column("fin" + std::to_string(f) + "." + std::string(coef))[r] = fin_share * total[r] / 4;
+      out.column("nose." + std::string(coef))[r] = 0.7 * (1 - fin_share) * total[r];
+      out.column("body." + std::string(coef))[r] = 0.3 * (1 - fin_share) * total[r];
+    }
+  }
+  return out;
+}
+
+fs::path scratch() {
+  const fs::path dir = fs::temp_directory_path() / ("dynstab_postproc_derive_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+double find(const std::vector<pp::DerivativeRow>& rows, pp::Quantity q, pp::Method m, double cg = NAN) {
+  for (const auto& r : rows) {
+    if (r.quantity == q && r.method == m && (std::isnan(cg) || std::abs(r.cg_xD - cg) < 1e-12)) return r.value;
+  }
+  ADD_FAILURE() << "no row " << pp::to_string(q) << " " << pp::to_string(m);
+  return NAN;
+}
+
+}  // namespace
+
+TEST(Derive, AppliesEveryMethodAndWritesTheTablesAndPlots) {
+  const auto m = model();
+  const double mach = 1.89;
+  pp::DeriveInputs in;
+  in.run = {"quickstart", mach, 0.0, 5.5, 1, 300000};
+
+  synth::PitchMotion still = synth::constant_pitch(5.5, mach, 0.0, 0.0);
+  in.steady = synth::pitch_history(m, still, 0.1, 10);
+  in.steady_wall_s = 10.0;
+
+  pp::HarmonicInput h;
+  h.name = "harmonic";
+  h.motion.amplitude_deg = 1.0;
+  h.motion.reduced_frequency = 0.1;
+  h.motion.mach = mach;
+  h.history = with_patches(
+      synth::pitch_history(m, synth::harmonic_pitch(5.5, mach, 0.0, 1.0, 0.1), h.motion.period() / 500.3, 1501), 0.8);
+  h.wall_s = 100.0;
+  in.harmonic.push_back(h);
+
+  pp::RateInput cprm{"cprm", {}, 50.0};
+  for (double q : {-0.002, -0.003}) {
+    const double duration = 2.0 * synth::deg / (2.0 * mach * std::abs(q));
+    cprm.runs.push_back(with_patches(synth::pitch_history(m, synth::constant_pitch(5.5, mach, 2.0, q), duration / 500, 500), 0.8));
+  }
+  in.cprm.push_back(cprm);
+
+  pp::RateInput crrm{"crrm", {}, 20.0};
+  for (double p : {0.005, 0.01}) {
+    auto r = pp::make_load_history({}, 601);
+    const double duration = 30.0 * synth::deg / (2.0 * mach * p);
+    for (std::size_t i = 0; i < r.n_rows(); ++i) {
+      r.column("time")[i] = duration * i / 600.0;
+      r.column("phi_deg")[i] = 30.0 * i / 600.0;
+      r.column("p_star")[i] = p;
+      r.column("Cl")[i] = -22.4 * p;
+    }
+    crrm.runs.push_back(r);
+  }
+  in.crrm.push_back(crrm);
+
+  pp::DeriveConfig config;
+  config.cg_stations = {5.0, 6.0, 6.5};
+  config.plots = pp::gnuplot_available();
+  const auto dir = scratch();
+  const auto res = pp::derive(in, config, dir);
+
+  const double damping = m.Cm_q + m.Cm_alphadot;
+  EXPECT_NEAR(find(res.rows, pp::Quantity::CA, pp::Method::static_run), 0.45, 1e-12);
+  EXPECT_NEAR(find(res.rows, pp::Quantity::Cmq_plus_Cmalphadot, pp::Method::harmonic_lsq), damping, 1e-6 * 378);
+  EXPECT_NEAR(find(res.rows, pp::Quantity::Cmq_plus_Cmalphadot, pp::Method::harmonic_fourier), damping, 1e-5 * 378);
+  EXPECT_NEAR(find(res.rows, pp::Quantity::Cm_alpha, pp::Method::harmonic_lsq), m.Cm_alpha, 1e-6 * 28);
+  // CPRM read at the runs' end, α = 0 (the default target).
+  EXPECT_NEAR(find(res.rows, pp::Quantity::Cmq_plus_Cmalphadot, pp::Method::cprm), damping, 1e-6 * 378);
+  // CRRM: 30° at α = 0 is shorter than a fin passage, so the auto window averages after 10°.
+  EXPECT_NEAR(find(res.rows, pp::Quantity::Clp, pp::Method::crrm), -22.4, 1e-9);
+  for (const auto& r : res.rows) {
+    if (r.method == pp::Method::cprm) {
+      EXPECT_EQ(r.wall_s, 50.0);
+    }
+    if (r.method == pp::Method::static_run) {
+      EXPECT_EQ(r.cells, 300000);
+    }
+  }
+
+  // CG transfer: the table's rows equal transfer_pitch of the fitted derivatives.
+  const pp::PitchDerivatives about{5.5, m.CN_alpha, m.Cm_alpha, m.CN_q + m.CN_alphadot, damping};
+  for (double x : config.cg_stations) {
+    EXPECT_NEAR(find(res.transferred, pp::Quantity::Cmq_plus_Cmalphadot, pp::Method::harmonic_lsq, x),
+                pp::transfer_pitch(about, x).Cm_damping, 1e-5 * 378);
+  }
+
+  // Components: fins carry 80 % of every derivative.
+  double fins = NAN, total = NAN;
+  for (const auto& v : res.components) {
+    if (v.quantity != pp::Quantity::Cmq_plus_Cmalphadot || v.method != pp::Method::harmonic_lsq) continue;
+    if (v.component == "fins") fins = v.value;
+    if (v.component == "total") total = v.value;
+  }
+  EXPECT_NEAR(fins, 0.8 * total, 1e-9 * 378);
+
+  for (const char* f : {"derivatives.csv", "derivatives.json", "derivative_components.csv", "cg_transfer.csv",
+                        "harmonic_periods.csv", "harmonic_hysteresis_Cm.csv", "cprm_Cm.csv", "cg_components_damping.csv"}) {
+    EXPECT_TRUE(fs::exists(dir / f)) << f;
+  }
+  if (config.plots) {
+    EXPECT_TRUE(fs::exists(dir / "cg_components_damping.png"));
+  }
+  const auto back = pp::parse_derivatives_csv(dynstab::read_file(dir / "derivatives.csv"), "derivatives.csv");
+  EXPECT_EQ(back.size(), res.rows.size());
+  const std::string periods = dynstab::read_file(dir / "harmonic_periods.csv");
+  EXPECT_NE(periods.find("harmonic,Cm,2,"), std::string::npos) << periods;
+  EXPECT_NE(periods.find("harmonic,CN,all,"), std::string::npos);
+  const std::string text = pp::format_derivatives_text(res.rows);
+  EXPECT_NE(text.find("Cmq_plus_Cmalphadot"), std::string::npos);
+  EXPECT_NE(text.find("crrm"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+TEST(Derive, NamesTheMotionWhoseRunIsBad) {
+  pp::DeriveInputs in;
+  in.run = {"c", 1.89, 0.0, 5.5};
+  pp::HarmonicInput h;
+  h.name = "pitch_k01";
+  h.motion.mach = 1.89;
+  h.history = pp::make_load_history({}, 3);
+  h.history.column("time") = {0.0, 0.1, 0.2};
+  for (std::size_t i = 0; i < 3; ++i) {
+    h.history.column("alpha_deg")[i] = std::sin(h.motion.omega() * h.history.column("time")[i]);
+  }
+  in.harmonic.push_back(h);
+  const auto dir = scratch();
+  try {
+    pp::derive(in, {}, dir);
+    FAIL() << "expected an InputError";
+  } catch (const dynstab::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("harmonic motion 'pitch_k01'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("whole period"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(dir / "derivatives.csv"));  // nothing half-written
+  fs::remove_all(dir);
+}
+
+TEST(DeriveConfig, ReadsTheDeriveTableAndRejectsUnknownKeys) {
+  const auto file = dynstab::CaseFile::parse(
+      "[derive]\nskip_periods = 2\nroll_window = \"revolutions\"\ncg_stations = [5.0, 6.0]\ncprm_alpha_deg = 0.5\n"
+      "plots = false\n",
+      "case.toml");
+  const auto c = pp::DeriveConfig::from_section(file.section("derive"));
+  EXPECT_EQ(c.harmonic.skip_periods, 2);
+  EXPECT_FALSE(c.roll_auto);
+  EXPECT_EQ(c.roll.window, pp::RollWindow::revolutions);
+  EXPECT_EQ(c.cg_stations, (std::vector<double>{5.0, 6.0}));
+  EXPECT_EQ(c.cprm_alpha_deg, 0.5);
+  EXPECT_FALSE(c.plots);
+  EXPECT_NE(c.canonical(), pp::DeriveConfig{}.canonical());
+  const auto defaults = pp::DeriveConfig::from_section(dynstab::CaseFile::parse("", "e.toml").section("derive"));
+  EXPECT_EQ(defaults.canonical(), pp::DeriveConfig{}.canonical());  // the struct's defaults are the file's
+
+  const auto bad = dynstab::CaseFile::parse("[derive]\nskip_period = 2\n", "case.toml");
+  try {
+    pp::DeriveConfig::from_section(bad.section("derive"));
+    FAIL() << "expected an InputError";
+  } catch (const dynstab::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("derive.skip_period"), std::string::npos) << e.what();
+  }
+  const auto window = dynstab::CaseFile::parse("[derive]\nroll_window = \"sometimes\"\n", "case.toml");
+  EXPECT_THROW(pp::DeriveConfig::from_section(window.section("derive")), dynstab::InputError);
+}
