@@ -21,3 +21,10 @@ if(TARGET dynstab::mesher)
   target_link_libraries(bench_motion PRIVATE dynstab::mesher)
   target_compile_definitions(bench_motion PRIVATE DYNSTAB_BENCH_MESHER)
 endif()
+
+# The same checks on the mesher's level-0 Basic Finner, when the mesher is built.
+if(TARGET dynstab::mesher)
+  dynstab_add_test(test_motion_finner LABELS verification
+    SOURCES test_motion_finner.cpp one_thread.cpp
+    LIBS dynstab::motion dynstab::mesher)
+endif()
