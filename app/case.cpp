@@ -21,7 +21,7 @@ Case load_case(const std::filesystem::path& path, const std::filesystem::path& o
 }
 
 Case load_case(CaseFile file, const std::string& default_name, const std::filesystem::path& out_override) {
-  Case c{std::move(file), {}, {}, {}, {}};
+  Case c{std::move(file), {}, {}, {}, {}, {}};
   c.file.check_sections({"case", "geometry", "mesh", "flow", "solver", "motion", "derive", "sweep"});
 
   Section meta = c.file.section("case");
@@ -38,7 +38,7 @@ Case load_case(CaseFile file, const std::string& default_name, const std::filesy
   reject_unbuilt(c.file, "flow", "solve");
   reject_unbuilt(c.file, "solver", "solve");
   reject_unbuilt(c.file, "motion", "solve");
-  reject_unbuilt(c.file, "derive", "derive");
+  c.derive = postproc::DeriveConfig::from_section(c.file.section("derive"));
 
   c.out_dir = out_override.empty() ? std::filesystem::path("runs") / c.name : out_override;
   return c;

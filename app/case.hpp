@@ -7,6 +7,7 @@
 
 #include "dynstab/case_file.hpp"
 #include "dynstab/geometry.hpp"
+#include "dynstab/postproc.hpp"
 
 namespace dynstab::app {
 
@@ -16,6 +17,7 @@ struct Case {
   std::string description;          // [case] description
   std::filesystem::path out_dir;    // runs/<name>/ or --out
   geometry::GeometryConfig geometry;
+  postproc::DeriveConfig derive;    // [derive]
 };
 
 /// Loads and validates `path`; `out_override` (if non-empty) replaces runs/<name>/.

@@ -7,3 +7,10 @@ dynstab_add_test(test_postproc LABELS unit TIMEOUT 120
 add_executable(postproc_examples postproc_examples.cpp)
 target_link_libraries(postproc_examples PRIVATE dynstab::postproc dynstab_options)
 target_compile_definitions(postproc_examples PRIVATE DYNSTAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The derive task of the executable (app/stage_derive.cpp).
+if(TARGET dynstab_app)
+  dynstab_add_test(test_stage_derive LABELS unit TIMEOUT 120
+    SOURCES test_stage_derive.cpp
+    LIBS dynstab_app)
+endif()

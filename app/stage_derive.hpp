@@ -1,0 +1,53 @@
+// Derive stage task: the load histories of the steady and motion tasks -> derivatives.csv,
+// derivatives.json, per-component shares, CG transfer and plots (postproc::derive).
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "case.hpp"
+#include "dynstab/postproc.hpp"
+#include "pipeline.hpp"
+#include "stages.hpp"
+
+namespace dynstab::app {
+
+/// What the derive task reads, filled by the plan from the case's motions: the history
+/// files (forces.csv) of the steady task and of every motion run, each with the motion it
+/// follows. The wall time of a row is read from the manifest (`<stage>.manifest.json`)
+/// beside each history.
+struct DeriveSources {
+  double mach = 0.0;
+  double alpha_deg = 0.0;  // attitude of the case (the table's alpha_deg column)
+  int mesh_level = -1;
+  std::int64_t cells = -1;
+  int n_fins = 4;
+
+  std::filesystem::path steady;  // empty: no static rows
+  std::string steady_stage = "steady";
+
+  struct Harmonic {
+    std::string name;
+    std::filesystem::path history;
+    postproc::HarmonicMotion motion;  // alpha0_deg, amplitude_deg, reduced_frequency, mach
+  };
+  struct Rates {
+    std::string name;
+    std::vector<std::filesystem::path> histories;  // one per rate (Eq. 3.13/3.16 take two)
+  };
+  std::vector<Harmonic> harmonic;
+  std::vector<Rates> cprm;
+  std::vector<Rates> crrm;
+  std::string motion_stage = "motion";
+
+  /// Canonical text (for the task's parameters): everything above but the paths' folders.
+  std::string canonical() const;
+};
+
+/// The derive task of one case (or sweep member) into folders.derive; the plan sets its
+/// deps (the steady and motion tasks whose histories `sources` names).
+Task derive_task(const Case& c, const StageFolders& folders, const DeriveSources& sources);
+
+}  // namespace dynstab::app
