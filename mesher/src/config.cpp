@@ -1,0 +1,116 @@
+// [mesh] parameters: reading, cross-checks against the geometry, canonical text.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "dynstab/mesher.hpp"
+
+namespace dynstab::mesher {
+
+namespace {
+
+std::string num(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.12g", v);
+  return buf;
+}
+
+[[noreturn]] void fail(const std::string& where, const char* key, double value, const std::string& expected) {
+  throw InputError(where + ": mesh." + key + " = " + num(value) + ": expected " + expected);
+}
+
+}  // namespace
+
+MeshConfig MeshConfig::from_section(Section s) {
+  MeshConfig c;
+  c.level = static_cast<int>(s.integer("level", c.level, Bounds::closed(0, 5)));
+  c.farfield_radius = s.number("farfield_radius", c.farfield_radius, Bounds::positive());
+  c.downstream_length = s.number("downstream_length", c.downstream_length, Bounds::positive());
+  c.max_growth = s.number("max_growth", c.max_growth, Bounds::left_open(1.0, 2.0));
+  c.wall_spacing = s.number("wall_spacing", c.wall_spacing, Bounds::positive());
+  c.nose_tip_spacing = s.number("nose_tip_spacing", c.nose_tip_spacing, Bounds::positive());
+  c.junction_spacing = s.number("junction_spacing", c.junction_spacing, Bounds::positive());
+  c.fin_le_spacing = s.number("fin_le_spacing", c.fin_le_spacing, Bounds::positive());
+  c.fin_te_spacing = s.number("fin_te_spacing", c.fin_te_spacing, Bounds::positive());
+  c.fin_tip_spacing = s.number("fin_tip_spacing", c.fin_tip_spacing, Bounds::positive());
+  c.fin_surface_spacing = s.number("fin_surface_spacing", c.fin_surface_spacing, Bounds::positive());
+  c.base_spacing = s.number("base_spacing", c.base_spacing, Bounds::positive());
+  c.body_max_spacing = s.number("body_max_spacing", c.body_max_spacing, Bounds::positive());
+  c.azimuthal_cells = static_cast<int>(s.integer("azimuthal_cells", c.azimuthal_cells, Bounds::closed(8, 4096)));
+  c.fin_thickness_cells = static_cast<int>(s.integer("fin_thickness_cells", c.fin_thickness_cells, Bounds::closed(1, 64)));
+  c.polymesh = s.boolean("polymesh", c.polymesh);
+  s.finish();
+  return c;
+}
+
+void MeshConfig::validate(const std::string& where, const geometry::GeometryConfig& g) const {
+  if (level < 0 || level > 5) fail(where, "level", level, "an integer in [0, 5]");
+  if (!(max_growth > 1.0 && max_growth <= 2.0)) fail(where, "max_growth", max_growth, "a number in (1, 2]");
+  const std::pair<const char*, double> spacings[] = {
+      {"wall_spacing", wall_spacing},       {"nose_tip_spacing", nose_tip_spacing},
+      {"junction_spacing", junction_spacing}, {"fin_le_spacing", fin_le_spacing},
+      {"fin_te_spacing", fin_te_spacing},   {"fin_tip_spacing", fin_tip_spacing},
+      {"fin_surface_spacing", fin_surface_spacing}, {"base_spacing", base_spacing},
+      {"body_max_spacing", body_max_spacing}};
+  for (const auto& [key, v] : spacings)
+    if (!(v > 0) || !std::isfinite(v)) fail(where, key, v, "a spacing > 0 (D)");
+  const double r_max = g.fin_count > 0 ? g.fin_tip_radius() : g.body_radius();
+  if (!(farfield_radius >= 4.0 * r_max) || !std::isfinite(farfield_radius))
+    fail(where, "farfield_radius", farfield_radius,
+         "a far field well outside the body: a radius >= 4 x its largest radius " + num(r_max) + " D, i.e. >= " +
+             num(4.0 * r_max) + " D");
+  const double tip = geometry::Shape(g).nose_tip_x();
+  const double past_base = tip + downstream_length - g.length;
+  if (!(past_base >= 2.0) || !std::isfinite(downstream_length))
+    fail(where, "downstream_length", downstream_length,
+         "an outlet behind the base: the outlet at x = nose tip + downstream_length must lie >= 2 D behind the base, "
+         "i.e. downstream_length >= " + num(g.length + 2.0 - tip) + " D");
+  if (!(body_max_spacing >= std::max({junction_spacing, fin_le_spacing, fin_te_spacing, base_spacing})))
+    fail(where, "body_max_spacing", body_max_spacing,
+         "a largest body spacing >= junction_spacing, fin_le_spacing, fin_te_spacing and base_spacing");
+  if (azimuthal_cells < 8) fail(where, "azimuthal_cells", azimuthal_cells, "an integer >= 8");
+  if (fin_thickness_cells < 1) fail(where, "fin_thickness_cells", fin_thickness_cells, "an integer >= 1");
+  if (g.fin_count > 0 && !(g.fin_le_radius > 0))
+    throw InputError(where + ": geometry.fin_le_radius = " + num(g.fin_le_radius) +
+                     ": the mesher needs a rounded fin leading edge (the cells ahead of it keep the leading-edge "
+                     "width); expected a radius > 0");
+}
+
+std::string MeshConfig::canonical() const {
+  std::string s;
+  auto put = [&s](const char* key, double v) {
+    char buf[80];
+    std::snprintf(buf, sizeof buf, "%s=%.17g\n", key, v);
+    s += buf;
+  };
+  put("level", level);
+  put("farfield_radius", farfield_radius);
+  put("downstream_length", downstream_length);
+  put("max_growth", max_growth);
+  put("wall_spacing", wall_spacing);
+  put("nose_tip_spacing", nose_tip_spacing);
+  put("junction_spacing", junction_spacing);
+  put("fin_le_spacing", fin_le_spacing);
+  put("fin_te_spacing", fin_te_spacing);
+  put("fin_tip_spacing", fin_tip_spacing);
+  put("fin_surface_spacing", fin_surface_spacing);
+  put("base_spacing", base_spacing);
+  put("body_max_spacing", body_max_spacing);
+  put("azimuthal_cells", azimuthal_cells);
+  put("fin_thickness_cells", fin_thickness_cells);
+  s += std::string("polymesh=") + (polymesh ? "true" : "false") + "\n";
+  return s;
+}
+
+const char* block_name(Block b) {
+  switch (b) {
+    case Block::nose: return "nose";
+    case Block::body: return "body";
+    case Block::wake: return "wake";
+    case Block::core: return "core";
+  }
+  return "?";
+}
+
+}  // namespace dynstab::mesher
