@@ -21,7 +21,7 @@ Case load_case(const std::filesystem::path& path, const std::filesystem::path& o
 }
 
 Case load_case(CaseFile file, const std::string& default_name, const std::filesystem::path& out_override) {
-  Case c{std::move(file), {}, {}, {}, {}, {}};
+  Case c{std::move(file), {}, {}, {}, {}, {}, {}};
   c.file.check_sections({"case", "geometry", "mesh", "flow", "solver", "motion", "derive", "sweep"});
 
   Section meta = c.file.section("case");
@@ -34,7 +34,8 @@ Case load_case(CaseFile file, const std::string& default_name, const std::filesy
 
   c.geometry = geometry::GeometryConfig::from_section(c.file.section("geometry"));
 
-  reject_unbuilt(c.file, "mesh", "mesh");
+  c.mesh = mesher::MeshConfig::from_section(c.file.section("mesh"));
+  c.mesh.validate(c.file.file(), c.geometry);
   reject_unbuilt(c.file, "flow", "solve");
   reject_unbuilt(c.file, "solver", "solve");
   reject_unbuilt(c.file, "motion", "solve");

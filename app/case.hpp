@@ -7,6 +7,7 @@
 
 #include "dynstab/case_file.hpp"
 #include "dynstab/geometry.hpp"
+#include "dynstab/mesher.hpp"
 #include "dynstab/postproc.hpp"
 
 namespace dynstab::app {
@@ -18,6 +19,7 @@ struct Case {
   std::filesystem::path out_dir;    // runs/<name>/ or --out
   geometry::GeometryConfig geometry;
   postproc::DeriveConfig derive;    // [derive]
+  mesher::MeshConfig mesh;          // [mesh]
 };
 
 /// Loads and validates `path`; `out_override` (if non-empty) replaces runs/<name>/.

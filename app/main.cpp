@@ -83,15 +83,15 @@ int main(int argc, char** argv) {
     if (geometry->parsed()) {
       return run_pipeline(app::plan_case(c, app::StageName::geometry), a, "geometry");
     } else if (mesh->parsed()) {
-      throw NotImplementedError("dynstab mesh: the mesh stage is not built yet");
+      return run_pipeline(app::plan_case(c, app::StageName::mesh), a, "mesh");
     } else if (solve->parsed()) {
       throw NotImplementedError("dynstab solve: the solver stage is not built yet");
     } else if (derive->parsed()) {
       throw NotImplementedError("dynstab derive: the post-processing stage is not built yet");
     } else if (run->parsed()) {
-      const int code = run_pipeline(app::plan_case(c, app::StageName::geometry), a, "geometry");
+      const int code = run_pipeline(app::plan_case(c, app::StageName::mesh), a, "geometry");
       if (code != 0 || a.dry_run) return code;
-      throw NotImplementedError("dynstab run: the chain ends after the geometry stage in this version");
+      throw NotImplementedError("dynstab run: the chain ends after the mesh stage in this version");
     }
   } catch (const Error& e) {
     std::fprintf(stderr, "dynstab: error: %s\n", e.what());

@@ -35,8 +35,12 @@ Task labelled(Task t, const std::string& member) {
 
 void add_member(SharedTasks& tasks, const Case& c, const std::string& member, StageName last) {
   const StageFolders folders = StageFolders::single(c.out_dir);
-  tasks.add(labelled(geometry_task(c, folders), member));
+  const int geometry = tasks.add(labelled(geometry_task(c, folders), member));
   if (last == StageName::geometry) return;
+  Task mesh = mesh_task(c, folders);
+  mesh.deps = {geometry};
+  tasks.add(labelled(std::move(mesh), member));
+  if (last == StageName::mesh) return;
   throw NotImplementedError("this version of dynstab has no stage after the geometry");
 }
 

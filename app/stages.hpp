@@ -31,5 +31,8 @@ struct StageFolders {
 };
 
 Task geometry_task(const Case& c, const StageFolders& folders);
+/// The mesh task: geometry.json in folders.geometry -> mesh.cgns, mesh_quality.json (and
+/// constant/polyMesh with [mesh] polymesh = true) in folders.mesh; the plan sets its deps.
+Task mesh_task(const Case& c, const StageFolders& folders);
 
 }  // namespace dynstab::app
