@@ -191,12 +191,17 @@ TEST(MotionConfig, NamedTablesGiveSeveralMotions) {
     [motion.roll]
     type = "constant_roll_rate"
     rate = 0.01
+    time_integrator = "euler"
+    time_step = 0.002
   )", "test.toml");
   const auto v = motions_from_section(f.section("motion"));
   ASSERT_EQ(v.size(), 2u);
   EXPECT_EQ(v[0].name, "pitch");
   EXPECT_EQ(v[0].type(), MotionType::harmonic_pitch);
   EXPECT_EQ(v[0].frames, 10);
+  EXPECT_FALSE(v[0].time_integrator.has_value());  // falls back to [solver]
+  EXPECT_EQ(v[1].time_integrator, dynstab::solver::TimeScheme::euler);
+  EXPECT_EQ(v[1].time_step, 0.002);
   EXPECT_EQ(v[1].name, "roll");
   EXPECT_EQ(v[1].n_runs(), 1u);
   EXPECT_EQ(v[1].run_name(0), "roll");
@@ -220,6 +225,8 @@ TEST(MotionConfig, BadInputIsAnErrorNamingTheKey) {
   EXPECT_NE(err("[motion]\ntype = \"constant_roll_rate\"\nrate = 0\n").find("motion.rate"), std::string::npos);
   EXPECT_NE(err("[motion.a]\nalpha0_deg = 1\n").find("motion.a.type"), std::string::npos);
   EXPECT_NE(err("[motion]\nalpha0_deg = 1\n").find("motion.alpha0_deg"), std::string::npos);
+  EXPECT_NE(err("[motion]\ntype = \"harmonic_pitch\"\ntime_integrator = \"rk4\"\n").find("ssp_rk3"), std::string::npos);
+  EXPECT_NE(err("[motion]\ntype = \"harmonic_pitch\"\ncfl = 3\n").find("motion.cfl"), std::string::npos);
 }
 
 }  // namespace

@@ -153,6 +153,13 @@ MotionConfig MotionConfig::from_section(Section s, std::string name) {
     }
   }
   m.frames = static_cast<int>(s.integer("frames", m.frames, Bounds::closed(1, 100000)));
+  if (s.has("time_integrator"))
+    m.time_integrator = s.choice("time_integrator", solver::TimeScheme::euler,
+                                 {{"euler", solver::TimeScheme::euler},
+                                  {"ssp_rk2", solver::TimeScheme::ssp_rk2},
+                                  {"ssp_rk3", solver::TimeScheme::ssp_rk3}});
+  m.cfl = s.number("cfl", 0.0, Bounds::left_open(0.0, 2.0));
+  m.time_step = s.number("time_step", 0.0, Bounds::positive());
   s.finish();
   return m;
 }
@@ -160,7 +167,9 @@ MotionConfig MotionConfig::from_section(Section s, std::string name) {
 std::string MotionConfig::canonical() const {
   std::ostringstream os;
   os.precision(17);
-  os << "name=" << name << ";type=" << motion_type_name(type()) << ";frames=" << frames;
+  os << "name=" << name << ";type=" << motion_type_name(type()) << ";frames=" << frames
+     << ";time_integrator=" << (time_integrator ? solver::time_scheme_name(*time_integrator) : "solver")
+     << ";cfl=" << cfl << ";time_step=" << time_step;
   if (auto* h = std::get_if<HarmonicPitchConfig>(&params))
     os << ";alpha0_deg=" << h->alpha0_deg << ";amplitude_deg=" << h->amplitude_deg
        << ";reduced_frequency=" << h->reduced_frequency << ";periods=" << h->periods

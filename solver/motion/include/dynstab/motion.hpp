@@ -24,12 +24,14 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 #include <variant>
 #include <vector>
 
 #include "dynstab/case_file.hpp"
 #include "dynstab/quaternion.hpp"
+#include "dynstab/solver/time_integrator.hpp"
 
 namespace dynstab::motion {
 
@@ -123,6 +125,10 @@ struct MotionConfig {
   std::string name = "harmonic_pitch";  // names the run's output folder
   std::variant<HarmonicPitchConfig, ConstantPitchRateConfig, ConstantRollRateConfig> params;
   int frames = 24;  // solution snapshots written over each run (besides step 0), >= 1
+  // Time stepping of the run; unset values fall back to the [solver] table's.
+  std::optional<solver::TimeScheme> time_integrator;  // "euler" (the paper's), "ssp_rk2", "ssp_rk3"
+  double cfl = 0.0;        // Courant number of Δt, (0, 2]; 0: [solver] cfl
+  double time_step = 0.0;  // fixed Δt in D/c∞, > 0; 0: from the CFL number
 
   MotionType type() const { return static_cast<MotionType>(params.index()); }
   /// Runs of this motion (one per rate of CPRM / CRRM, one for harmonic pitch).
