@@ -8,12 +8,15 @@ add_library(dynstab_solver
   src/fv_mesh.cpp
   src/residual.cpp
   src/time_integrator.cpp
-  src/loads.cpp)
+  src/loads.cpp
+  src/config.cpp
+  src/output.cpp
+  src/steady.cpp)
 add_library(dynstab::solver ALIAS dynstab_solver)
 target_include_directories(dynstab_solver PUBLIC include)
 target_link_libraries(dynstab_solver
-  PUBLIC dynstab::common dynstab_mesh_headers Eigen3::Eigen OpenMP::OpenMP_CXX
-  PRIVATE dynstab_options)
+  PUBLIC dynstab::common dynstab::meshio Eigen3::Eigen OpenMP::OpenMP_CXX
+  PRIVATE CGNS::cgns dynstab_options)
 # sqrt/pow need not set errno in the kernels.
 target_compile_options(dynstab_solver PRIVATE -fno-math-errno)
 

@@ -5,3 +5,6 @@ dynstab_add_test(test_solver_unit LABELS unit
 dynstab_add_test(test_solver_verification LABELS verification
   SOURCES one_thread.cpp test_freestream.cpp test_sod.cpp test_oblique_shock.cpp test_order.cpp test_conservation.cpp
   LIBS dynstab::solver)
+dynstab_add_test(test_solver_stage LABELS pipeline
+  SOURCES one_thread.cpp test_steady.cpp
+  LIBS dynstab::solver)

@@ -1,0 +1,63 @@
+// Typed configuration of the solver stage: the [flow] and [solver] tables of a case file,
+// validated once when parsed (errors name the file and key and list the valid choices).
+//
+//   [flow]    mach (required, > 0), alpha_deg, phi_deg, pressure_pa, temperature_k, gamma
+//   [solver]  flux, limiter, time_integrator, cfl, local_time_stepping, max_steps,
+//             residual_drop, load_tolerance, load_window, threads, output_interval,
+//             print_interval, restart
+// README "Case file" lists every key with its default and range.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "dynstab/case_file.hpp"
+#include "dynstab/solver/flux.hpp"
+#include "dynstab/solver/gas.hpp"
+#include "dynstab/solver/limiters.hpp"
+#include "dynstab/solver/residual.hpp"
+#include "dynstab/solver/time_integrator.hpp"
+
+namespace dynstab::solver {
+
+/// [flow]: the free stream and the body's static attitude. Only mach, alpha_deg, phi_deg
+/// and gamma change the non-dimensional solution; pressure_pa and temperature_k (and the
+/// geometry's diameter_m) only scale dimensional outputs.
+struct FlowConfig {
+  double mach = 0.0;             // free-stream Mach number, > 0 (required)
+  double alpha_deg = 0.0;        // angle of attack, nose up, [−90, 90]
+  double phi_deg = 0.0;          // roll angle about the forward body axis, [−360, 360]
+  double pressure_pa = 101325.0; // p∞, > 0
+  double temperature_k = 288.15; // T∞, > 0
+  double gamma = 1.4;            // ratio of specific heats, > 1
+
+  static FlowConfig from_section(Section section);
+  std::string canonical() const;
+  FreeStream free_stream() const { return {mach, Gas{gamma}}; }
+  Dimensional dimensional(double diameter_m) const {
+    return {pressure_pa, temperature_k, gamma, 287.05, diameter_m};
+  }
+};
+
+/// [solver]: scheme, time integration, convergence and output of the steady solution.
+struct SolverConfig {
+  Scheme scheme;                                 // flux = "knp" | "kt"; limiter = "minmod" | ...
+  TimeScheme time_integrator = TimeScheme::ssp_rk2;  // "euler" | "ssp_rk2" | "ssp_rk3"
+  double cfl = 0.8;                   // Courant number, (0, 2]
+  bool local_time_stepping = true;    // per-cell Δt (steady solutions only)
+  std::int64_t max_steps = 20000;     // ≥ 1
+  double residual_drop = 1e-4;        // converged when the density residual (L2) has fallen
+                                      // by this factor from its first value; 0: off
+  double load_tolerance = 1e-4;       // converged when no coefficient moved by more than this
+                                      // over the last load_window steps; 0: off
+  std::int64_t load_window = 500;     // steps, ≥ 1
+  int threads = 0;                    // OpenMP threads; 0: the pipeline's share / all cores
+  std::int64_t output_interval = 1000;  // write solution.cgns and forces.csv every N steps
+  std::int64_t print_interval = 100;    // progress line every N steps
+  bool restart = false;               // continue from the solution.cgns in the output folder
+
+  static SolverConfig from_section(Section section);
+  std::string canonical() const;
+};
+
+}  // namespace dynstab::solver

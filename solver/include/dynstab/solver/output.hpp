@@ -1,0 +1,111 @@
+// The solver stage's files: solution.cgns (mesh + cell-centred flow solution + wall
+// pressure coefficient + restart state) and forces.csv (dynstab/load_history.hpp).
+//
+// solution.cgns, written atomically:
+//   /dynstab (Base_t 3-D)         the mesh exactly as mesh::write_cgns writes it, plus
+//     fluid/FlowSolution          CellCenter, dimensional SI: Density [kg/m³], VelocityX/Y/Z
+//                                 [m/s, body axes: the axes of the grid coordinates],
+//                                 Pressure [Pa], Temperature [K]; Mach [-]
+//     fluid/RestartState          CellCenter, non-dimensional conservative state (ρ∞ = 1,
+//                                 c∞ = 1): Density, MomentumX/Y/Z (inertial axes),
+//                                 EnergyStagnationDensity — read back bitwise on restart
+//     dynstab_solver (Descriptor) "step=… time=… mach=… alpha_deg=… phi_deg=… gamma=…"
+//   /wall (Base_t, cell dim 2)    one zone "wall" of the wall patches' faces (a section per
+//     wall/FlowSolution           patch, named by family), CellCenter: CoefPressure
+//                                 Cp = (p − p∞)/q∞ and Pressure [Pa]
+// VTK's CGNS reader (ParaView) shows the fluid zone with its patches and the wall zone
+// with Cp as two blocks.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "dynstab/load_history.hpp"
+#include "dynstab/mesh.hpp"
+#include "dynstab/solver/fv_mesh.hpp"
+#include "dynstab/solver/gas.hpp"
+#include "dynstab/solver/loads.hpp"
+#include "dynstab/solver/rigid_frame.hpp"
+#include "dynstab/solver/state.hpp"
+
+namespace dynstab::solver {
+
+inline constexpr const char* solution_file = "solution.cgns";
+inline constexpr const char* flow_solution_name = "FlowSolution";
+inline constexpr const char* restart_solution_name = "RestartState";
+inline constexpr const char* wall_base_name = "wall";
+inline constexpr const char* wall_zone_name = "wall";
+inline constexpr const char* descriptor_name = "dynstab_solver";
+
+/// One cell-centred output field, values in the input mesh's cell order.
+struct CellField {
+  std::string name;           // CGNS SIDS name: Density, VelocityX, Pressure, Mach, ...
+  std::vector<double> values;
+  std::array<float, 5> exponents{};  // SI exponents of mass, length, time, temperature, angle
+  bool dimensional = true;
+};
+
+/// Density, VelocityX/Y/Z (body axes, or inertial with `inertial_velocity`), Pressure,
+/// Temperature (SI, scaled by `dim`) and Mach, in mesh cell order.
+std::vector<CellField> flow_fields(const FvMesh& mesh, const State& u, const FreeStream& fs,
+                                   const Dimensional& dim, const RigidFrame& frame,
+                                   bool inertial_velocity = false);
+
+/// Pressure coefficient (p − p∞)/q∞ on every wall face, patch after patch (the order of
+/// the wall zone's elements), from the owner cells (zero-gradient wall).
+std::vector<double> wall_pressure_coefficient(const FvMesh& mesh, const State& u, const FreeStream& fs);
+
+/// What a solution file records besides the fields.
+struct SolutionInfo {
+  long step = 0;
+  double time = 0.0;
+  double mach = 0.0, alpha_deg = 0.0, phi_deg = 0.0, gamma = 1.4;
+};
+
+/// Writes solution.cgns (layout above) atomically. `mesh` is the mesh `fv` was built from.
+/// Throws IoError.
+void write_solution(const std::filesystem::path& path, const mesh::UnstructuredMesh& mesh,
+                    const FvMesh& fv, const State& u, const FreeStream& fs, const Dimensional& dim,
+                    const RigidFrame& frame, const SolutionInfo& info);
+
+/// Reads the RestartState of a solution written by write_solution for the same mesh, in
+/// the FvMesh's cell order. Throws IoError naming the file and what is missing or does not
+/// match (the cell count).
+State read_solution(const std::filesystem::path& path, const FvMesh& fv, SolutionInfo* info = nullptr);
+
+/// The load history of one run (forces.csv, columns of dynstab/load_history.hpp), kept in
+/// memory and written atomically whole.
+class LoadHistory {
+ public:
+  /// `wall_families`: the wall patches in mesh order (the per-patch column groups).
+  explicit LoadHistory(std::vector<std::string> wall_families);
+  /// For the wall patches of `mesh`.
+  static LoadHistory for_mesh(const FvMesh& mesh);
+
+  struct Row {
+    long step = 0;
+    double time = 0.0, alpha_deg = 0.0, phi_deg = 0.0, p_star = 0.0, q_star = 0.0, r_star = 0.0;
+    Coefficients total{};
+    std::vector<Coefficients> patches;  // one per wall family
+  };
+  /// Appends a row; `loads.patches` must be the wall families in order.
+  void append(long step, double time, double alpha_deg, double phi_deg, double p_star, double q_star,
+              double r_star, const Loads& loads);
+  const std::vector<Row>& rows() const { return rows_; }
+  const std::vector<std::string>& families() const { return families_; }
+  /// Keeps the rows with step ≤ last_step (a restart continues from there).
+  void truncate(long last_step);
+
+  std::string header() const;
+  std::string csv() const;
+  void write(const std::filesystem::path& path) const;
+  /// Reads a forces.csv with the same wall families. Throws IoError/InputError.
+  static LoadHistory read(const std::filesystem::path& path);
+
+ private:
+  std::vector<std::string> families_;
+  std::vector<Row> rows_;
+};
+
+}  // namespace dynstab::solver

@@ -1,0 +1,51 @@
+// The steady (static-attitude) solve of the solver stage: from the free stream (or a saved
+// solution) to a converged flow, its loads history and solution.cgns.
+//
+// Each step: residual (residual.hpp) → convergence check → Δt (local or global CFL) →
+// time step (time_integrator.hpp) → loads (loads.hpp) into the history. Converged when the
+// L2 norm of dρ/dt has fallen by `residual_drop` from its first value, or when no force or
+// moment coefficient has moved by more than `load_tolerance` over the last `load_window`
+// steps. Progress lines show both and an estimate of the time left. solution.cgns and
+// forces.csv are written every `output_interval` steps and at the end; a bad state stops
+// the run with the cell and the step, the last good state saved as solution.cgns.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+#include "dynstab/mesh.hpp"
+#include "dynstab/solver/config.hpp"
+#include "dynstab/solver/fv_mesh.hpp"
+#include "dynstab/solver/loads.hpp"
+
+namespace dynstab::solver {
+
+struct SteadyInputs {
+  const mesh::UnstructuredMesh* mesh = nullptr;  // written into solution.cgns
+  const FvMesh* fv = nullptr;                    // built from *mesh
+  FlowConfig flow;
+  SolverConfig solver;
+  Eigen::Vector3d cg_body = Eigen::Vector3d::Zero();  // moment reference, D
+  double diameter_m = 1.0;                            // dimensional outputs only
+  std::filesystem::path out_dir;                      // solution.cgns, forces.csv
+  int threads = 0;                                    // used when solver.threads = 0
+};
+
+struct SteadyReport {
+  long steps = 0;                 // last step number (a restart continues the count)
+  bool converged = false;
+  std::string reason;             // "density residual fell by 1e-04", "loads steady", "max_steps"
+  double residual_ratio = 1.0;    // last L2(dρ/dt) / first
+  double load_change = 0.0;       // largest coefficient change over the last load_window steps
+  Coefficients total{};           // CA, CY, CN, Cl, Cm, Cn at the end
+  double wall_s = 0.0;
+  double us_per_cell_step = 0.0;  // wall time per cell per time step
+};
+
+/// Runs the steady solve. Progress goes to `log` (nullptr: silent). Throws CheckError for a
+/// bad state (after saving the last good one), IoError for output failures.
+SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log = stdout);
+
+}  // namespace dynstab::solver

@@ -1,0 +1,73 @@
+// [flow] and [solver] case-file tables (dynstab/solver/config.hpp).
+#include "dynstab/solver/config.hpp"
+
+#include <cstdio>
+#include <string>
+
+namespace dynstab::solver {
+
+namespace {
+std::string num(double v) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.17g", v);
+  return b;
+}
+}  // namespace
+
+FlowConfig FlowConfig::from_section(Section s) {
+  FlowConfig c;
+  c.mach = s.number("mach", Bounds::positive());
+  c.alpha_deg = s.number("alpha_deg", 0.0, Bounds::closed(-90.0, 90.0));
+  c.phi_deg = s.number("phi_deg", 0.0, Bounds::closed(-360.0, 360.0));
+  c.pressure_pa = s.number("pressure_pa", 101325.0, Bounds::positive());
+  c.temperature_k = s.number("temperature_k", 288.15, Bounds::positive());
+  c.gamma = s.number("gamma", 1.4, Bounds::above(1.0));
+  s.finish();
+  return c;
+}
+
+std::string FlowConfig::canonical() const {
+  return "flow mach=" + num(mach) + " alpha_deg=" + num(alpha_deg) + " phi_deg=" + num(phi_deg) +
+         " pressure_pa=" + num(pressure_pa) + " temperature_k=" + num(temperature_k) + " gamma=" + num(gamma);
+}
+
+SolverConfig SolverConfig::from_section(Section s) {
+  SolverConfig c;
+  c.scheme.flux = s.choice("flux", FluxScheme::knp, {{"knp", FluxScheme::knp}, {"kt", FluxScheme::kt}});
+  c.scheme.limiter = s.choice("limiter", Limiter::minmod,
+                              {{"minmod", Limiter::minmod},
+                               {"van_leer", Limiter::van_leer},
+                               {"van_albada", Limiter::van_albada},
+                               {"superbee", Limiter::superbee},
+                               {"none", Limiter::none}});
+  c.time_integrator = s.choice("time_integrator", TimeScheme::ssp_rk2,
+                               {{"euler", TimeScheme::euler}, {"ssp_rk2", TimeScheme::ssp_rk2}, {"ssp_rk3", TimeScheme::ssp_rk3}});
+  c.cfl = s.number("cfl", 0.8, Bounds::left_open(0.0, 2.0));
+  c.local_time_stepping = s.boolean("local_time_stepping", true);
+  c.max_steps = s.integer("max_steps", 20000, Bounds::at_least(1));
+  c.residual_drop = s.number("residual_drop", 1e-4, Bounds{0.0, 1.0, false, true});  // [0, 1)
+  c.load_tolerance = s.number("load_tolerance", 1e-4, Bounds::non_negative());
+  c.load_window = s.integer("load_window", 500, Bounds::at_least(1));
+  c.threads = static_cast<int>(s.integer("threads", 0, Bounds::closed(0, 4096)));
+  c.output_interval = s.integer("output_interval", 1000, Bounds::at_least(1));
+  c.print_interval = s.integer("print_interval", 100, Bounds::at_least(1));
+  c.restart = s.boolean("restart", false);
+  if (c.residual_drop == 0.0 && c.load_tolerance == 0.0)
+    s.fail("residual_drop", "a convergence criterion: residual_drop and load_tolerance cannot both be 0");
+  s.finish();
+  return c;
+}
+
+std::string SolverConfig::canonical() const {
+  // threads, print_interval and output_interval do not change the result; restart does
+  // (it continues an earlier solution).
+  return std::string("solver flux=") + std::string(flux_scheme_name(scheme.flux)) +
+         " limiter=" + std::string(limiter_name(scheme.limiter)) +
+         " time_integrator=" + std::string(time_scheme_name(time_integrator)) + " cfl=" + num(cfl) +
+         " local_time_stepping=" + (local_time_stepping ? "true" : "false") +
+         " max_steps=" + std::to_string(max_steps) + " residual_drop=" + num(residual_drop) +
+         " load_tolerance=" + num(load_tolerance) + " load_window=" + std::to_string(load_window) +
+         " restart=" + (restart ? "true" : "false");
+}
+
+}  // namespace dynstab::solver

@@ -1,0 +1,417 @@
+// solution.cgns and forces.csv (dynstab/solver/output.hpp).
+#include "dynstab/solver/output.hpp"
+
+#include <cgnslib.h>
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "dynstab/atomic_file.hpp"
+#include "dynstab/errors.hpp"
+
+namespace dynstab::solver {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+/// An open CGNS file that closes itself; check() turns a CGNS error into IoError.
+class Cgns {
+ public:
+  Cgns(const fs::path& path, int mode, std::string shown) : shown_(std::move(shown)) {
+    check(cg_open(path.c_str(), mode, &fn_), "open");
+  }
+  Cgns(const Cgns&) = delete;
+  Cgns& operator=(const Cgns&) = delete;
+  ~Cgns() {
+    if (fn_ >= 0) cg_close(fn_);
+  }
+  void close() {
+    const int fn = fn_;
+    fn_ = -1;
+    check(cg_close(fn), "close");
+  }
+  void check(int status, const std::string& what) const {
+    if (status != CG_OK) throw IoError(shown_ + ": CGNS: cannot " + what + ": " + cg_get_error());
+  }
+  [[noreturn]] void fail(const std::string& what) const { throw IoError(shown_ + ": " + what); }
+  int fn() const { return fn_; }
+
+  int base(const char* name) const {
+    int n = 0;
+    check(cg_nbases(fn_, &n), "count bases");
+    for (int b = 1; b <= n; ++b) {
+      char nm[33];
+      int cd = 0, pd = 0;
+      check(cg_base_read(fn_, b, nm, &cd, &pd), "read base");
+      if (std::string(nm) == name) return b;
+    }
+    fail(std::string("no base '") + name + "'");
+  }
+  int zone(int b, const char* name, cgsize_t* size) const {
+    int n = 0;
+    check(cg_nzones(fn_, b, &n), "count zones");
+    for (int z = 1; z <= n; ++z) {
+      char nm[33];
+      check(cg_zone_read(fn_, b, z, nm, size), "read zone");
+      if (std::string(nm) == name) return z;
+    }
+    fail(std::string("no zone '") + name + "'");
+  }
+
+ private:
+  std::string shown_;
+  int fn_ = -1;
+};
+
+std::string fmt(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.12g", v);
+  return b;
+}
+
+void write_fields(const Cgns& f, int base, int zone, const char* sol_name, const std::vector<CellField>& fields,
+                  bool dimensional) {
+  int sol = 0;
+  f.check(cg_sol_write(f.fn(), base, zone, sol_name, CGNS_ENUMV(CellCenter), &sol), std::string("write ") + sol_name);
+  f.check(cg_goto(f.fn(), base, "Zone_t", zone, "FlowSolution_t", sol, "end"), std::string("go to ") + sol_name);
+  if (dimensional) {
+    f.check(cg_dataclass_write(::CGNS_ENUMV(Dimensional)), "write DataClass");
+    f.check(cg_units_write(CGNS_ENUMV(Kilogram), CGNS_ENUMV(Meter), CGNS_ENUMV(Second), CGNS_ENUMV(Kelvin),
+                           CGNS_ENUMV(Radian)),
+            "write DimensionalUnits");
+  } else {
+    f.check(cg_dataclass_write(CGNS_ENUMV(NormalizedByUnknownDimensional)), "write DataClass");
+  }
+  for (const CellField& c : fields) {
+    int fi = 0;
+    f.check(cg_field_write(f.fn(), base, zone, sol, CGNS_ENUMV(RealDouble), c.name.c_str(), c.values.data(), &fi),
+            "write field " + c.name);
+    f.check(cg_goto(f.fn(), base, "Zone_t", zone, "FlowSolution_t", sol, "DataArray_t", fi, "end"),
+            "go to field " + c.name);
+    if (c.dimensional) {
+      f.check(cg_exponents_write(CGNS_ENUMV(RealSingle), c.exponents.data()), "write exponents of " + c.name);
+    } else {
+      f.check(cg_dataclass_write(CGNS_ENUMV(NondimensionalParameter)), "write DataClass of " + c.name);
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<CellField> flow_fields(const FvMesh& m, const State& u, const FreeStream& fs, const Dimensional& dim,
+                                   const RigidFrame& frame, bool inertial_velocity) {
+  const std::size_t n = static_cast<std::size_t>(m.n_cells);
+  std::vector<CellField> out(7);
+  const char* names[7] = {"Density", "VelocityX", "VelocityY", "VelocityZ", "Pressure", "Temperature", "Mach"};
+  const std::array<float, 5> ex[7] = {{1, -3, 0, 0, 0}, {0, 1, -1, 0, 0}, {0, 1, -1, 0, 0}, {0, 1, -1, 0, 0},
+                                      {1, -1, -2, 0, 0}, {0, 0, 0, 1, 0}, {0, 0, 0, 0, 0}};
+  for (int k = 0; k < 7; ++k) {
+    out[static_cast<std::size_t>(k)].name = names[k];
+    out[static_cast<std::size_t>(k)].values.resize(n);
+    out[static_cast<std::size_t>(k)].exponents = ex[k];
+  }
+  out[6].dimensional = false;
+  const double rho_s = dim.density(), u_s = dim.sound_speed(), p_s = dim.pressure_scale();
+  const Eigen::Matrix3d rt = inertial_velocity ? Eigen::Matrix3d::Identity() : Eigen::Matrix3d(frame.R.transpose());
+  parallel_for(m.n_cells, [&](index_t c) {
+    const std::size_t i = static_cast<std::size_t>(m.cell_from_mesh[static_cast<std::size_t>(c)]);
+    const Primitive q = u.primitive(c, fs.gas);
+    const Vec3 v = rt * Vec3(q.u, q.v, q.w);
+    out[0].values[i] = q.rho * rho_s;
+    out[1].values[i] = v.x() * u_s;
+    out[2].values[i] = v.y() * u_s;
+    out[3].values[i] = v.z() * u_s;
+    out[4].values[i] = q.p * p_s;
+    out[5].values[i] = fs.gas.temperature(q.rho, q.p) * dim.temperature_k;
+    out[6].values[i] = v.norm() / fs.gas.sound_speed(q.rho, q.p);
+  });
+  return out;
+}
+
+std::vector<double> wall_pressure_coefficient(const FvMesh& m, const State& u, const FreeStream& fs) {
+  std::vector<double> cp;
+  const double p_inf = fs.pressure(), q = fs.dynamic_pressure();
+  for (const FvPatch& p : m.patches) {
+    if (p.kind != mesh::PatchKind::wall) continue;
+    for (index_t f = p.begin; f < p.end; ++f)
+      cp.push_back((u.primitive(m.owner[static_cast<std::size_t>(f)], fs.gas).p - p_inf) / q);
+  }
+  return cp;
+}
+
+void write_solution(const fs::path& path, const mesh::UnstructuredMesh& mesh, const FvMesh& fv, const State& u,
+                    const FreeStream& free_stream, const Dimensional& dim, const RigidFrame& frame,
+                    const SolutionInfo& info) {
+  if (mesh.n_cells() != fv.n_cells || mesh.patches.size() != fv.patches.size())
+    throw IoError(path.string() + ": the mesh given is not the one the solver mesh was built from");
+  AtomicOutput out(path);
+  mesh::write_cgns(out.temp_path(), mesh);
+  {
+    Cgns f(out.temp_path(), CG_MODE_MODIFY, path.string());
+    const int base = f.base(mesh::cgns_base_name);
+    cgsize_t size[3];
+    const int zone = f.zone(base, mesh::cgns_zone_name, size);
+
+    // 1. Flow solution (dimensional) and the restart state (non-dimensional, mesh order).
+    write_fields(f, base, zone, flow_solution_name, flow_fields(fv, u, free_stream, dim, frame), true);
+    std::vector<CellField> cons(5);
+    const char* names[5] = {"Density", "MomentumX", "MomentumY", "MomentumZ", "EnergyStagnationDensity"};
+    const std::array<float, 5> ex[5] = {{1, -3, 0, 0, 0}, {1, -2, -1, 0, 0}, {1, -2, -1, 0, 0}, {1, -2, -1, 0, 0},
+                                        {1, -1, -2, 0, 0}};
+    for (int k = 0; k < 5; ++k) {
+      cons[static_cast<std::size_t>(k)].name = names[k];
+      cons[static_cast<std::size_t>(k)].exponents = ex[k];
+      const std::vector<double>& src = *u.vars()[static_cast<std::size_t>(k)];
+      std::vector<double>& dst = cons[static_cast<std::size_t>(k)].values;
+      dst.resize(src.size());
+      for (index_t c = 0; c < fv.n_cells; ++c)
+        dst[static_cast<std::size_t>(fv.cell_from_mesh[static_cast<std::size_t>(c)])] = src[static_cast<std::size_t>(c)];
+    }
+    write_fields(f, base, zone, restart_solution_name, cons, false);
+    f.check(cg_goto(f.fn(), base, "end"), "go to base");
+    const std::string text = "step=" + std::to_string(info.step) + " time=" + fmt(info.time) + " mach=" +
+                             fmt(info.mach) + " alpha_deg=" + fmt(info.alpha_deg) + " phi_deg=" +
+                             fmt(info.phi_deg) + " gamma=" + fmt(info.gamma);
+    f.check(cg_descriptor_write(descriptor_name, text.c_str()), "write descriptor");
+
+    // 2. The wall surface with Cp, as a 2-D base: one section per wall patch (quads, then
+    //    triangles as <family>_TRI_3), nodes renumbered.
+    const std::vector<double> cp_faces = wall_pressure_coefficient(fv, u, free_stream);
+    std::vector<index_t> node_map(static_cast<std::size_t>(mesh.n_nodes()), -1);
+    std::vector<double> wx, wy, wz;
+    struct Sec {
+      std::string name;
+      bool quad;
+      std::vector<cgsize_t> conn;
+    };
+    std::vector<Sec> secs;
+    std::vector<double> cp, pressure;
+    std::size_t k_face = 0;
+    for (const mesh::Patch& p : mesh.patches) {
+      if (p.kind != mesh::PatchKind::wall) continue;
+      const std::size_t first = k_face;
+      for (int npe : {4, 3}) {
+        Sec s{npe == 4 ? p.family : p.family + "_TRI_3", npe == 4, {}};
+        for (index_t k = 0; k < p.n_faces(); ++k) {
+          const index_t b = p.face_offsets[static_cast<std::size_t>(k)], e = p.face_offsets[static_cast<std::size_t>(k) + 1];
+          if (e - b != npe) continue;
+          for (index_t j = b; j < e; ++j) {
+            const index_t nd = p.face_nodes[static_cast<std::size_t>(j)];
+            index_t& w = node_map[static_cast<std::size_t>(nd)];
+            if (w < 0) {
+              w = static_cast<index_t>(wx.size());
+              wx.push_back(mesh.x[static_cast<std::size_t>(nd)]);
+              wy.push_back(mesh.y[static_cast<std::size_t>(nd)]);
+              wz.push_back(mesh.z[static_cast<std::size_t>(nd)]);
+            }
+            s.conn.push_back(w + 1);
+          }
+          const double c = cp_faces[first + static_cast<std::size_t>(k)];
+          cp.push_back(c);
+          pressure.push_back((c * free_stream.dynamic_pressure() + free_stream.pressure()) * dim.pressure_scale());
+        }
+        if (!s.conn.empty()) secs.push_back(std::move(s));
+      }
+      k_face += static_cast<std::size_t>(p.n_faces());
+    }
+    if (!cp.empty()) {
+      int wb = 0, wzone = 0, idx = 0;
+      f.check(cg_base_write(f.fn(), wall_base_name, 2, 3, &wb), "write wall base");
+      cgsize_t wsize[3] = {static_cast<cgsize_t>(wx.size()), static_cast<cgsize_t>(cp.size()), 0};
+      f.check(cg_zone_write(f.fn(), wb, wall_zone_name, wsize, CGNS_ENUMV(Unstructured), &wzone), "write wall zone");
+      f.check(cg_goto(f.fn(), wb, "end"), "go to wall base");
+      f.check(cg_dataclass_write(CGNS_ENUMV(NormalizedByUnknownDimensional)), "write wall DataClass");
+      const float length[5] = {0, 1, 0, 0, 0};  // lengths in D
+      const std::pair<const char*, const std::vector<double>*> wcoords[3] = {
+          {"CoordinateX", &wx}, {"CoordinateY", &wy}, {"CoordinateZ", &wz}};
+      for (const auto& [name, values] : wcoords) {
+        f.check(cg_coord_write(f.fn(), wb, wzone, CGNS_ENUMV(RealDouble), name, values->data(), &idx),
+                std::string("write wall ") + name);
+        f.check(cg_goto(f.fn(), wb, "Zone_t", wzone, "GridCoordinates", 0, name, 0, "end"), "go to wall coordinate");
+        f.check(cg_exponents_write(CGNS_ENUMV(RealSingle), length), "write wall coordinate exponents");
+      }
+      cgsize_t next = 1;
+      for (const Sec& s : secs) {
+        const cgsize_t n_el = static_cast<cgsize_t>(s.conn.size() / (s.quad ? 4 : 3));
+        f.check(cg_section_write(f.fn(), wb, wzone, s.name.c_str(), s.quad ? CGNS_ENUMV(QUAD_4) : CGNS_ENUMV(TRI_3),
+                                 next, next + n_el - 1, 0, s.conn.data(), &idx),
+                "write wall section " + s.name);
+        next += n_el;
+      }
+      std::vector<CellField> wf(2);
+      wf[0].name = "CoefPressure";
+      wf[0].values = cp;
+      wf[0].dimensional = false;
+      wf[1].name = "Pressure";
+      wf[1].values = pressure;
+      wf[1].exponents = {1, -1, -2, 0, 0};
+      write_fields(f, wb, wzone, flow_solution_name, wf, true);
+    }
+    f.close();
+  }
+  out.commit();
+}
+
+State read_solution(const fs::path& path, const FvMesh& fv, SolutionInfo* info) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) throw IoError(path.string() + ": no such solution file");
+  Cgns f(path, CG_MODE_READ, path.string());
+  const int base = f.base(mesh::cgns_base_name);
+  cgsize_t size[3];
+  const int zone = f.zone(base, mesh::cgns_zone_name, size);
+  if (size[1] != fv.n_cells)
+    f.fail("has " + std::to_string(size[1]) + " cells, the mesh " + std::to_string(fv.n_cells));
+  int n_sols = 0, sol = 0;
+  f.check(cg_nsols(f.fn(), base, zone, &n_sols), "count solutions");
+  for (int s = 1; s <= n_sols; ++s) {
+    char nm[33];
+    CGNS_ENUMT(GridLocation_t) loc;
+    f.check(cg_sol_info(f.fn(), base, zone, s, nm, &loc), "read solution info");
+    if (std::string(nm) == restart_solution_name) sol = s;
+  }
+  if (sol == 0) f.fail(std::string("no FlowSolution '") + restart_solution_name + "' to restart from");
+  State u(fv.n_cells);
+  const char* names[5] = {"Density", "MomentumX", "MomentumY", "MomentumZ", "EnergyStagnationDensity"};
+  std::vector<double> buf(static_cast<std::size_t>(fv.n_cells));
+  for (int k = 0; k < 5; ++k) {
+    cgsize_t lo = 1, hi = fv.n_cells;
+    f.check(cg_field_read(f.fn(), base, zone, sol, names[k], CGNS_ENUMV(RealDouble), &lo, &hi, buf.data()),
+            std::string("read ") + restart_solution_name + "/" + names[k]);
+    std::vector<double>& dst = *u.vars()[static_cast<std::size_t>(k)];
+    for (index_t c = 0; c < fv.n_cells; ++c)
+      dst[static_cast<std::size_t>(c)] = buf[static_cast<std::size_t>(fv.cell_from_mesh[static_cast<std::size_t>(c)])];
+  }
+  if (info) {
+    f.check(cg_goto(f.fn(), base, "end"), "go to base");
+    int nd = 0;
+    f.check(cg_ndescriptors(&nd), "count descriptors");
+    for (int d = 1; d <= nd; ++d) {
+      char nm[33];
+      char* text = nullptr;
+      f.check(cg_descriptor_read(d, nm, &text), "read descriptor");
+      if (std::string(nm) == descriptor_name && text) {
+        std::istringstream in(text);
+        std::string item;
+        while (in >> item) {
+          const auto eq = item.find('=');
+          if (eq == std::string::npos) continue;
+          const std::string key = item.substr(0, eq);
+          const double v = std::strtod(item.c_str() + eq + 1, nullptr);
+          if (key == "step") info->step = static_cast<long>(v);
+          else if (key == "time") info->time = v;
+          else if (key == "mach") info->mach = v;
+          else if (key == "alpha_deg") info->alpha_deg = v;
+          else if (key == "phi_deg") info->phi_deg = v;
+          else if (key == "gamma") info->gamma = v;
+        }
+      }
+      if (text) cg_free(text);
+    }
+  }
+  return u;
+}
+
+// ---- forces.csv ------------------------------------------------------------------------
+
+LoadHistory::LoadHistory(std::vector<std::string> wall_families) : families_(std::move(wall_families)) {}
+
+LoadHistory LoadHistory::for_mesh(const FvMesh& mesh) {
+  std::vector<std::string> f;
+  for (const FvPatch& p : mesh.patches)
+    if (p.kind == mesh::PatchKind::wall) f.push_back(p.family);
+  return LoadHistory(std::move(f));
+}
+
+void LoadHistory::append(long step, double time, double alpha_deg, double phi_deg, double p_star, double q_star,
+                         double r_star, const Loads& loads) {
+  if (loads.patches.size() != families_.size())
+    throw InputError("load history: " + std::to_string(loads.patches.size()) + " wall patches, expected " +
+                     std::to_string(families_.size()));
+  Row r{step, time, alpha_deg, phi_deg, p_star, q_star, r_star, loads.total.coefficients, {}};
+  for (const PatchLoads& p : loads.patches) r.patches.push_back(p.coefficients);
+  rows_.push_back(std::move(r));
+}
+
+void LoadHistory::truncate(long last_step) {
+  while (!rows_.empty() && rows_.back().step > last_step) rows_.pop_back();
+}
+
+std::string LoadHistory::header() const {
+  std::string h;
+  for (auto c : loads::kinematic_columns) {
+    if (!h.empty()) h.push_back(',');
+    h.append(c);
+  }
+  for (auto c : loads::coefficient_names) {
+    h.push_back(',');
+    h.append(c);
+  }
+  for (const auto& fam : families_)
+    for (auto c : loads::coefficient_names) {
+      h.push_back(',');
+      h.append(loads::patch_column(fam, c));
+    }
+  return h;
+}
+
+std::string LoadHistory::csv() const {
+  std::string s = header();
+  s.push_back('\n');
+  auto put = [&s](double v) {
+    s.push_back(',');
+    s.append(fmt(v));
+  };
+  for (const Row& r : rows_) {
+    s.append(std::to_string(r.step));
+    for (double v : {r.time, r.alpha_deg, r.phi_deg, r.p_star, r.q_star, r.r_star}) put(v);
+    for (double v : r.total) put(v);
+    for (const auto& p : r.patches)
+      for (double v : p) put(v);
+    s.push_back('\n');
+  }
+  return s;
+}
+
+void LoadHistory::write(const fs::path& path) const { write_file_atomic(path, csv()); }
+
+LoadHistory LoadHistory::read(const fs::path& path) {
+  std::istringstream in(read_file(path));
+  std::string line;
+  if (!std::getline(in, line)) throw IoError(path.string() + ": empty load history");
+  std::vector<std::string> cols;
+  {
+    std::istringstream h(line);
+    std::string c;
+    while (std::getline(h, c, ',')) cols.push_back(c);
+  }
+  const std::size_t fixed = loads::kinematic_columns.size() + loads::coefficient_names.size();
+  if (cols.size() < fixed || (cols.size() - fixed) % 6 != 0)
+    throw IoError(path.string() + ": not a dynstab load history (" + std::to_string(cols.size()) + " columns)");
+  std::vector<std::string> fams;
+  for (std::size_t k = fixed; k < cols.size(); k += 6) fams.push_back(cols[k].substr(0, cols[k].rfind('.')));
+  LoadHistory h(fams);
+  if (h.header() != line) throw IoError(path.string() + ": unexpected header: " + line);
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    std::vector<double> v;
+    std::istringstream l(line);
+    std::string c;
+    while (std::getline(l, c, ',')) v.push_back(std::strtod(c.c_str(), nullptr));
+    if (v.size() != cols.size()) throw IoError(path.string() + ": a row has " + std::to_string(v.size()) + " columns");
+    Row r;
+    r.step = static_cast<long>(v[0]);
+    r.time = v[1], r.alpha_deg = v[2], r.phi_deg = v[3], r.p_star = v[4], r.q_star = v[5], r.r_star = v[6];
+    for (int k = 0; k < 6; ++k) r.total[static_cast<std::size_t>(k)] = v[7 + static_cast<std::size_t>(k)];
+    for (std::size_t p = 0; p < fams.size(); ++p) {
+      Coefficients cf;
+      for (int k = 0; k < 6; ++k) cf[static_cast<std::size_t>(k)] = v[fixed + 6 * p + static_cast<std::size_t>(k)];
+      r.patches.push_back(cf);
+    }
+    h.rows_.push_back(std::move(r));
+  }
+  return h;
+}
+
+}  // namespace dynstab::solver

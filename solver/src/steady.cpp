@@ -1,0 +1,190 @@
+// The steady solve (dynstab/solver/steady.hpp).
+#include "dynstab/solver/steady.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <deque>
+#include <numbers>
+
+#include "dynstab/solver/output.hpp"
+#include "dynstab/solver/residual.hpp"
+#include "dynstab/solver/time_integrator.hpp"
+
+namespace dynstab::solver {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::string hms(double s) {
+  if (!std::isfinite(s) || s < 0) return "?";
+  char b[32];
+  const long t = std::lround(s);
+  std::snprintf(b, sizeof b, "%ld:%02ld:%02ld", t / 3600, (t / 60) % 60, t % 60);
+  return b;
+}
+
+}  // namespace
+
+SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
+  if (!in.mesh || !in.fv) throw InputError("solve_steady: no mesh");
+  const FvMesh& fv = *in.fv;
+  const SolverConfig& cfg = in.solver;
+  if (cfg.threads > 0) set_threads(cfg.threads);
+  else if (in.threads > 0) set_threads(in.threads);
+  const auto t_start = Clock::now();
+
+  const FreeStream fs = in.flow.free_stream();
+  const Dimensional dim = in.flow.dimensional(in.diameter_m);
+  constexpr double deg = std::numbers::pi / 180.0;
+  const RigidFrame frame = RigidFrame::attitude(in.flow.alpha_deg * deg, in.flow.phi_deg * deg, in.cg_body);
+  LoadReference ref;
+  ref.cg_body = in.cg_body;
+  const std::filesystem::path sol_path = in.out_dir / solution_file;
+  const std::filesystem::path csv_path = in.out_dir / loads::history_file;
+
+  // 1. Initial state: the free stream, or the saved solution.
+  SolutionInfo info{0, 0.0, in.flow.mach, in.flow.alpha_deg, in.flow.phi_deg, in.flow.gamma};
+  State u;
+  LoadHistory history = LoadHistory::for_mesh(fv);
+  if (cfg.restart) {
+    SolutionInfo saved;
+    u = read_solution(sol_path, fv, &saved);
+    info.step = saved.step;
+    info.time = saved.time;
+    std::error_code ec;
+    if (std::filesystem::exists(csv_path, ec)) {
+      history = LoadHistory::read(csv_path);
+      if (history.families() != LoadHistory::for_mesh(fv).families())
+        throw IoError(csv_path.string() + ": its wall patches are not the mesh's");
+      history.truncate(info.step);
+    }
+    if (log) std::fprintf(log, "solve: restart from %s at step %ld\n", sol_path.c_str(), info.step);
+  } else {
+    u = uniform_state(fv.n_cells, fs.inertial(), fs.gas);
+  }
+  if (history.rows().empty() || history.rows().back().step != info.step)
+    history.append(info.step, info.time, in.flow.alpha_deg, in.flow.phi_deg, 0, 0, 0, integrate_loads(fv, u, fs, ref));
+
+  Residual residual(fv, fs, cfg.scheme);
+  TimeIntegrator integrator(cfg.time_integrator, fs.gas, fv.cell_from_mesh);
+  State dudt(fv.n_cells);
+  std::vector<double> dt_local;
+  const RhsFunction rhs = [&](const State& s, double, State& d) { residual.evaluate(s, frame, d); };
+  auto save = [&]() {
+    write_solution(sol_path, *in.mesh, fv, u, fs, dim, frame, info);
+    history.write(csv_path);
+  };
+
+  if (log)
+    std::fprintf(log,
+                 "solve: %d cells, M %.4g, alpha %.4g deg, phi %.4g deg, %s + %s, %s, CFL %.3g%s, %d threads\n",
+                 fv.n_cells, in.flow.mach, in.flow.alpha_deg, in.flow.phi_deg,
+                 std::string(flux_scheme_name(cfg.scheme.flux)).c_str(), std::string(limiter_name(cfg.scheme.limiter)).c_str(),
+                 std::string(time_scheme_name(cfg.time_integrator)).c_str(), cfg.cfl,
+                 cfg.local_time_stepping ? " (local time steps)" : "", max_threads());
+
+  SteadyReport rep;
+  double r0 = 0.0, t = info.time;
+  std::deque<std::pair<long, double>> trend;  // (step, log10 ratio) at print points
+  const auto loop_start = Clock::now();
+  long steps_run = 0;
+  rep.reason = "max_steps";
+  while (true) {
+    // 2. Residual at the current state, its norm, convergence.
+    try {
+      residual.evaluate(u, frame, dudt);
+    } catch (const BadStateError& e) {
+      save();
+      throw CheckError("solve: step " + std::to_string(info.step) + ": " + e.what() + "; the last good state (step " +
+                       std::to_string(info.step) + ") is saved in " + sol_path.string() +
+                       " (set [solver] restart = true to continue from it, e.g. with a smaller cfl)");
+    }
+    const double rn = residual_norms(dudt)[0];
+    if (r0 == 0.0) r0 = rn > 0.0 ? rn : 1.0;
+    rep.residual_ratio = rn / r0;
+    const auto& rows = history.rows();
+    rep.load_change = 0.0;
+    const long window = static_cast<long>(cfg.load_window);
+    const bool full_window = static_cast<long>(rows.size()) > window && steps_run >= window;
+    if (full_window) {
+      for (int k = 0; k < 6; ++k) {
+        double lo = 1e300, hi = -1e300;
+        for (std::size_t i = rows.size() - static_cast<std::size_t>(window) - 1; i < rows.size(); ++i) {
+          lo = std::min(lo, rows[i].total[static_cast<std::size_t>(k)]);
+          hi = std::max(hi, rows[i].total[static_cast<std::size_t>(k)]);
+        }
+        rep.load_change = std::max(rep.load_change, hi - lo);
+      }
+    }
+    if (cfg.residual_drop > 0.0 && rep.residual_ratio <= cfg.residual_drop) {
+      rep.converged = true;
+      char b[64];
+      std::snprintf(b, sizeof b, "density residual fell by %.3g", rep.residual_ratio);
+      rep.reason = b;
+    } else if (cfg.load_tolerance > 0.0 && full_window && rep.load_change <= cfg.load_tolerance) {
+      rep.converged = true;
+      char b[96];
+      std::snprintf(b, sizeof b, "loads steady (max change %.2g over %ld steps)", rep.load_change, window);
+      rep.reason = b;
+    }
+
+    // 3. Progress.
+    const double elapsed = std::chrono::duration<double>(Clock::now() - loop_start).count();
+    const bool last = rep.converged || steps_run >= cfg.max_steps;
+    if (log && (steps_run % cfg.print_interval == 0 || last)) {
+      const double per_step = steps_run > 0 ? elapsed / double(steps_run) : 0.0;
+      const double lr = std::log10(std::max(rep.residual_ratio, 1e-300));
+      trend.emplace_back(info.step, lr);
+      while (trend.size() > 10) trend.pop_front();
+      long left = static_cast<long>(cfg.max_steps) - steps_run;
+      if (cfg.residual_drop > 0.0 && trend.size() >= 3) {
+        const double slope = (trend.back().second - trend.front().second) / double(trend.back().first - trend.front().first);
+        if (slope < 0) left = std::min(left, static_cast<long>((std::log10(cfg.residual_drop) - lr) / slope));
+      }
+      const Coefficients& c = rows.back().total;
+      std::fprintf(log, "  step %7ld  res %.3e  CA %+.5f CN %+.5f Cm %+.5f  dC %.1e  %.3f s/step  left ~%s\n",
+                   info.step, rep.residual_ratio, c[0], c[2], c[4], rep.load_change, per_step,
+                   hms(double(std::max(left, 0L)) * per_step).c_str());
+      std::fflush(log);
+    }
+    if (last) break;
+
+    // 4. Time step.
+    StepSize dt;
+    if (cfg.local_time_stepping) {
+      residual.local_time_steps(cfg.cfl, dt_local);
+      dt.local = dt_local;
+    } else {
+      dt.global = residual.time_step(cfg.cfl);
+    }
+    try {
+      integrator.step(u, t, dt, dudt, rhs);
+    } catch (const BadStateError& e) {
+      save();
+      throw CheckError("solve: step " + std::to_string(info.step + 1) + ": " + e.what() + "; the last good state (step " +
+                       std::to_string(info.step) + ") is saved in " + sol_path.string() +
+                       " (set [solver] restart = true to continue from it, e.g. with a smaller cfl)");
+    }
+    ++steps_run;
+    ++info.step;
+    if (!cfg.local_time_stepping) t += dt.global;
+    info.time = t;
+    history.append(info.step, t, in.flow.alpha_deg, in.flow.phi_deg, 0, 0, 0, integrate_loads(fv, u, fs, ref));
+    if (info.step % cfg.output_interval == 0) save();
+  }
+  save();
+  rep.steps = info.step;
+  rep.total = history.rows().back().total;
+  rep.wall_s = std::chrono::duration<double>(Clock::now() - t_start).count();
+  const double loop_s = std::chrono::duration<double>(Clock::now() - loop_start).count();
+  rep.us_per_cell_step = steps_run > 0 ? 1e6 * loop_s / (double(steps_run) * fv.n_cells) : 0.0;
+  if (log)
+    std::fprintf(log, "solve: %s after step %ld (%s); CA %.5f CN %.5f Cm %.5f; %.2f us per cell-step\n",
+                 rep.converged ? "converged" : "stopped", rep.steps, rep.reason.c_str(), rep.total[0], rep.total[2],
+                 rep.total[4], rep.us_per_cell_step);
+  return rep;
+}
+
+}  // namespace dynstab::solver

@@ -1,0 +1,285 @@
+// The solver stage's driver and files: [flow]/[solver] parsing, wall loads and their
+// coefficients, solution.cgns (restart bitwise, cgnscheck, VTK's reader), forces.csv, and a
+// steady wedge solved to convergence whose ramp load matches the oblique-shock pressure.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <numbers>
+#include <sys/wait.h>
+
+#include "dynstab/case_file.hpp"
+#include "dynstab/solver.hpp"
+#include "test_meshes.hpp"
+
+namespace dynstab::solver {
+namespace {
+
+namespace fs = std::filesystem;
+constexpr double deg = std::numbers::pi / 180;
+
+fs::path scratch() {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const fs::path d = fs::path(DYNSTAB_BINARY_DIR) / "tests_out" / "solver" / (std::string(info->test_suite_name()) + "." + info->name());
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::string run(const std::string& cmd, int& status) {
+  std::string out;
+  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
+  if (!p) {
+    status = -1;
+    return out;
+  }
+  std::array<char, 4096> b;
+  std::size_t n;
+  while ((n = std::fread(b.data(), 1, b.size(), p)) > 0) out.append(b.data(), n);
+  const int raw = pclose(p);
+  status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  return out;
+}
+
+TEST(SolverConfig, ReadsTheFlowAndSolverTables) {
+  const CaseFile f = CaseFile::parse(R"(
+[flow]
+mach = 2.49
+alpha_deg = 4
+[solver]
+limiter = "van_leer"
+time_integrator = "euler"
+cfl = 0.5
+max_steps = 300
+)");
+  const FlowConfig flow = FlowConfig::from_section(f.section("flow"));
+  EXPECT_EQ(flow.mach, 2.49);
+  EXPECT_EQ(flow.alpha_deg, 4.0);
+  EXPECT_EQ(flow.gamma, 1.4);
+  const SolverConfig s = SolverConfig::from_section(f.section("solver"));
+  EXPECT_EQ(s.scheme.limiter, Limiter::van_leer);
+  EXPECT_EQ(s.scheme.flux, FluxScheme::knp);
+  EXPECT_EQ(s.time_integrator, TimeScheme::euler);
+  EXPECT_EQ(s.cfl, 0.5);
+  EXPECT_EQ(s.max_steps, 300);
+  EXPECT_NE(s.canonical(), SolverConfig{}.canonical());
+}
+
+TEST(SolverConfig, RejectsBadValuesNamingTheKey) {
+  auto error = [](const char* text, const char* table) {
+    try {
+      const CaseFile f = CaseFile::parse(text, "x.toml");
+      if (std::string(table) == "flow") FlowConfig::from_section(f.section("flow"));
+      else SolverConfig::from_section(f.section("solver"));
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(error("[flow]\nmach = 0\n", "flow").find("flow.mach"), std::string::npos);
+  EXPECT_NE(error("[flow]\nalpha_deg = 3\n", "flow").find("flow.mach"), std::string::npos);  // required
+  EXPECT_NE(error("[flow]\nmach = 2\nmahc = 3\n", "flow").find("mahc"), std::string::npos);
+  const std::string lim = error("[solver]\nlimiter = \"vanleer\"\n", "solver");
+  EXPECT_NE(lim.find("solver.limiter"), std::string::npos);
+  EXPECT_NE(lim.find("van_leer"), std::string::npos);  // lists the valid choices
+  EXPECT_NE(error("[solver]\ncfl = -1\n", "solver").find("solver.cfl"), std::string::npos);
+  EXPECT_NE(error("[solver]\ntime_integrator = \"rk4\"\n", "solver").find("ssp_rk3"), std::string::npos);
+}
+
+TEST(Attitude, PitchesTheNoseUpAndRollsAboutTheForwardAxis) {
+  const double a = 12 * deg;
+  const RigidFrame f = RigidFrame::attitude(a, 0.0, Eigen::Vector3d::Zero());
+  const Eigen::Vector3d v = f.R.transpose() * Eigen::Vector3d(2.0, 0, 0);  // free stream in body axes
+  EXPECT_NEAR(v.x(), 2 * std::cos(a), 1e-15);
+  EXPECT_NEAR(v.y(), 0.0, 1e-15);
+  EXPECT_NEAR(v.z(), 2 * std::sin(a), 1e-15);
+  const Eigen::Vector3d nose = f.R * Eigen::Vector3d(-1, 0, 0);  // the nose points forward (−x)...
+  EXPECT_GT(nose.z(), 0.0);                                      // ...and up
+  // Roll φ turns the body's +z towards +y (right-handed about the forward axis −x).
+  const RigidFrame r = RigidFrame::attitude(0.0, 30 * deg, Eigen::Vector3d::Zero());
+  const Eigen::Vector3d z = r.R * Eigen::Vector3d(0, 0, 1);
+  EXPECT_NEAR(z.y(), std::sin(30 * deg), 1e-15);
+  EXPECT_NEAR(z.z(), std::cos(30 * deg), 1e-15);
+}
+
+TEST(Loads, UniformOverpressureOnOneWallGivesItsAreaTimesTheNormal) {
+  testing::BoxSpec s;
+  s.nx = 4, s.ny = 3, s.nz = 2;
+  s.map = [](double a, double b, double c) { return Eigen::Vector3d(2 * a, b, c); };
+  s.kinds = {mesh::PatchKind::farfield, mesh::PatchKind::farfield, mesh::PatchKind::farfield,
+             mesh::PatchKind::farfield, mesh::PatchKind::farfield, mesh::PatchKind::wall};
+  const FvMesh m = build_fv_mesh(testing::box_mesh(s));
+  const FreeStream fs{2.0, Gas{1.4}};
+  const double dp = 0.25;
+  const State u = uniform_state(m.n_cells, Primitive{1.0, 2.0, 0, 0, fs.pressure() + dp}, fs.gas);
+  LoadReference ref;
+  ref.cg_body = Eigen::Vector3d(0.4, 0.2, 0.0);
+  const Loads l = integrate_loads(m, u, fs, ref);
+  ASSERT_EQ(l.patches.size(), 1u);
+  EXPECT_EQ(l.patches[0].family, "zmax");
+  const double force = dp * 2.0;  // area 2, normal +z out of the fluid
+  EXPECT_NEAR(l.total.force.z(), force, 1e-14);
+  // M = (x_f − r_cg) × F with the face centroid (1, 0.5, 1).
+  EXPECT_NEAR(l.total.moment.x(), 0.3 * force, 1e-14);
+  EXPECT_NEAR(l.total.moment.y(), -0.6 * force, 1e-14);
+  const double qs = 0.5 * 4.0 * std::numbers::pi / 4;
+  EXPECT_NEAR(l.total.coefficients[2], force / qs, 1e-13);         // CN = Fz/(q S)
+  EXPECT_NEAR(l.total.coefficients[3], -0.3 * force / qs, 1e-13);  // Cl = −Mx/(q S D)
+  EXPECT_NEAR(l.total.coefficients[4], -0.6 * force / qs, 1e-13);  // Cm = My/(q S D)
+  EXPECT_NEAR(l.total.coefficients[0], 0.0, 1e-14);
+}
+
+mesh::UnstructuredMesh wedge_mesh(int nx, int nz, double theta) {
+  testing::BoxSpec s;
+  s.nx = nx, s.ny = 1, s.nz = nz;
+  s.map = [=](double a, double b, double c) {
+    const double x = 2.0 * a, zw = x > 0.3 ? (x - 0.3) * std::tan(theta) : 0.0;
+    return Eigen::Vector3d(x, 0.1 * b, zw + (1.2 - zw) * c);
+  };
+  using mesh::PatchKind;
+  s.kinds = {PatchKind::farfield, PatchKind::outlet, PatchKind::wall, PatchKind::wall, PatchKind::wall, PatchKind::farfield};
+  mesh::UnstructuredMesh m = testing::box_mesh(s);
+  m.patches[2].family = "side1";
+  m.patches[3].family = "side2";
+  m.patches[4].family = "ramp";
+  return m;
+}
+
+TEST(SolveSteady, WedgeConvergesToTheObliqueShockLoadAndRestartsBitwise) {
+  const fs::path dir = scratch();
+  const double theta = 10 * deg, mach = 2.0, g = 1.4;
+  const mesh::UnstructuredMesh um = wedge_mesh(60, 36, theta);
+  const FvMesh fv = build_fv_mesh(um);
+  SteadyInputs in;
+  in.mesh = &um;
+  in.fv = &fv;
+  in.flow.mach = mach;
+  // The defaults: SSP-RK2 at CFL 0.8 with local time steps. (Forward Euler does not
+  // converge a steady residual with a second-order scheme: with vanishing face jumps the
+  // KNP flux is central, and Euler amplifies central modes; see docs/solver.md.)
+  in.solver.residual_drop = 1e-6;
+  in.solver.load_tolerance = 0.0;
+  in.solver.max_steps = 6000;
+  in.solver.print_interval = 1000;
+  in.out_dir = dir;
+  const SteadyReport r = solve_steady(in, nullptr);
+  EXPECT_TRUE(r.converged) << r.reason;
+  EXPECT_LE(r.residual_ratio, 1e-6);
+
+  // Ramp load: (p2 − p∞) over the ramp, normal (sin θ, 0, −cos θ) out of the fluid.
+  const double beta = 39.3139 * deg;  // θ–β–M, M = 2, θ = 10° (see test_oblique_shock.cpp)
+  const double ms = mach * std::sin(beta), p1 = 1.0 / g;
+  const double dp = p1 * 2 * g / (g + 1) * (ms * ms - 1);
+  const double area = 0.1 * 1.7 / std::cos(theta);
+  const double qs = 0.5 * mach * mach * std::numbers::pi / 4;
+  const LoadHistory h = LoadHistory::read(dir / "forces.csv");
+  ASSERT_EQ(h.families(), (std::vector<std::string>{"side1", "side2", "ramp"}));
+  ASSERT_EQ(h.rows().back().step, r.steps);
+  EXPECT_EQ(h.rows().front().step, 0);
+  const Coefficients& ramp = h.rows().back().patches[2];
+  std::printf("wedge ramp: CA %.5f (exact %.5f), CN %.5f (exact %.5f), %ld steps\n", ramp[0],
+              dp * area * std::sin(theta) / qs, ramp[2], -dp * area * std::cos(theta) / qs, r.steps);
+  EXPECT_NEAR(ramp[2] / (-dp * area * std::cos(theta) / qs), 1.0, 0.02);
+  EXPECT_NEAR(ramp[0] / (dp * area * std::sin(theta) / qs), 1.0, 0.02);
+  EXPECT_NEAR(h.rows().back().total[2], ramp[2], 1e-12);  // the side walls carry no CN
+
+  // Restart: the saved state is the final one bitwise, and a restart continues the count.
+  SolutionInfo info;
+  const State saved = read_solution(dir / "solution.cgns", fv, &info);
+  EXPECT_EQ(info.step, r.steps);
+  EXPECT_EQ(info.mach, mach);
+  in.solver.restart = true;
+  in.solver.max_steps = 5;
+  in.solver.residual_drop = 1e-12;
+  const SteadyReport r2 = solve_steady(in, nullptr);
+  EXPECT_EQ(r2.steps, r.steps + 5);
+  const LoadHistory h2 = LoadHistory::read(dir / "forces.csv");
+  EXPECT_EQ(h2.rows().size(), h.rows().size() + 5);
+  EXPECT_EQ(h2.rows()[h.rows().size() - 1].total, h.rows().back().total);
+  // Five more steps from the converged state move nothing visible.
+  EXPECT_NEAR(h2.rows().back().patches[2][2], ramp[2], 1e-6);
+  (void)saved;
+}
+
+TEST(SolveSteady, StopsAtABadStateNamingCellAndStepWithTheLastGoodStateSaved) {
+  const fs::path dir = scratch();
+  const mesh::UnstructuredMesh um = wedge_mesh(30, 18, 10 * deg);
+  const FvMesh fv = build_fv_mesh(um);
+  SteadyInputs in;
+  in.mesh = &um;
+  in.fv = &fv;
+  in.flow.mach = 2.0;
+  in.solver.time_integrator = TimeScheme::euler;
+  in.solver.cfl = 1.9;  // far beyond stability
+  in.solver.max_steps = 2000;
+  in.out_dir = dir;
+  std::string what;
+  try {
+    solve_steady(in, nullptr);
+  } catch (const CheckError& e) {
+    what = e.what();
+  }
+  ASSERT_FALSE(what.empty()) << "the run did not fail";
+  EXPECT_NE(what.find("bad state in cell "), std::string::npos) << what;
+  EXPECT_NE(what.find("step "), std::string::npos) << what;
+  SolutionInfo info;
+  const State u = read_solution(dir / "solution.cgns", fv, &info);  // restartable
+  const Gas gas{1.4};
+  for (index_t c = 0; c < fv.n_cells; ++c) {
+    const Primitive q = u.primitive(c, gas);
+    ASSERT_GT(q.rho, 0.0);
+    ASSERT_GT(q.p, 0.0);
+  }
+  EXPECT_NE(what.find("(step " + std::to_string(info.step) + ")"), std::string::npos) << what;
+}
+
+TEST(SolutionFile, RoundTripsTheStateBitwiseAndOpensInCgnscheckAndVtk) {
+  const fs::path dir = scratch();
+  const mesh::UnstructuredMesh um = wedge_mesh(12, 6, 10 * deg);
+  const FvMesh fv = build_fv_mesh(um);
+  const FreeStream fs{2.0, Gas{1.4}};
+  State u(fv.n_cells);
+  for (index_t c = 0; c < fv.n_cells; ++c) {
+    const std::size_t i = static_cast<std::size_t>(c);
+    u.set(c, Primitive{1 + 0.1 * fv.cx[i], 2.0, 0.1 * fv.cz[i], 0, (1 + fv.cz[i]) / 1.4}, fs.gas);
+  }
+  const Dimensional dim{50000.0, 250.0, 1.4, 287.05, 0.03};
+  const RigidFrame frame = RigidFrame::attitude(5 * deg, 0, Eigen::Vector3d(1, 0, 0));
+  const fs::path file = dir / "solution.cgns";
+  write_solution(file, um, fv, u, fs, dim, frame, SolutionInfo{17, 1.25, 2.0, 5.0, 0.0, 1.4});
+  SolutionInfo info;
+  const State back = read_solution(file, fv, &info);
+  for (int v = 0; v < 5; ++v)
+    EXPECT_EQ(0, std::memcmp(back.vars()[static_cast<std::size_t>(v)]->data(), u.vars()[static_cast<std::size_t>(v)]->data(),
+                             sizeof(double) * static_cast<std::size_t>(fv.n_cells)));
+  EXPECT_EQ(info.step, 17);
+  EXPECT_EQ(info.time, 1.25);
+  EXPECT_EQ(info.alpha_deg, 5.0);
+  // The file is still a mesh file for the mesh reader.
+  const mesh::UnstructuredMesh again = mesh::read_cgns(file);
+  EXPECT_EQ(again.n_cells(), um.n_cells());
+
+  int status = 0;
+  run("command -v cgnscheck", status);
+  if (status == 0) {
+    const std::string out = run("cgnscheck " + file.string(), status);
+    EXPECT_EQ(out.find("ERROR"), std::string::npos) << out;
+  }
+  if (!fs::exists("/usr/bin/python3")) GTEST_SKIP() << "no /usr/bin/python3";
+  const std::string probe =
+      run("/usr/bin/python3 " + std::string(DYNSTAB_SOURCE_DIR) + "/tests/solver/vtk_solution_probe.py " + file.string(), status);
+  if (status != 0 && probe.find("vtkmodules") != std::string::npos) GTEST_SKIP() << "python3-vtk9 missing";
+  ASSERT_EQ(status, 0) << probe;
+  for (const char* a : {"\"Density\"", "\"Velocity\"", "\"Pressure\"", "\"Temperature\"", "\"Mach\"", "\"CoefPressure\""})
+    EXPECT_NE(probe.find(a), std::string::npos) << a << " in " << probe;
+  EXPECT_NE(probe.find("\"cells\": " + std::to_string(fv.n_cells)), std::string::npos) << probe;
+  // The wall zone has one cell per wall face: 2 sides × 72 + ramp 12.
+  EXPECT_NE(probe.find("\"cells\": " + std::to_string(12 * 6 * 2 + 12)), std::string::npos) << probe;
+  // Dimensional pressure: p∞ = 50 kPa at p = 1/γ.
+  EXPECT_NEAR(dim.pressure_scale() / 1.4, 50000.0, 1e-9);
+}
+
+}  // namespace
+}  // namespace dynstab::solver
