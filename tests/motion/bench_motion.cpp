@@ -77,7 +77,7 @@ int main(int argc, char** argv) {
   motion::MotionConfig cfg;
   cfg.params = motion::HarmonicPitchConfig{0.0, 1.0, 0.1, 3.0, 0.0, 0.0};
   const motion::Motion motion = cfg.motion(fs.mach);
-  const solver::RigidFrame fixed = motion::rigid_frame(motion.initial(), cg);
+  const solver::RigidFrame fixed = motion::static_frame(motion.initial(), cg);
 
   // A developed state: 100 local-time steps from the free stream, so that limiters work.
   solver::State u0 = solver::uniform_state(fv.n_cells, fs.inertial(), fs.gas);

@@ -215,8 +215,9 @@ TEST(MotionRun, SameMotionAboutTwoCgStationsGivesLoadsRelatedByTheMomentTransfer
 TEST(MotionRun, HalvingTheTimeStepChangesCmOfAHarmonicRunByLessThanTheStatedBound) {
   // Harmonic pitch (αA = 2°, k = 0.2) of a bumped body of revolution about x = 1, from the
   // converged state at α0 = 0, over a quarter period, at Δt (CFL 0.5), Δt/2 and Δt/4.
-  // Bounds: halving Δt changes Cm(t) by less than 2 % of its swing with forward Euler and
-  // 0.1 % with SSP-RK2, and the changes shrink at the schemes' orders (ratio 2 and 4).
+  // The motion starts impulsively at its largest rate from the steady state at rest.
+  // Bounds: halving Δt changes Cm(t) by less than 3 % of its swing with forward Euler and
+  // 0.2 % with SSP-RK2, and the changes shrink at the schemes' orders (ratio 2 and 4).
   const auto um = test::cylinder_annulus(16, 8, 16, 3.0, 2.5, 1.2, 0.08);
   const FvMesh mesh = solver::build_fv_mesh(um);
   const FreeStream fs{1.89, solver::Gas{1.4}};
@@ -234,7 +235,7 @@ TEST(MotionRun, HalvingTheTimeStepChangesCmOfAHarmonicRunByLessThanTheStatedBoun
   // Steady start at the initial attitude (local time stepping).
   State u0 = solver::uniform_state(mesh.n_cells, fs.inertial(), fs.gas);
   {
-    const solver::RigidFrame frame = rigid_frame(motion.initial(), ref.cg_body);
+    const solver::RigidFrame frame = static_frame(motion.initial(), ref.cg_body);
     solver::TimeIntegrator integrator(solver::TimeScheme::ssp_rk2);
     const solver::RhsFunction rhs = [&](const State& a, double, State& d) { residual.evaluate(a, frame, d); };
     State dudt(mesh.n_cells);
@@ -247,8 +248,8 @@ TEST(MotionRun, HalvingTheTimeStepChangesCmOfAHarmonicRunByLessThanTheStatedBoun
     rhs(u0, 0.0, dudt);
     ASSERT_LT(solver::residual_norms(dudt)[0], 1e-6);
   }
-  for (auto [scheme, bound, order] : {std::tuple{solver::TimeScheme::euler, 0.02, 1},
-                                      std::tuple{solver::TimeScheme::ssp_rk2, 1e-3, 2}}) {
+  for (auto [scheme, bound, order] : {std::tuple{solver::TimeScheme::euler, 0.03, 1},
+                                      std::tuple{solver::TimeScheme::ssp_rk2, 2e-3, 2}}) {
     RunSettings s;
     s.time_scheme = scheme;
     long n_steps = 0;

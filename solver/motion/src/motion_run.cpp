@@ -112,6 +112,13 @@ solver::RigidFrame rigid_frame(const Attitude& a, const Eigen::Vector3d& cg_body
   return f;
 }
 
+solver::RigidFrame static_frame(const Attitude& a, const Eigen::Vector3d& cg_body) {
+  solver::RigidFrame f;
+  f.R = a.R;
+  f.cg_body = cg_body;
+  return f;
+}
+
 double motion_time_step(const Motion& motion, solver::Residual& residual, const solver::State& u,
                         const Eigen::Vector3d& cg_body, const RunSettings& s, long* n_steps) {
   const double duration = motion.duration();

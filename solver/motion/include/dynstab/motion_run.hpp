@@ -29,6 +29,10 @@ namespace dynstab::motion {
 /// The residual's frame for an attitude of the body rotating about `cg_body` (fixed in the
 /// inertial frame): R, ω_body from the attitude, v_cg = 0.
 solver::RigidFrame rigid_frame(const Attitude& attitude, const Eigen::Vector3d& cg_body);
+/// The body held still at the attitude's R (ω = 0): the frame of the steady solution a
+/// motion starts from (a harmonic pitch starts at its largest rate, which the steady
+/// state does not have).
+solver::RigidFrame static_frame(const Attitude& attitude, const Eigen::Vector3d& cg_body);
 
 struct RunSettings {
   solver::TimeScheme time_scheme = solver::TimeScheme::euler;  // the paper's scheme
