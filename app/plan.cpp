@@ -13,6 +13,8 @@ namespace {
 class SharedTasks {
  public:
   explicit SharedTasks(Pipeline& p) : p_(p) {}
+  /// Output folder of task i (a shared task's folder is its first member's).
+  const std::filesystem::path& dir(int i) const { return p_.tasks()[static_cast<std::size_t>(i)].dir; }
   int add(Task t) {
     auto key = std::make_tuple(t.stage, t.parameters, t.deps);
     auto it = index_.find(key);
@@ -37,7 +39,9 @@ void add_member(SharedTasks& tasks, const Case& c, const std::string& member, St
   const StageFolders folders = StageFolders::single(c.out_dir);
   const int geometry = tasks.add(labelled(geometry_task(c, folders), member));
   if (last == StageName::geometry) return;
-  Task mesh = mesh_task(c, folders);
+  StageFolders mesh_folders = folders;
+  mesh_folders.geometry = tasks.dir(geometry);
+  Task mesh = mesh_task(c, mesh_folders);
   mesh.deps = {geometry};
   tasks.add(labelled(std::move(mesh), member));
   if (last == StageName::mesh) return;
