@@ -1,0 +1,12 @@
+# Fast paths to the same derivatives (issue 7): implicit steady solver, BDF2 dual time
+# stepping, steady rotating frame, time-spectral; all on the solver's residual.
+add_library(dynstab_implicit
+  src/lusgs.cpp
+  src/steady.cpp
+  src/dual_time.cpp)
+add_library(dynstab::implicit ALIAS dynstab_implicit)
+target_include_directories(dynstab_implicit PUBLIC include)
+target_link_libraries(dynstab_implicit
+  PUBLIC dynstab::solver Eigen3::Eigen
+  PRIVATE OpenMP::OpenMP_CXX dynstab_options)
+target_compile_options(dynstab_implicit PRIVATE -fno-math-errno)

@@ -1,0 +1,89 @@
+// Matrix-free LU-SGS smoother (Yoon & Jameson, AIAA J. 26(9), 1988) on the first-order
+// Rusanov-split Jacobian of the finite-volume Euler residual, on a rigidly moving mesh.
+//
+// The implicit pseudo-time step of cell i solves, approximately,
+//   [V_i(1/Δτ_i + a) + ∂R_i/∂U] ΔU = V_i r_i,      r = dU/dt of the solver's residual
+// (the second-order residual on the right, a first-order operator on the left: defect
+// correction; a = 3/(2Δt) in BDF2 dual time, 0 when steady). The operator is that of the
+// first-order flux split about the face's spectral radius λ_f|S_f| (β ≥ 1, Yoon–Jameson's ω):
+//   F_f ≈ ½[F(U_i)·S_ij + F(U_j)·S_ij] − ½βλ_f|S_f| (U_j − U_i),   S_ij out of cell i,
+// F(U)·S the ALE Euler flux through the moving face (volume flux θ = U·S − φ_s, paper
+// Eqs. 2.16–2.18). Since Σ_f S_f = 0 and Σ_f φ_s,f = 0 for every closed cell (the
+// rigid-motion GCL, Eq. 2.19), the diagonal is the scalar
+//   D_i = V_i(1/Δτ_i + a) + ½β Σ_f λ_f|S_f|       (boundary faces: a ghost with ΔU = 0,
+//                                                  the diagonal, approximate linearisation)
+// and the off-diagonal block of neighbour j is ½[A_j(S_ij) − βλ_f|S_f| I], applied
+// matrix-free as the exact Jacobian-vector product A_j ΔU_j of the flux (no 5×5 stored).
+// Cells are swept in their order (FvMesh renumbers them by reverse Cuthill–McKee):
+//   forward   ΔU*_i = D_i⁻¹ [V_i r_i − Σ_{j<i} ½(A_j − βλ) ΔU*_j]
+//   backward  ΔU_i  = ΔU*_i − D_i⁻¹ Σ_{j>i} ½(A_j − βλ) ΔU_j
+// (one symmetric Gauss–Seidel sweep; more sweeps iterate the same splitting). λ_f|S_f| is
+// max over the two cells of |U·S − φ_s| + c|S| (frozen, first order). Cells are swept in
+// fixed blocks of consecutive cells, one block per task, the couplings between blocks taken
+// from the previous sweep: the result does not depend on the number of threads.
+//
+// The operator works in body axes (the metrics' axes): the right-hand side's momentum is
+// turned by Rᵀ, the update back by R; a rotation of the unknowns leaves the scalar diagonal
+// and the flux Jacobian's form unchanged.
+#pragma once
+
+#include <span>
+#include <vector>
+
+#include "dynstab/solver/fv_mesh.hpp"
+#include "dynstab/solver/gas.hpp"
+#include "dynstab/solver/rigid_frame.hpp"
+#include "dynstab/solver/state.hpp"
+
+namespace dynstab::implicit {
+
+using solver::index_t;
+
+struct LuSgsSettings {
+  int sweeps = 1;              // symmetric (forward + backward) sweeps per solve, ≥ 1
+  double dissipation = 1.0;    // β ≥ 1 of the split (diagonal dominance needs β ≥ 1)
+  index_t block_cells = 16384; // cells per block (blocks run concurrently; fixed size, so
+                               // results are independent of the thread count)
+};
+
+class LuSgs {
+ public:
+  LuSgs(const solver::FvMesh& mesh, solver::Gas gas, LuSgsSettings settings = {});
+
+  /// Linearises the operator at state u (momentum in inertial axes) on the mesh placed by
+  /// frame: body-axis state, face spectral radii, their sum per cell. u must be a valid
+  /// state (ρ > 0, p > 0; the residual checks it first).
+  void linearise(const solver::State& u, const solver::RigidFrame& frame);
+
+  /// Σ_f λ_f|S_f| per cell from the last linearise() [n_cells], D²c∞.
+  std::span<const double> wave_sum() const { return wave_sum_; }
+
+  /// du ≈ ΔU solving [V_c(inv_dtau_c + a) + ½βΣλ|S| + off-diagonal] ΔU = V_c r_c: r in
+  /// the residual's dU/dt form, du the increment of the conservative state, both with
+  /// momentum in inertial axes [n_cells]; inv_dtau [n_cells] and a ≥ 0 in c∞/D.
+  void solve(const solver::State& r, std::span<const double> inv_dtau, double a, solver::State& du);
+
+  const LuSgsSettings& settings() const { return settings_; }
+  std::size_t memory_bytes() const;
+
+ private:
+  void half_sweep(index_t block, bool forward, bool first);
+
+  const solver::FvMesh& mesh_;
+  solver::Gas gas_;
+  LuSgsSettings settings_;
+  Eigen::Matrix3d r_ = Eigen::Matrix3d::Identity();  // body → inertial of the last linearise
+  std::vector<double> q_;         // [n_cells × 5] body axes: ρ, u, v, w, ρH = ρE + p
+  std::vector<double> phi_s_;     // [n_interior_faces] grid volume flux φ_s (0 when fixed)
+  std::vector<double> lambda_;    // [n_interior_faces] λ_f|S_f|
+  std::vector<double> wave_sum_;  // [n_cells] Σ_f λ_f|S_f| (interior and boundary)
+  std::vector<double> diag_;      // [n_cells] D_c of the current solve
+  std::vector<double> x_;         // [n_cells × 5] ΔU, body axes
+  std::vector<double> x_old_;     // [n_cells × 5] ΔU at the start of the half-sweep (the
+                                  // values other blocks see)
+  std::vector<double> part_;      // [n_cells × 5] V r minus the off-diagonal terms of the
+                                  // other triangle, from the previous half-sweep
+  std::vector<double> b_;         // [n_cells × 5] V r, body axes
+};
+
+}  // namespace dynstab::implicit

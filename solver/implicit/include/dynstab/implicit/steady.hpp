@@ -1,0 +1,113 @@
+// Implicit pseudo-time iterations and the implicit steady solver (issue 7, DESIGN §4, §8).
+//
+// One pseudo-time iteration on r(u) (the solver's second-order residual, dU/dt form, or any
+// right-hand side with the same Jacobian structure: the dual-time and rotating-frame ones):
+//   1. r = r(u)                                   (defect: second order)
+//   2. linearise LU-SGS at u, Δτ_c = cfl·2V_c/Σ_f λ_f|S_f| (local pseudo-time steps, the
+//      solver's Courant number convention)
+//   3. [V(1/Δτ + a) + J₁] ΔU = V r by LU-SGS      (J₁ first order, a = 3/(2Δt) in dual time)
+//   4. u ← u + θ_c ΔU, θ_c ≤ 1 the largest factor with |Δρ|/ρ, |Δp|/p ≤ max_change
+//      (local under-relaxation; Δp linearised)
+//   5. cfl ← min(cfl_max, growth·cfl)             (the CFL ramp)
+// A step that still leaves a cell with ρ ≤ 0 or p ≤ 0 is undone and retried at a quarter
+// of the Courant number.
+//
+// The steady solver iterates until the L2 density residual has dropped by residual_drop
+// from its first value and no load coefficient has changed by more than loads_tolerance
+// over the last loads_window iterations (both needed), or max_iterations.
+#pragma once
+
+#include <array>
+#include <functional>
+#include <vector>
+
+#include "dynstab/implicit/lusgs.hpp"
+#include "dynstab/solver/loads.hpp"
+#include "dynstab/solver/residual.hpp"
+
+namespace dynstab::implicit {
+
+struct PseudoTimeSettings {
+  double cfl_start = 5.0;     // Courant number of the first iteration
+  double cfl_max = 1.0e4;     // ramp ceiling
+  double cfl_growth = 1.25;   // factor per successful iteration (1: no ramp)
+  double max_change = 0.25;   // largest relative change of ρ and p per cell and iteration
+  LuSgsSettings lusgs;
+};
+
+/// r(u): the right-hand side driven to zero, per unit volume with momentum in inertial
+/// axes (solver::Residual::evaluate's dU/dt form) [n_cells].
+using PseudoRhs = std::function<void(const solver::State& u, solver::State& r)>;
+
+class PseudoTimeIterator {
+ public:
+  PseudoTimeIterator(const solver::FvMesh& mesh, solver::Gas gas, PseudoTimeSettings settings = {});
+
+  /// One iteration (steps 1–5 of the header) on the mesh placed by `frame` (the frame the
+  /// Jacobian's grid fluxes come from), with extra diagonal a ≥ 0 (c∞/D). Returns the L2
+  /// norms of r(u) before the update (solver::residual_norms); r(u) is left in residual().
+  /// Throws what rhs throws, and solver::BadStateError when no Courant number above
+  /// 1e-6·cfl_start gives a valid state.
+  std::array<double, 5> iterate(solver::State& u, const solver::RigidFrame& frame, const PseudoRhs& rhs, double a);
+
+  double cfl() const { return cfl_; }
+  void set_cfl(double cfl) { cfl_ = cfl; }
+  const solver::State& residual() const { return r_; }
+  const PseudoTimeSettings& settings() const { return settings_; }
+  LuSgs& smoother() { return lusgs_; }
+  std::size_t memory_bytes() const { return lusgs_.memory_bytes() + r_.memory_bytes() + du_.memory_bytes(); }
+
+ private:
+  const solver::FvMesh& mesh_;
+  solver::Gas gas_;
+  PseudoTimeSettings settings_;
+  LuSgs lusgs_;
+  double cfl_;
+  solver::State r_, du_;
+  std::vector<double> inv_dtau_;  // [n_cells]
+};
+
+struct SteadySettings {
+  PseudoTimeSettings pseudo;
+  int max_iterations = 1000;
+  double residual_drop = 1.0e-8;   // L2 density residual relative to the first iteration's
+  double loads_tolerance = 1.0e-6; // largest change of CA..Cn over the last loads_window
+  int loads_window = 10;           // iterations
+};
+
+/// What on_iteration sees after each iteration (and its residual before the update).
+struct SteadyIteration {
+  int iteration = 0;                  // 1-based
+  double cfl = 0.0;                   // Courant number used
+  std::array<double, 5> residual{};   // L2 norms of r(u) before the update
+  double residual_drop = 1.0;         // density norm / first density norm
+  double loads_change = 0.0;          // max - min of any coefficient over the window
+  solver::Coefficients coefficients{};  // after the update
+};
+
+struct SteadyResult {
+  int iterations = 0;
+  bool converged = false;
+  double residual_drop = 1.0;
+  double loads_change = 0.0;
+  solver::Loads loads;   // of the final state
+  double wall_s = 0.0;
+};
+
+/// Converges u (in place) to a steady state of residual on the mesh fixed at `frame`
+/// (the steady start of a motion at its initial attitude). Loads about ref.
+SteadyResult solve_steady(solver::Residual& residual, solver::State& u, const solver::RigidFrame& frame,
+                          const solver::LoadReference& ref, const SteadySettings& settings,
+                          const std::function<void(const SteadyIteration&)>& on_iteration = {});
+
+/// The same for any right-hand side with the residual's Jacobian structure (e.g. the
+/// rotating-frame residual); `frame` places the mesh for the Jacobian's grid fluxes.
+SteadyResult solve_steady(const solver::FvMesh& mesh, const solver::FreeStream& free_stream, const PseudoRhs& rhs,
+                          solver::State& u, const solver::RigidFrame& frame, const solver::LoadReference& ref,
+                          const SteadySettings& settings,
+                          const std::function<void(const SteadyIteration&)>& on_iteration = {});
+
+/// max − min of each coefficient over a window of coefficient sets, the largest of them.
+double coefficient_spread(const std::vector<solver::Coefficients>& window);
+
+}  // namespace dynstab::implicit

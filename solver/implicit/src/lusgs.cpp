@@ -1,0 +1,199 @@
+// Matrix-free LU-SGS on the first-order Rusanov-split Jacobian (dynstab/implicit/lusgs.hpp).
+#include "dynstab/implicit/lusgs.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "dynstab/errors.hpp"
+#include "parallel_tasks.hpp"
+
+namespace dynstab::implicit {
+
+namespace {
+
+constexpr std::size_t sz(index_t i) { return static_cast<std::size_t>(i); }
+
+// out = ½[A(q; S, φ_s) d − βλ d]: the off-diagonal block of a neighbour with state q
+// (ρ, u, v, w, ρH; body axes), applied to its increment d. A = ∂(F·S)/∂U of the ALE flux
+// F·S = [ρθ, ρUθ + pS, ρHθ + pφ_s], θ = U·S − φ_s (Eqs. 2.16–2.18), exactly:
+//   ΔU_vel = (Δm − UΔρ)/ρ,  Δθ = ΔU_vel·S,  Δp = (γ−1)(ΔE − U·Δm + ½|U|²Δρ)
+//   Δ(ρθ) = Δm·S − φ_sΔρ,  Δ(ρUθ + pS) = Δm θ + ρU Δθ + Δp S,
+//   Δ(ρHθ + pφ_s) = (ΔE + Δp)θ + ρH Δθ + Δp φ_s.
+inline void off_diagonal(const double* q, double sx, double sy, double sz_, double phi, double beta_lambda,
+                         const double* d, double gm1, double* out) {
+  const double rho = q[0], u = q[1], v = q[2], w = q[3], rh = q[4];
+  const double inv = 1.0 / rho;
+  const double theta = u * sx + v * sy + w * sz_ - phi;
+  const double du = (d[1] - u * d[0]) * inv, dv = (d[2] - v * d[0]) * inv, dw = (d[3] - w * d[0]) * inv;
+  const double dtheta = du * sx + dv * sy + dw * sz_;
+  const double dp = gm1 * (d[4] - (u * d[1] + v * d[2] + w * d[3]) + 0.5 * (u * u + v * v + w * w) * d[0]);
+  out[0] = 0.5 * (d[1] * sx + d[2] * sy + d[3] * sz_ - phi * d[0] - beta_lambda * d[0]);
+  out[1] = 0.5 * (d[1] * theta + rho * u * dtheta + dp * sx - beta_lambda * d[1]);
+  out[2] = 0.5 * (d[2] * theta + rho * v * dtheta + dp * sy - beta_lambda * d[2]);
+  out[3] = 0.5 * (d[3] * theta + rho * w * dtheta + dp * sz_ - beta_lambda * d[3]);
+  out[4] = 0.5 * ((d[4] + dp) * theta + rh * dtheta + dp * phi - beta_lambda * d[4]);
+}
+
+// |U·S − φ_s| + c|S| of a cell state q (ρ, u, v, w, ρH).
+inline double spectral_radius(const double* q, double sx, double sy, double sz_, double mag, double phi,
+                              double gm1) {
+  const double u = q[1], v = q[2], w = q[3];
+  const double c2 = gm1 * (q[4] / q[0] - 0.5 * (u * u + v * v + w * w));
+  return std::abs(u * sx + v * sy + w * sz_ - phi) + std::sqrt(std::max(c2, 0.0)) * mag;
+}
+
+}  // namespace
+
+LuSgs::LuSgs(const solver::FvMesh& mesh, solver::Gas gas, LuSgsSettings settings)
+    : mesh_(mesh), gas_(gas), settings_(settings) {
+  if (settings_.sweeps < 1) throw InputError("implicit: LU-SGS sweeps must be >= 1, got " + std::to_string(settings_.sweeps));
+  if (!(settings_.dissipation >= 1.0))
+    throw InputError("implicit: LU-SGS dissipation factor must be >= 1, got " + std::to_string(settings_.dissipation));
+  if (settings_.block_cells < 1) throw InputError("implicit: LU-SGS block size must be >= 1");
+  const std::size_t n = sz(mesh_.n_cells);
+  q_.assign(n * 5, 0.0);
+  phi_s_.assign(sz(mesh_.n_faces), 0.0);
+  lambda_.assign(sz(mesh_.n_faces), 0.0);
+  wave_sum_.assign(n, 0.0);
+  diag_.assign(n, 0.0);
+  x_.assign(n * 5, 0.0);
+  x_old_.assign(n * 5, 0.0);
+  part_.assign(n * 5, 0.0);
+  b_.assign(n * 5, 0.0);
+}
+
+std::size_t LuSgs::memory_bytes() const {
+  return (q_.capacity() + phi_s_.capacity() + lambda_.capacity() + wave_sum_.capacity() + diag_.capacity() +
+          x_.capacity() + x_old_.capacity() + part_.capacity() + b_.capacity()) *
+         sizeof(double);
+}
+
+void LuSgs::linearise(const solver::State& u, const solver::RigidFrame& frame) {
+  if (u.size() != mesh_.n_cells)
+    throw InputError("implicit: state has " + std::to_string(u.size()) + " cells, mesh " + std::to_string(mesh_.n_cells));
+  r_ = frame.R;
+  const Eigen::Matrix3d rt = frame.R.transpose();
+  const double gm1 = gas_.gamma - 1.0;
+  // 1. Body-axis primitive record per cell.
+  solver::parallel_for(mesh_.n_cells, [&](index_t c) {
+    const std::size_t i = sz(c);
+    const double rho = u.rho[i], inv = 1.0 / rho;
+    const Eigen::Vector3d m = rt * Eigen::Vector3d(u.mx[i], u.my[i], u.mz[i]);
+    const double p = gm1 * (u.energy[i] - 0.5 * m.squaredNorm() * inv);
+    double* q = &q_[i * 5];
+    q[0] = rho, q[1] = m.x() * inv, q[2] = m.y() * inv, q[3] = m.z() * inv, q[4] = u.energy[i] + p;
+  });
+  // 2. Grid volume flux φ_s = v_o·S + ω·G (exact rigid motion) and λ_f|S_f| per face.
+  const bool moving = frame.moving();
+  const Eigen::Vector3d vo = frame.origin_velocity_body();
+  const Eigen::Vector3d om = frame.omega_body;
+  const index_t ni = mesh_.n_interior_faces;
+  solver::parallel_for(mesh_.n_faces, [&](index_t fi) {
+    const std::size_t f = sz(fi);
+    const double sx = mesh_.sx[f], sy = mesh_.sy[f], s_z = mesh_.sz[f];
+    const double mag = std::sqrt(sx * sx + sy * sy + s_z * s_z);
+    const double phi = moving ? vo.x() * sx + vo.y() * sy + vo.z() * s_z + om.x() * mesh_.gx[f] +
+                                    om.y() * mesh_.gy[f] + om.z() * mesh_.gz[f]
+                              : 0.0;
+    phi_s_[f] = phi;
+    double lam = spectral_radius(&q_[sz(mesh_.owner[f]) * 5], sx, sy, s_z, mag, phi, gm1);
+    if (fi < ni) lam = std::max(lam, spectral_radius(&q_[sz(mesh_.neighbour[f]) * 5], sx, sy, s_z, mag, phi, gm1));
+    lambda_[f] = lam;
+  });
+  // 3. Σ_f λ_f|S_f| per cell (gather, no atomics).
+  solver::parallel_for(mesh_.n_cells, [&](index_t c) {
+    double s = 0.0;
+    for (index_t e = mesh_.cell_face_offsets[sz(c)]; e < mesh_.cell_face_offsets[sz(c) + 1]; ++e) {
+      const index_t ef = mesh_.cell_faces[sz(e)];
+      s += lambda_[sz(ef >= 0 ? ef : ~ef)];
+    }
+    wave_sum_[sz(c)] = s;
+  });
+}
+
+// One half-sweep over the cells of block `block`: forward (ascending, computes the lower
+// triangle's terms, reuses the upper ones of the last backward half-sweep) or backward.
+// Neighbours in other blocks contribute with their increments at the start of the
+// half-sweep (x_old_), which is zero in the first forward half-sweep.
+void LuSgs::half_sweep(index_t block, bool forward, bool first) {
+  const index_t bs = settings_.block_cells;
+  const index_t begin = block * bs, end = std::min(mesh_.n_cells, begin + bs);
+  const index_t ni = mesh_.n_interior_faces;
+  const double gm1 = gas_.gamma - 1.0;
+  const double beta = settings_.dissipation;
+  const index_t* off = mesh_.cell_face_offsets.data();
+  const index_t* cf = mesh_.cell_faces.data();
+  const index_t n = end - begin;
+  for (index_t k = 0; k < n; ++k) {
+    const index_t i = forward ? begin + k : end - 1 - k;
+    double tri[5] = {0, 0, 0, 0, 0}, cross[5] = {0, 0, 0, 0, 0}, o[5];
+    for (index_t e = off[i]; e < off[i + 1]; ++e) {
+      const index_t ef = cf[e];
+      const index_t f = ef >= 0 ? ef : ~ef;
+      if (f >= ni) continue;  // boundary face: ghost increment zero
+      const index_t j = ef >= 0 ? mesh_.neighbour[sz(f)] : mesh_.owner[sz(f)];
+      const bool in_block = j >= begin && j < end;
+      const bool lower = j < i;
+      double* acc;
+      const double* d;
+      if (in_block) {
+        if (lower != forward) continue;  // the other triangle: from part_
+        acc = tri;
+        d = &x_[sz(j) * 5];
+      } else {
+        if (first && forward) continue;  // x_old_ = 0
+        acc = cross;
+        d = &x_old_[sz(j) * 5];
+      }
+      const double sgn = ef >= 0 ? 1.0 : -1.0;  // S_ij out of cell i
+      off_diagonal(&q_[sz(j) * 5], sgn * mesh_.sx[sz(f)], sgn * mesh_.sy[sz(f)], sgn * mesh_.sz[sz(f)],
+                   sgn * phi_s_[sz(f)], beta * lambda_[sz(f)], d, gm1, o);
+      for (int v = 0; v < 5; ++v) acc[v] += o[v];
+    }
+    const std::size_t ii = sz(i) * 5;
+    const double inv_d = 1.0 / diag_[sz(i)];
+    for (int v = 0; v < 5; ++v) {
+      const double other = (first && forward) ? 0.0 : part_[ii + sz(v)];
+      x_[ii + sz(v)] = (b_[ii + sz(v)] - tri[v] - other - cross[v]) * inv_d;
+      part_[ii + sz(v)] = tri[v];
+    }
+  }
+}
+
+void LuSgs::solve(const solver::State& r, std::span<const double> inv_dtau, double a, solver::State& du) {
+  const index_t n = mesh_.n_cells;
+  if (r.size() != n || inv_dtau.size() != sz(n))
+    throw InputError("implicit: LU-SGS right-hand side or time steps do not match the mesh");
+  if (du.size() != n) du.resize(n);
+  const Eigen::Matrix3d rt = r_.transpose();
+  const double half_beta = 0.5 * settings_.dissipation;
+  // 1. b = V r in body axes, D = V(1/Δτ + a) + ½βΣλ|S|.
+  solver::parallel_for(n, [&](index_t c) {
+    const std::size_t i = sz(c);
+    const double v = mesh_.volume[i];
+    const Eigen::Vector3d m = rt * Eigen::Vector3d(r.mx[i], r.my[i], r.mz[i]);
+    double* b = &b_[i * 5];
+    b[0] = v * r.rho[i], b[1] = v * m.x(), b[2] = v * m.y(), b[3] = v * m.z(), b[4] = v * r.energy[i];
+    diag_[i] = v * (inv_dtau[i] + a) + half_beta * wave_sum_[i];
+  });
+  // 2. Symmetric Gauss–Seidel sweeps, blocks concurrently.
+  const index_t bs = settings_.block_cells;
+  const index_t n_blocks = (n + bs - 1) / bs;
+  const bool several = n_blocks > 1;
+  for (int s = 0; s < settings_.sweeps; ++s) {
+    for (const bool forward : {true, false}) {
+      const bool first = s == 0 && forward;
+      if (several && !first) std::copy(x_.begin(), x_.end(), x_old_.begin());
+      parallel_tasks(n_blocks, [&](index_t b) { half_sweep(b, forward, first); });
+    }
+  }
+  // 3. Back to inertial axes.
+  solver::parallel_for(n, [&](index_t c) {
+    const std::size_t i = sz(c);
+    const double* x = &x_[i * 5];
+    const Eigen::Vector3d m = r_ * Eigen::Vector3d(x[1], x[2], x[3]);
+    du.rho[i] = x[0], du.mx[i] = m.x(), du.my[i] = m.y(), du.mz[i] = m.z(), du.energy[i] = x[4];
+  });
+}
+
+}  // namespace dynstab::implicit

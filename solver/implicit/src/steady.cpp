@@ -1,0 +1,150 @@
+// Implicit pseudo-time iterations and the steady solver (dynstab/implicit/steady.hpp).
+#include "dynstab/implicit/steady.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "dynstab/errors.hpp"
+
+namespace dynstab::implicit {
+
+namespace {
+
+constexpr std::size_t sz(index_t i) { return static_cast<std::size_t>(i); }
+using Clock = std::chrono::steady_clock;
+
+}  // namespace
+
+PseudoTimeIterator::PseudoTimeIterator(const solver::FvMesh& mesh, solver::Gas gas, PseudoTimeSettings settings)
+    : mesh_(mesh), gas_(gas), settings_(settings), lusgs_(mesh, gas, settings.lusgs), cfl_(settings.cfl_start),
+      r_(mesh.n_cells), du_(mesh.n_cells), inv_dtau_(sz(mesh.n_cells), 0.0) {
+  if (!(settings_.cfl_start > 0.0) || !(settings_.cfl_max >= settings_.cfl_start))
+    throw InputError("implicit: need 0 < cfl_start <= cfl_max, got " + std::to_string(settings_.cfl_start) + ", " +
+                     std::to_string(settings_.cfl_max));
+  if (!(settings_.cfl_growth >= 1.0))
+    throw InputError("implicit: cfl_growth must be >= 1, got " + std::to_string(settings_.cfl_growth));
+  if (!(settings_.max_change > 0.0))
+    throw InputError("implicit: max_change must be > 0, got " + std::to_string(settings_.max_change));
+}
+
+std::array<double, 5> PseudoTimeIterator::iterate(solver::State& u, const solver::RigidFrame& frame,
+                                                  const PseudoRhs& rhs, double a) {
+  const index_t n = mesh_.n_cells;
+  // 1. The defect.
+  rhs(u, r_);
+  const std::array<double, 5> norms = solver::residual_norms(r_);
+  // 2. The first-order operator at u.
+  lusgs_.linearise(u, frame);
+  const auto ws = lusgs_.wave_sum();
+  const double gm1 = gas_.gamma - 1.0;
+  const double mc = settings_.max_change;
+  for (;;) {
+    // 3. Local pseudo-time steps and the LU-SGS solve.
+    const double cfl = cfl_;
+    solver::parallel_for(n, [&](index_t c) { inv_dtau_[sz(c)] = ws[sz(c)] / (2.0 * cfl * mesh_.volume[sz(c)]); });
+    lusgs_.solve(r_, inv_dtau_, a, du_);
+    // 4. Local under-relaxation θ_c, then the new state, written only if every cell is valid.
+    auto theta_of = [&](std::size_t i) {
+      const double rho = u.rho[i], inv = 1.0 / rho;
+      const double ux = u.mx[i] * inv, uy = u.my[i] * inv, uz = u.mz[i] * inv;
+      const double p = gm1 * (u.energy[i] - 0.5 * rho * (ux * ux + uy * uy + uz * uz));
+      const double drho = du_.rho[i];
+      const double dp = gm1 * (du_.energy[i] - (ux * du_.mx[i] + uy * du_.my[i] + uz * du_.mz[i]) +
+                               0.5 * (ux * ux + uy * uy + uz * uz) * drho);
+      double theta = 1.0;
+      if (std::abs(drho) > mc * rho) theta = std::min(theta, mc * rho / std::abs(drho));
+      if (std::abs(dp) > mc * p) theta = std::min(theta, mc * p / std::abs(dp));
+      return theta;
+    };
+    const double bad = solver::parallel_min(n, [&](index_t c) {
+      const std::size_t i = sz(c);
+      const double th = theta_of(i);
+      const double rho = u.rho[i] + th * du_.rho[i];
+      const double mx = u.mx[i] + th * du_.mx[i], my = u.my[i] + th * du_.my[i], mz = u.mz[i] + th * du_.mz[i];
+      const double p = gas_.pressure(rho, mx, my, mz, u.energy[i] + th * du_.energy[i]);
+      return (rho > 0.0 && p > 0.0) ? std::numeric_limits<double>::infinity() : static_cast<double>(c);
+    });
+    if (bad == std::numeric_limits<double>::infinity()) {
+      solver::parallel_for(n, [&](index_t c) {
+        const std::size_t i = sz(c);
+        const double th = theta_of(i);
+        u.rho[i] += th * du_.rho[i];
+        u.mx[i] += th * du_.mx[i];
+        u.my[i] += th * du_.my[i];
+        u.mz[i] += th * du_.mz[i];
+        u.energy[i] += th * du_.energy[i];
+      });
+      // 5. The CFL ramp.
+      cfl_ = std::min(settings_.cfl_max, cfl_ * settings_.cfl_growth);
+      return norms;
+    }
+    cfl_ *= 0.25;
+    if (cfl_ < 1e-6 * settings_.cfl_start) {
+      const std::size_t i = static_cast<std::size_t>(bad);
+      const index_t orig = mesh_.cell_from_mesh[i];
+      const solver::Primitive q = u.primitive(static_cast<index_t>(i), gas_);
+      throw solver::BadStateError("implicit: no pseudo-time step keeps cell " + std::to_string(orig) + " at (" +
+                                      std::to_string(mesh_.cx[i]) + ", " + std::to_string(mesh_.cy[i]) + ", " +
+                                      std::to_string(mesh_.cz[i]) + ") valid",
+                                  orig, q.rho, q.p);
+    }
+  }
+}
+
+double coefficient_spread(const std::vector<solver::Coefficients>& window) {
+  double spread = 0.0;
+  if (window.empty()) return spread;
+  for (std::size_t k = 0; k < window.front().size(); ++k) {
+    double lo = window.front()[k], hi = lo;
+    for (const auto& c : window) lo = std::min(lo, c[k]), hi = std::max(hi, c[k]);
+    spread = std::max(spread, hi - lo);
+  }
+  return spread;
+}
+
+SteadyResult solve_steady(const solver::FvMesh& mesh, const solver::FreeStream& free_stream, const PseudoRhs& rhs,
+                          solver::State& u, const solver::RigidFrame& frame, const solver::LoadReference& ref,
+                          const SteadySettings& s, const std::function<void(const SteadyIteration&)>& on_iteration) {
+  if (s.max_iterations < 1) throw InputError("implicit: steady max_iterations must be >= 1");
+  if (s.loads_window < 2) throw InputError("implicit: steady loads_window must be >= 2");
+  const auto t0 = Clock::now();
+  PseudoTimeIterator it(mesh, free_stream.gas, s.pseudo);
+  SteadyResult res;
+  std::vector<solver::Coefficients> window;
+  double r0 = 0.0;
+  for (int k = 1; k <= s.max_iterations; ++k) {
+    SteadyIteration rec;
+    rec.iteration = k;
+    rec.cfl = it.cfl();
+    rec.residual = it.iterate(u, frame, rhs, 0.0);
+    if (k == 1) r0 = rec.residual[0];
+    rec.residual_drop = r0 > 0.0 ? rec.residual[0] / r0 : 0.0;
+    res.loads = solver::integrate_loads(mesh, u, free_stream, ref);
+    rec.coefficients = res.loads.total.coefficients;
+    window.push_back(rec.coefficients);
+    if (window.size() > static_cast<std::size_t>(s.loads_window)) window.erase(window.begin());
+    const bool full = window.size() == static_cast<std::size_t>(s.loads_window);
+    rec.loads_change = full ? coefficient_spread(window) : std::numeric_limits<double>::infinity();
+    res.iterations = k;
+    res.residual_drop = rec.residual_drop;
+    res.loads_change = rec.loads_change;
+    if (on_iteration) on_iteration(rec);
+    if (rec.residual_drop <= s.residual_drop && rec.loads_change <= s.loads_tolerance) {
+      res.converged = true;
+      break;
+    }
+  }
+  res.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  return res;
+}
+
+SteadyResult solve_steady(solver::Residual& residual, solver::State& u, const solver::RigidFrame& frame,
+                          const solver::LoadReference& ref, const SteadySettings& settings,
+                          const std::function<void(const SteadyIteration&)>& on_iteration) {
+  const PseudoRhs rhs = [&](const solver::State& v, solver::State& r) { residual.evaluate(v, frame, r); };
+  return solve_steady(residual.mesh(), residual.free_stream(), rhs, u, frame, ref, settings, on_iteration);
+}
+
+}  // namespace dynstab::implicit

@@ -1,0 +1,9 @@
+# Fast-path tests (issue 7): each fast path against the explicit time-accurate reference.
+dynstab_add_test(test_implicit_verification LABELS verification
+  SOURCES test_steady.cpp test_dual_time.cpp
+  LIBS dynstab::implicit)
+target_include_directories(test_implicit_verification PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+dynstab_add_test(test_implicit_unit LABELS unit
+  SOURCES test_lusgs.cpp
+  LIBS dynstab::implicit OpenMP::OpenMP_CXX)
+target_include_directories(test_implicit_unit PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
