@@ -3,7 +3,8 @@
 add_library(dynstab_implicit
   src/lusgs.cpp
   src/steady.cpp
-  src/dual_time.cpp)
+  src/dual_time.cpp
+  src/rotating_frame.cpp)
 add_library(dynstab::implicit ALIAS dynstab_implicit)
 target_include_directories(dynstab_implicit PUBLIC include)
 target_link_libraries(dynstab_implicit
