@@ -35,15 +35,20 @@ Residual::Residual(const FvMesh& mesh, const FreeStream& free_stream, Scheme sch
     throw InputError("solver: " + std::to_string(patch_bc_.size()) + " boundary conditions given for " +
                      std::to_string(mesh_.patches.size()) + " patches");
   prim_.assign(sz(mesh_.n_cells) * n_prim, 0.0);
+  for (index_t c = 0; c < mesh_.n_cells; ++c) {
+    double* q = &prim_[sz(c) * n_prim];
+    q[5] = mesh_.cx[sz(c)], q[6] = mesh_.cy[sz(c)], q[7] = mesh_.cz[sz(c)];
+  }
   grad_.assign(sz(mesh_.n_cells) * n_grad, 0.0f);
   bstate_.assign(sz(mesh_.n_boundary_faces()) * 5, 0.0);
-  flux_.assign(sz(mesh_.n_faces) * 6, 0.0);
+  flux_.assign(sz(mesh_.n_faces) * n_flux, 0.0);
+  wave_.assign(sz(mesh_.n_faces), 0.0f);
   wave_sum_.assign(sz(mesh_.n_cells), 0.0);
 }
 
 std::size_t Residual::memory_bytes() const {
   return (prim_.capacity() + bstate_.capacity() + flux_.capacity() + wave_sum_.capacity()) * sizeof(double) +
-         grad_.capacity() * sizeof(float);
+         (grad_.capacity() + wave_.capacity()) * sizeof(float);
 }
 
 Primitive Residual::boundary_state(index_t b) const {
@@ -182,10 +187,10 @@ void Residual::interior_faces(const Eigen::Vector3d& vo, const Eigen::Vector3d& 
   const double* w = mesh_.weight.data();
   const double *sx = mesh_.sx.data(), *sy = mesh_.sy.data(), *szv = mesh_.sz.data();
   const double *gx = mesh_.gx.data(), *gy = mesh_.gy.data(), *gz = mesh_.gz.data();
-  const double *cx = mesh_.cx.data(), *cy = mesh_.cy.data(), *cz = mesh_.cz.data();
   const double* cell = prim_.data();
   const float* grad = grad_.data();
   double* out = flux_.data();
+  float* wave = wave_.data();
   const double vox = vo.x(), voy = vo.y(), voz = vo.z(), omx = om.x(), omy = om.y(), omz = om.z();
   parallel_for(mesh_.n_interior_faces, [&](index_t fi) {
     const std::size_t f = sz(fi);
@@ -200,7 +205,7 @@ void Residual::interior_faces(const Eigen::Vector3d& vo, const Eigen::Vector3d& 
     } else {
       const float* gp = grad + o * n_grad;
       const float* gn = grad + n * n_grad;
-      const double dx = cx[n] - cx[o], dy = cy[n] - cy[o], dz = cz[n] - cz[o];
+      const double dx = qn[5] - qp[5], dy = qn[6] - qp[6], dz = qn[7] - qp[7];
       for (int k = 0; k < 5; ++k) {
         const double delta = qn[k] - qp[k];
         const double dp = dx * gp[3 * k] + dy * gp[3 * k + 1] + dz * gp[3 * k + 2];
@@ -218,9 +223,9 @@ void Residual::interior_faces(const Eigen::Vector3d& vo, const Eigen::Vector3d& 
     if constexpr (Moving) phi_s = vox * s0 + voy * s1 + voz * s2 + omx * gx[f] + omy * gy[f] + omz * gz[f];
     // T = c² in solver units, so c = √T.
     const FaceFlux ff = flux_central_upwind<FluxTag>(l, r, std::sqrt(lv[4]), std::sqrt(rv[4]), s0, s1, s2, mag, phi_s, g);
-    double* o6 = out + f * 6;
-    o6[0] = ff.mass, o6[1] = ff.mom_x, o6[2] = ff.mom_y, o6[3] = ff.mom_z, o6[4] = ff.energy;
-    o6[5] = ff.wave_area;
+    double* o5 = out + f * n_flux;
+    o5[0] = ff.mass, o5[1] = ff.mom_x, o5[2] = ff.mom_y, o5[3] = ff.mom_z, o5[4] = ff.energy;
+    wave[f] = static_cast<float>(ff.wave_area);
   });
 }
 
@@ -240,14 +245,14 @@ void Residual::boundary_faces(const Eigen::Vector3d& vo, const Eigen::Vector3d& 
                                   : 0.0;
       const double* q = &bstate_[(f - sz(ni)) * 5];
       const Primitive b{q[0], q[1], q[2], q[3], q[0] * q[4] / g};
-      double* o6 = &flux_[f * 6];
+      double* o5 = &flux_[f * n_flux];
       if (wall) {
-        o6[0] = 0.0, o6[1] = b.p * s0, o6[2] = b.p * s1, o6[3] = b.p * s2, o6[4] = b.p * phi_s;
-        o6[5] = std::sqrt(q[4]) * mag;
+        o5[0] = 0.0, o5[1] = b.p * s0, o5[2] = b.p * s1, o5[3] = b.p * s2, o5[4] = b.p * phi_s;
+        wave_[f] = static_cast<float>(std::sqrt(q[4]) * mag);
       } else {
         const FaceFlux ff = flux_euler_area(b, s0, s1, s2, mag, phi_s, g);
-        o6[0] = ff.mass, o6[1] = ff.mom_x, o6[2] = ff.mom_y, o6[3] = ff.mom_z, o6[4] = ff.energy;
-        o6[5] = ff.wave_area;
+        o5[0] = ff.mass, o5[1] = ff.mom_x, o5[2] = ff.mom_y, o5[3] = ff.mom_z, o5[4] = ff.energy;
+        wave_[f] = static_cast<float>(ff.wave_area);
       }
     });
   }
@@ -258,6 +263,7 @@ void Residual::gather(const Eigen::Matrix3d& rm, State& dudt) {
   const index_t* off = mesh_.cell_face_offsets.data();
   const index_t* cf = mesh_.cell_faces.data();
   const double* fl = flux_.data();
+  const float* wv = wave_.data();
   const double r00 = rm(0, 0), r01 = rm(0, 1), r02 = rm(0, 2), r10 = rm(1, 0), r11 = rm(1, 1),
                r12 = rm(1, 2), r20 = rm(2, 0), r21 = rm(2, 1), r22 = rm(2, 2);
   double *drho = dudt.rho.data(), *dmx = dudt.mx.data(), *dmy = dudt.my.data(), *dmz = dudt.mz.data(),
@@ -268,11 +274,11 @@ void Residual::gather(const Eigen::Matrix3d& rm, State& dudt) {
     for (index_t e = off[c]; e < off[c + 1]; ++e) {
       const index_t ef = cf[e];
       if (ef >= 0) {
-        const double* q = fl + sz(ef) * 6;
-        a0 += q[0], a1 += q[1], a2 += q[2], a3 += q[3], a4 += q[4], a5 += q[5];
+        const double* q = fl + sz(ef) * n_flux;
+        a0 += q[0], a1 += q[1], a2 += q[2], a3 += q[3], a4 += q[4], a5 += wv[ef];
       } else {
-        const double* q = fl + sz(~ef) * 6;
-        a0 -= q[0], a1 -= q[1], a2 -= q[2], a3 -= q[3], a4 -= q[4], a5 += q[5];
+        const double* q = fl + sz(~ef) * n_flux;
+        a0 -= q[0], a1 -= q[1], a2 -= q[2], a3 -= q[3], a4 -= q[4], a5 += wv[~ef];
       }
     }
     const std::size_t i = sz(c);

@@ -14,6 +14,7 @@
 // No atomics; the result is bitwise the same for any number of threads.
 #pragma once
 
+#include <new>
 #include <span>
 #include <string>
 #include <vector>
@@ -27,6 +28,19 @@
 #include "dynstab/solver/state.hpp"
 
 namespace dynstab::solver {
+
+/// Allocator of 64-byte aligned blocks (a cell record starts on a cache line).
+template <class T>
+struct CacheAligned {
+  using value_type = T;
+  CacheAligned() = default;
+  template <class U>
+  CacheAligned(const CacheAligned<U>&) {}
+  T* allocate(std::size_t n) { return static_cast<T*>(::operator new(n * sizeof(T), std::align_val_t{64})); }
+  void deallocate(T* p, std::size_t) { ::operator delete(p, std::align_val_t{64}); }
+  template <class U>
+  bool operator==(const CacheAligned<U>&) const { return true; }
+};
 
 /// Spatial scheme: numerical flux and limiter, chosen by name when the case is read.
 struct Scheme {
@@ -86,8 +100,10 @@ class Residual {
   std::size_t memory_bytes() const;
 
  private:
-  static constexpr int n_prim = 5;   // per cell: ρ, u, v, w (body axes), T
+  static constexpr int n_prim = 8;   // per cell: ρ, u, v, w (body axes), T, then the
+                                     // centroid x, y, z (one cache line per cell)
   static constexpr int n_grad = 16;  // per cell: ∇ρ, ∇u, ∇v, ∇w, ∇T (x, y, z each), 1 pad
+  static constexpr int n_flux = 5;   // per face: mass, momentum (body axes), energy
 
   void primitives(const State& u, const Eigen::Matrix3d& rt);
   void boundary_states(const Primitive& inf_body, const Eigen::Vector3d& vo, const Eigen::Vector3d& omega, bool moving);
@@ -105,10 +121,11 @@ class Residual {
   // cells at once. Gradients are stored in single precision: they only enter the limiter
   // ratio r and the limited increment (Eqs. 2.11–2.12); every flux is summed in double, so
   // conservation, free-stream preservation and determinism are unaffected.
-  std::vector<double> prim_;      // [n_cells × n_prim]
-  std::vector<float> grad_;       // [n_cells × n_grad]
+  std::vector<double, CacheAligned<double>> prim_;  // [n_cells × n_prim]
+  std::vector<float, CacheAligned<float>> grad_;     // [n_cells × n_grad]
   std::vector<double> bstate_;    // [n_boundary_faces × 5] ρ, u, v, w (body), T
-  std::vector<double> flux_;      // [n_faces × 6] mass, momentum (body), energy, λ|S|
+  std::vector<double> flux_;      // [n_faces × n_flux]
+  std::vector<float> wave_;       // [n_faces] λ|S| (for Δt only: single precision)
   std::vector<double> wave_sum_;  // [n_cells]
   ResidualTimings timings_;
 };
