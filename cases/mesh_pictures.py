@@ -16,8 +16,10 @@ gnuplot (this machine's VTK cannot render off screen):
 Usage: /usr/bin/python3 cases/mesh_pictures.py runs/X/mesh.cgns OUT_DIR
 """
 import os
+import shutil
 import subprocess
 import sys
+import tempfile
 
 from vtkmodules.vtkCommonDataModel import vtkCompositeDataSet, vtkDataSet, vtkMultiBlockDataSet, vtkPlane
 from vtkmodules.vtkFiltersCore import vtkCutter
@@ -92,8 +94,7 @@ def main():
     reader.Update()
     found = []
     blocks(reader.GetOutput(), "", found)
-    data = os.path.join(out, "mesh_data")
-    os.makedirs(data, exist_ok=True)
+    data = tempfile.mkdtemp(prefix="mesh_pictures_")
     walls = []
     volume = None
     for name, ds, is_patch in found:
@@ -112,7 +113,7 @@ def main():
         f"'{p}' with polygons fc rgb '{COLOURS.get(n, FIN_COLOUR)}' notitle"
         for n, p in walls)
     gp = f"""
-set terminal pngcairo size 1800,1100 font ',16'
+set terminal pngcairo size 1400,860 font ',13'
 set output '{out}/mesh_surface.png'
 unset border; unset tics; unset key
 set view equal xyz
@@ -128,7 +129,7 @@ set title 'fins: wedge faces, flat tip, rounded leading edge, trailing edge at t
 splot [8.2:10.05][-1.6:1.6][-1.6:1.6] {surface}
 
 reset
-set terminal pngcairo size 1800,1000 font ',16'
+set terminal pngcairo size 1400,780 font ',13'
 set size ratio -1
 set xlabel 'x / D'; set ylabel 'z / D'
 set output '{out}/mesh_slice.png'
@@ -144,7 +145,10 @@ set output '{out}/mesh_slice_fins.png'
 set title 'fins (removed cells), base and wake core; fin 1 up, fin 3 down'
 plot [8:11.5][-2.2:2.2] '{slice_path}' with lines lw 0.6 lc rgb 'black' notitle
 """
-    subprocess.run(["gnuplot"], input=gp, text=True, check=True)
+    try:
+        subprocess.run(["gnuplot"], input=gp, text=True, check=True)
+    finally:
+        shutil.rmtree(data, ignore_errors=True)
     print(f"pictures of {cgns} in {out}")
 
 
