@@ -4,7 +4,8 @@ add_library(dynstab_implicit
   src/lusgs.cpp
   src/steady.cpp
   src/dual_time.cpp
-  src/rotating_frame.cpp)
+  src/rotating_frame.cpp
+  src/time_spectral.cpp)
 add_library(dynstab::implicit ALIAS dynstab_implicit)
 target_include_directories(dynstab_implicit PUBLIC include)
 target_link_libraries(dynstab_implicit

@@ -1,6 +1,6 @@
 # Fast-path tests (issue 7): each fast path against the explicit time-accurate reference.
 dynstab_add_test(test_implicit_verification LABELS verification
-  SOURCES test_steady.cpp test_dual_time.cpp test_rotating_frame.cpp
+  SOURCES test_steady.cpp test_dual_time.cpp test_rotating_frame.cpp test_time_spectral.cpp
   LIBS dynstab::implicit)
 target_include_directories(test_implicit_verification PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 dynstab_add_test(test_implicit_unit LABELS unit
