@@ -21,7 +21,7 @@ Case load_case(const std::filesystem::path& path, const std::filesystem::path& o
 }
 
 Case load_case(CaseFile file, const std::string& default_name, const std::filesystem::path& out_override) {
-  Case c{std::move(file), {}, {}, {}, {}, {}, {}};
+  Case c{std::move(file), {}, {}, {}, {}, {}, {}, {}, {}};
   c.file.check_sections({"case", "geometry", "mesh", "flow", "solver", "motion", "derive", "sweep"});
 
   Section meta = c.file.section("case");
@@ -36,8 +36,8 @@ Case load_case(CaseFile file, const std::string& default_name, const std::filesy
 
   c.mesh = mesher::MeshConfig::from_section(c.file.section("mesh"));
   c.mesh.validate(c.file.file(), c.geometry);
-  reject_unbuilt(c.file, "flow", "solve");
-  reject_unbuilt(c.file, "solver", "solve");
+  if (c.file.section("flow").present()) c.flow = solver::FlowConfig::from_section(c.file.section("flow"));
+  c.solver = solver::SolverConfig::from_section(c.file.section("solver"));
   reject_unbuilt(c.file, "motion", "solve");
   c.derive = postproc::DeriveConfig::from_section(c.file.section("derive"));
 

@@ -3,12 +3,14 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include "dynstab/case_file.hpp"
 #include "dynstab/geometry.hpp"
 #include "dynstab/mesher.hpp"
 #include "dynstab/postproc.hpp"
+#include "dynstab/solver/config.hpp"
 
 namespace dynstab::app {
 
@@ -20,6 +22,8 @@ struct Case {
   geometry::GeometryConfig geometry;
   postproc::DeriveConfig derive;    // [derive]
   mesher::MeshConfig mesh;          // [mesh]
+  std::optional<solver::FlowConfig> flow;  // [flow]; required by the solve stage
+  solver::SolverConfig solver;      // [solver]
 };
 
 /// Loads and validates `path`; `out_override` (if non-empty) replaces runs/<name>/.

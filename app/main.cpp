@@ -85,13 +85,15 @@ int main(int argc, char** argv) {
     } else if (mesh->parsed()) {
       return run_pipeline(app::plan_case(c, app::StageName::mesh), a, "mesh");
     } else if (solve->parsed()) {
-      throw NotImplementedError("dynstab solve: the solver stage is not built yet");
+      return run_pipeline(app::plan_case(c, app::StageName::steady), a, "steady");
     } else if (derive->parsed()) {
       throw NotImplementedError("dynstab derive: the post-processing stage is not built yet");
     } else if (run->parsed()) {
-      const int code = run_pipeline(app::plan_case(c, app::StageName::mesh), a, "geometry");
+      // The chain runs up to the steady solve when the case has a [flow] table.
+      const int code = run_pipeline(app::plan_case(c, c.flow ? app::StageName::steady : app::StageName::mesh), a, "geometry");
       if (code != 0 || a.dry_run) return code;
-      throw NotImplementedError("dynstab run: the chain ends after the mesh stage in this version");
+      throw NotImplementedError(std::string("dynstab run: the chain ends after the ") +
+                                (c.flow ? "steady solve" : "mesh stage (the case has no [flow])") + " in this version");
     }
   } catch (const Error& e) {
     std::fprintf(stderr, "dynstab: error: %s\n", e.what());

@@ -43,9 +43,15 @@ void add_member(SharedTasks& tasks, const Case& c, const std::string& member, St
   mesh_folders.geometry = tasks.dir(geometry);
   Task mesh = mesh_task(c, mesh_folders);
   mesh.deps = {geometry};
-  tasks.add(labelled(std::move(mesh), member));
+  const int mesh_index = tasks.add(labelled(std::move(mesh), member));
   if (last == StageName::mesh) return;
-  throw NotImplementedError("this version of dynstab has no stage after the geometry");
+  StageFolders steady_folders = folders;
+  steady_folders.mesh = tasks.dir(mesh_index);
+  Task steady = steady_task(c, steady_folders);
+  steady.deps = {mesh_index};
+  tasks.add(labelled(std::move(steady), member));
+  if (last == StageName::steady) return;
+  throw NotImplementedError("this version of dynstab has no stage after the steady solve");
 }
 
 }  // namespace

@@ -34,5 +34,9 @@ Task geometry_task(const Case& c, const StageFolders& folders);
 /// The mesh task: geometry.json in folders.geometry -> mesh.cgns, mesh_quality.json (and
 /// constant/polyMesh with [mesh] polymesh = true) in folders.mesh; the plan sets its deps.
 Task mesh_task(const Case& c, const StageFolders& folders);
+/// The steady solve: mesh.cgns in folders.mesh -> solution.cgns, forces.csv in
+/// folders.steady at the [flow] attitude; the plan sets its deps. Throws InputError when
+/// the case has no [flow].
+Task steady_task(const Case& c, const StageFolders& folders);
 
 }  // namespace dynstab::app

@@ -6,5 +6,6 @@ dynstab_add_test(test_solver_verification LABELS verification
   SOURCES one_thread.cpp test_freestream.cpp test_sod.cpp test_oblique_shock.cpp test_order.cpp test_conservation.cpp
   LIBS dynstab::solver)
 dynstab_add_test(test_solver_stage LABELS pipeline
-  SOURCES one_thread.cpp test_steady.cpp
+  SOURCES one_thread.cpp test_steady.cpp test_solve_command.cpp
   LIBS dynstab::solver)
+add_dependencies(test_solver_stage dynstab)

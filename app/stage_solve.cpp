@@ -1,0 +1,46 @@
+// Steady solve task: mesh.cgns -> solution.cgns, forces.csv at the [flow] attitude.
+#include <cstdio>
+
+#include "dynstab/mesh.hpp"
+#include "dynstab/solver/output.hpp"
+#include "dynstab/solver/steady.hpp"
+#include "stages.hpp"
+
+namespace dynstab::app {
+
+Task steady_task(const Case& c, const StageFolders& folders) {
+  if (!c.flow)
+    throw InputError(c.file.file() + ": the solve stage needs a [flow] table with at least mach = <M>");
+  Task t;
+  char label[96];
+  std::snprintf(label, sizeof label, "steady (M %g, alpha %g, phi %g)", c.flow->mach, c.flow->alpha_deg, c.flow->phi_deg);
+  t.label = label;
+  t.stage = "steady";
+  t.dir = folders.steady;
+  // The CG and D come with the geometry task's parameters (upstream in the hash chain).
+  t.parameters = c.flow->canonical() + "\n" + c.solver.canonical();
+  t.outputs = {solver::solution_file, loads::history_file};
+  const solver::FlowConfig flow = *c.flow;
+  const solver::SolverConfig config = c.solver;
+  const double cg_x = c.geometry.cg_x, diameter_m = c.geometry.diameter_m;
+  const std::filesystem::path mesh_path = folders.mesh / mesh::mesh_file;
+  t.action = [=](const TaskContext& ctx) {
+    const mesh::UnstructuredMesh um = mesh::read_cgns(mesh_path);
+    const solver::FvMesh fv = solver::build_fv_mesh(um);
+    solver::SteadyInputs in;
+    in.mesh = &um;
+    in.fv = &fv;
+    in.flow = flow;
+    in.solver = config;
+    in.cg_body = Eigen::Vector3d(cg_x, 0.0, 0.0);
+    in.diameter_m = diameter_m;
+    in.out_dir = ctx.task.dir;
+    in.threads = ctx.threads;
+    const solver::SteadyReport r = solver::solve_steady(in, stdout);
+    std::printf("steady: %s (%s)\n", (ctx.task.dir / solver::solution_file).c_str(), r.reason.c_str());
+    std::fflush(stdout);
+  };
+  return t;
+}
+
+}  // namespace dynstab::app

@@ -1,0 +1,79 @@
+// `dynstab solve` end to end on the level-0 Basic Finner (a few steps): the pipeline runs
+// geometry → mesh → steady, writes solution.cgns and forces.csv with the Basic Finner's wall
+// patches, holds the sign conventions (α > 0: CN > 0, and Cm < 0 for the stable finner),
+// rejects a bad [solver] key before anything runs, and skips an up-to-date rerun.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sys/wait.h>
+
+#include "dynstab/solver/output.hpp"
+
+namespace dynstab::solver {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string run(const std::string& cmd, int& status) {
+  std::string out;
+  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
+  std::array<char, 4096> b;
+  std::size_t n;
+  while (p && (n = std::fread(b.data(), 1, b.size(), p)) > 0) out.append(b.data(), n);
+  const int raw = p ? pclose(p) : -1;
+  status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  return out;
+}
+
+TEST(SolveCommand, RunsTheBasicFinnerAtIncidenceWithTheSignConventions) {
+  const fs::path dir = fs::path(DYNSTAB_BINARY_DIR) / "tests_out" / "solver" / "SolveCommand";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path case_file = dir / "finner.toml";
+  std::ofstream(case_file) << R"([case]
+name = "finner_l0"
+[mesh]
+level = 0
+[flow]
+mach = 2.49
+alpha_deg = 6.0
+[solver]
+max_steps = 40
+print_interval = 20
+threads = 1
+)";
+  const std::string exe = std::string(DYNSTAB_BINARY_DIR) + "/app/dynstab";
+  int status = 0;
+
+  std::ofstream(dir / "bad.toml") << "[flow]\nmach = 2\n[solver]\nlimiter = \"vanleer\"\n";
+  const std::string bad = run(exe + " solve " + (dir / "bad.toml").string() + " --out " + (dir / "bad").string(), status);
+  EXPECT_EQ(status, 2) << bad;
+  EXPECT_NE(bad.find("solver.limiter"), std::string::npos) << bad;
+  EXPECT_FALSE(fs::exists(dir / "bad"));
+
+  const fs::path out = dir / "run";
+  const std::string log = run(exe + " solve " + case_file.string() + " --out " + out.string(), status);
+  ASSERT_EQ(status, 0) << log;
+  ASSERT_TRUE(fs::exists(out / "steady" / solution_file)) << log;
+  const LoadHistory h = LoadHistory::read(out / "steady" / loads::history_file);
+  EXPECT_EQ(h.families(), (std::vector<std::string>{"nose", "body", "base", "fin1", "fin2", "fin3", "fin4"}));
+  ASSERT_EQ(h.rows().back().step, 40);
+  const Coefficients& c = h.rows().back().total;
+  EXPECT_GT(c[2], 0.2) << "CN at alpha 6 deg";   // normal force up
+  EXPECT_LT(c[4], -0.2) << "Cm at alpha 6 deg";  // nose-down moment about the CG (stable)
+  EXPECT_GT(c[0], 0.0) << "CA";                  // drag
+  EXPECT_NEAR(c[1], 0.0, 1e-6) << "CY";          // symmetric in y
+  EXPECT_NEAR(c[3], 0.0, 1e-6) << "Cl";
+  EXPECT_NEAR(c[5], 0.0, 1e-6) << "Cn";
+  EXPECT_NEAR(h.rows().back().alpha_deg, 6.0, 0.0);
+
+  const std::string again = run(exe + " solve " + case_file.string() + " --out " + out.string(), status);
+  EXPECT_EQ(status, 0) << again;
+  EXPECT_NE(again.find("0 ran, 3 up to date"), std::string::npos) << again;
+}
+
+}  // namespace
+}  // namespace dynstab::solver
