@@ -78,6 +78,9 @@ void check_balance(const RigidFrame& frame) {
     euler.step(u, 0.0, StepSize{dt, {}}, dudt, {});
   }
   const Totals t1 = totals(mesh, u);
+  std::printf("closed box%s: relative change of mass %.1e, of energy + wall work %.1e, of momentum + impulse %.1e\n",
+              frame.moving() ? " (moving)" : "", std::abs(t1.mass - t0.mass) / t0.mass,
+              std::abs(t1.energy + work - t0.energy) / t0.energy, (t1.momentum + impulse - t0.momentum).norm() / t0.mass);
   EXPECT_NEAR(t1.mass, t0.mass, 2e-15 * t0.mass);
   EXPECT_NEAR(t1.energy + work, t0.energy, 2e-15 * t0.energy);
   for (int d = 0; d < 3; ++d) EXPECT_NEAR(t1.momentum[d] + impulse[d], t0.momentum[d], 2e-15 * t0.mass) << "axis " << d;

@@ -52,6 +52,8 @@ TEST(FreeStream, StaysUniformOnADistortedMeshFor200Steps) {
     const State ref = uniform_state(mesh.n_cells, fs.inertial(), fs.gas);
     State u = ref;
     testing::advance(residual, scheme, u, 200, 0.8, [&](double) { return frame; });
+    std::printf("free stream, %s: max |U - U_inf| after 200 steps %.2e\n", std::string(limiter_name(lim)).c_str(),
+                max_deviation(u, ref));
     EXPECT_LT(max_deviation(u, ref), 1e-12) << limiter_name(lim);
   }
 }
@@ -75,6 +77,8 @@ TEST(FreeStream, StaysUniformOnARotatingTranslatingMesh) {
   State u = ref;
   const auto run = testing::advance(residual, TimeScheme::ssp_rk3, u, 200, 0.8, frame);
   EXPECT_GT(run.time, 1.0);  // the mesh turned through a sizeable angle
+  std::printf("free stream, rotating mesh: max |U - U_inf| after 200 steps (t = %.2f, %.0f deg turned) %.2e\n", run.time,
+              omega.norm() * run.time * 180 / 3.14159265358979, max_deviation(u, ref));
   EXPECT_LT(max_deviation(u, ref), 1e-12);
 }
 
