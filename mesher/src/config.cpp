@@ -5,6 +5,7 @@
 #include <string>
 
 #include "dynstab/mesher.hpp"
+#include "meridional.hpp"
 
 namespace dynstab::mesher {
 
@@ -75,6 +76,12 @@ void MeshConfig::validate(const std::string& where, const geometry::GeometryConf
     throw InputError(where + ": geometry.fin_le_radius = " + num(g.fin_le_radius) +
                      ": the mesher needs a rounded fin leading edge (the cells ahead of it keep the leading-edge "
                      "width); expected a radius > 0");
+  // Every block edge must take the spacings within the growth bound (cheap: 1-D only).
+  try {
+    detail::make_design(geometry::Shape(g), *this);
+  } catch (const InputError& e) {
+    throw InputError(where + ": " + e.what());
+  }
 }
 
 std::string MeshConfig::canonical() const {

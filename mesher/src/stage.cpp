@@ -75,8 +75,22 @@ MeshStageReport run_mesh_stage(const std::filesystem::path& geometry_dir, const 
     }
     areas[name] = e;
   }
+  json parameters = json::object();
+  {
+    const std::string text = config.canonical();
+    std::size_t a = 0;
+    while (a < text.size()) {
+      const std::size_t end = text.find('\n', a), eq = text.find('=', a);
+      const std::string key = text.substr(a, eq - a), value = text.substr(eq + 1, end - eq - 1);
+      if (value == "true" || value == "false") parameters[key] = value == "true";
+      else if (key == "level" || key == "azimuthal_cells" || key == "fin_thickness_cells") parameters[key] = std::stoi(value);
+      else parameters[key] = std::stod(value);
+      a = end + 1;
+    }
+  }
   const double fluid = r.domain_volume - r.body_volume;
   q["mesher"] = {
+      {"parameters", parameters},
       {"level", r.level},
       {"blocks_ij", blocks},
       {"azimuthal_cells", r.n_azimuthal},
