@@ -118,15 +118,20 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
         rep.load_change = std::max(rep.load_change, hi - lo);
       }
     }
-    if (cfg.residual_drop > 0.0 && rep.residual_ratio <= cfg.residual_drop) {
+    // Converged when every criterion that is on holds: the residual has fallen enough and
+    // the loads have stopped moving.
+    const bool residual_ok = cfg.residual_drop <= 0.0 || rep.residual_ratio <= cfg.residual_drop;
+    const bool loads_ok = cfg.load_tolerance <= 0.0 || (full_window && rep.load_change <= cfg.load_tolerance);
+    if (residual_ok && loads_ok) {
       rep.converged = true;
-      char b[64];
-      std::snprintf(b, sizeof b, "density residual fell by %.3g", rep.residual_ratio);
-      rep.reason = b;
-    } else if (cfg.load_tolerance > 0.0 && full_window && rep.load_change <= cfg.load_tolerance) {
-      rep.converged = true;
-      char b[96];
-      std::snprintf(b, sizeof b, "loads steady (max change %.2g over %ld steps)", rep.load_change, window);
+      char b[160];
+      if (cfg.residual_drop > 0.0 && cfg.load_tolerance > 0.0)
+        std::snprintf(b, sizeof b, "density residual fell by %.2g and loads steady (max change %.2g over %ld steps)",
+                      rep.residual_ratio, rep.load_change, window);
+      else if (cfg.residual_drop > 0.0)
+        std::snprintf(b, sizeof b, "density residual fell by %.2g", rep.residual_ratio);
+      else
+        std::snprintf(b, sizeof b, "loads steady (max change %.2g over %ld steps)", rep.load_change, window);
       rep.reason = b;
     }
 

@@ -203,6 +203,33 @@ TEST(SolveSteady, WedgeConvergesToTheObliqueShockLoadAndRestartsBitwise) {
   (void)saved;
 }
 
+TEST(SolveSteady, StopsWhenBothCriteriaHoldAndOnlyThen) {
+  const fs::path dir = scratch();
+  const mesh::UnstructuredMesh um = wedge_mesh(30, 18, 10 * deg);
+  const FvMesh fv = build_fv_mesh(um);
+  SteadyInputs in;
+  in.mesh = &um;
+  in.fv = &fv;
+  in.flow.mach = 2.0;
+  in.solver.max_steps = 3000;
+  in.solver.residual_drop = 1e-3;
+  in.solver.load_tolerance = 1e-7;
+  in.solver.load_window = 100;
+  in.out_dir = dir;
+  const SteadyReport both = solve_steady(in, nullptr);
+  ASSERT_TRUE(both.converged) << both.reason;
+  EXPECT_LE(both.residual_ratio, 1e-3);
+  EXPECT_LE(both.load_change, 1e-7);
+  EXPECT_NE(both.reason.find("loads steady"), std::string::npos) << both.reason;
+  in.solver.load_tolerance = 0.0;  // the residual alone stops earlier
+  const SteadyReport residual_only = solve_steady(in, nullptr);
+  EXPECT_TRUE(residual_only.converged);
+  EXPECT_LT(residual_only.steps, both.steps);
+  // The history really was steady over the window.
+  const LoadHistory h = LoadHistory::read(dir / "forces.csv");
+  EXPECT_EQ(h.rows().back().step, residual_only.steps);
+}
+
 TEST(SolveSteady, StopsAtABadStateNamingCellAndStepWithTheLastGoodStateSaved) {
   const fs::path dir = scratch();
   const mesh::UnstructuredMesh um = wedge_mesh(30, 18, 10 * deg);

@@ -47,9 +47,9 @@ struct SolverConfig {
   bool local_time_stepping = true;    // per-cell Δt (steady solutions only)
   std::int64_t max_steps = 20000;     // ≥ 1
   double residual_drop = 1e-4;        // converged when the density residual (L2) has fallen
-                                      // by this factor from its first value; 0: off
-  double load_tolerance = 1e-4;       // converged when no coefficient moved by more than this
-                                      // over the last load_window steps; 0: off
+                                      // by this factor from its first value (0: off) ...
+  double load_tolerance = 1e-4;       // ... and no coefficient moved by more than this over
+                                      // the last load_window steps (0: off)
   std::int64_t load_window = 500;     // steps, ≥ 1
   int threads = 0;                    // OpenMP threads; 0: the pipeline's share / all cores
   std::int64_t output_interval = 1000;  // write solution.cgns and forces.csv every N steps

@@ -3,9 +3,10 @@
 //
 // Each step: residual (residual.hpp) → convergence check → Δt (local or global CFL) →
 // time step (time_integrator.hpp) → loads (loads.hpp) into the history. Converged when the
-// L2 norm of dρ/dt has fallen by `residual_drop` from its first value, or when no force or
+// L2 norm of dρ/dt has fallen by `residual_drop` from its first value and no force or
 // moment coefficient has moved by more than `load_tolerance` over the last `load_window`
-// steps. Progress lines show both and an estimate of the time left. solution.cgns and
+// steps (a criterion set to 0 is off; the residual alone can fall while the base flow,
+// which carries much of CA, still moves). Progress lines show both and an estimate of the time left. solution.cgns and
 // forces.csv are written every `output_interval` steps and at the end; a bad state stops
 // the run with the cell and the step, the last good state saved as solution.cgns.
 #pragma once
@@ -36,7 +37,7 @@ struct SteadyInputs {
 struct SteadyReport {
   long steps = 0;                 // last step number (a restart continues the count)
   bool converged = false;
-  std::string reason;             // "density residual fell by 1e-04", "loads steady", "max_steps"
+  std::string reason;             // "density residual fell by … and loads steady (…)", "max_steps"
   double residual_ratio = 1.0;    // last L2(dρ/dt) / first
   double load_change = 0.0;       // largest coefficient change over the last load_window steps
   Coefficients total{};           // CA, CY, CN, Cl, Cm, Cn at the end
