@@ -170,7 +170,7 @@ Design make_design(const geometry::Shape& shape, const MeshConfig& c) {
   return d;
 }
 
-MeridionalGrid build_meridional(const geometry::Shape& shape, const MeshConfig& c, const Design& d, int level) {
+MeridionalGrid build_meridional(const geometry::Shape& shape, const Design& d, int level) {
   const geometry::GeometryConfig& g = shape.config;
   const int f = level + 1;  // cells per level-0 cell
   MeridionalGrid m;
@@ -337,7 +337,6 @@ MeridionalGrid build_meridional(const geometry::Shape& shape, const MeshConfig& 
       if (i == 0) tags[3] = EdgeTag::base;
       add(Block::core, i, j, {idK(i, j), idK(i + 1, j), idK(i + 1, j + 1), idK(i, j + 1)}, tags, false);
     }
-  (void)c;
   return m;
 }
 

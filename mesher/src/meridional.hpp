@@ -49,7 +49,6 @@ struct MeridionalGrid {
 };
 
 /// Samples the design at `level` and builds the meridional grid.
-MeridionalGrid build_meridional(const geometry::Shape& shape, const MeshConfig& config, const Design& design,
-                                int level);
+MeridionalGrid build_meridional(const geometry::Shape& shape, const Design& design, int level);
 
 }  // namespace dynstab::mesher::detail

@@ -37,8 +37,7 @@ std::string MeshBuild::label(index_t c) const {
          " j=" + std::to_string(cell_j[u]) + " k=" + std::to_string(cell_k[u]);
 }
 
-double domain_volume(const geometry::GeometryConfig& g, const MeshConfig& c) {
-  (void)g;
+double domain_volume(const MeshConfig& c) {
   const double R = c.farfield_radius;
   return 2.0 / 3.0 * pi * R * R * R + pi * R * R * c.downstream_length;
 }
@@ -62,7 +61,7 @@ MeshBuild build_mesh(const geometry::GeometryConfig& gconf, const MeshConfig& cf
   cfg.validate("mesh", gconf);
   const geometry::Shape shape(gconf);
   const detail::Design design = detail::make_design(shape, cfg);
-  const detail::MeridionalGrid mg = detail::build_meridional(shape, cfg, design, cfg.level);
+  const detail::MeridionalGrid mg = detail::build_meridional(shape, design, cfg.level);
   const detail::Azimuthal az = detail::make_azimuthal(shape, cfg, design, cfg.level);
   const int NK = az.n_total;
   const int n2 = mg.n_nodes();

@@ -57,7 +57,7 @@ MeshStageReport run_mesh_stage(const std::filesystem::path& geometry_dir, const 
   r.n_fin_gap = b.n_fin_gap;
   r.max_line_growth = b.max_line_growth;
   r.patch_area = patch_areas(b.mesh);
-  r.domain_volume = domain_volume(g, config);
+  r.domain_volume = domain_volume(config);
 
   std::filesystem::create_directories(out_dir);
   mesh::write_cgns(out_dir / mesh::mesh_file, b.mesh);

@@ -99,6 +99,14 @@ TEST(Mesher, EveryCellIsClosedWithPositiveVolumeAndJacobian) {
   EXPECT_NO_THROW(mesh::check_cells(m, q));
 }
 
+TEST(Mesher, NoCellIsInvertedAtTheFinerLevels) {
+  // Level 3 (2.7 M cells) is checked by the mesh study (docs/mesh.md); here levels 1 and 2.
+  for (int level : {1, 2}) {
+    const MeshBuild b = mesh_at(level);
+    EXPECT_NO_THROW(mesh::check_cell_validity(b.mesh, [&b](index_t c) { return b.label(c); })) << "level " << level;
+  }
+}
+
 TEST(Mesher, CellVolumesSumToTheVolumeTheBoundaryEncloses) {
   const UnstructuredMesh& m = plus_level0().mesh;
   const double v = total_volume(m);
@@ -107,9 +115,9 @@ TEST(Mesher, CellVolumesSumToTheVolumeTheBoundaryEncloses) {
 
 TEST(Mesher, FluidVolumeApproachesDomainMinusBodyWithLevel) {
   const GeometryReport& g = basic_finner_report();
-  const double exact = domain_volume(GeometryConfig{}, MeshConfig{}) - g.volume;
+  const double exact = domain_volume(MeshConfig{}) - g.volume;
   // hemisphere of 45 D + cylinder of 45 D x 90 D, independently:
-  EXPECT_NEAR(domain_volume(GeometryConfig{}, MeshConfig{}), 2.0 / 3.0 * pi * std::pow(45.0, 3) + pi * 45.0 * 45.0 * 90.0,
+  EXPECT_NEAR(domain_volume(MeshConfig{}), 2.0 / 3.0 * pi * std::pow(45.0, 3) + pi * 45.0 * 45.0 * 90.0,
               1e-9);
   const double e0 = std::abs(total_volume(plus_level0().mesh) - exact) / exact;
   const double e1 = std::abs(total_volume(mesh_at(1).mesh) - exact) / exact;

@@ -105,7 +105,7 @@ MeshBuild build_mesh(const geometry::GeometryConfig& geometry, const MeshConfig&
 
 /// Analytic volume of the domain (hemisphere + cylinder), D³; subtract the body volume to
 /// compare with the mesh volume.
-double domain_volume(const geometry::GeometryConfig& geometry, const MeshConfig& config);
+double domain_volume(const MeshConfig& config);
 
 /// Sum of the face areas of each patch, in mesh.patches order.
 std::vector<std::pair<std::string, double>> patch_areas(const mesh::UnstructuredMesh& mesh);
