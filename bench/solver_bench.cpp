@@ -4,6 +4,7 @@
 //
 //   bench_solver [--mesh mesh.cgns | --box NX NY NZ] [--evals N] [--limiter minmod]
 //
+// --as-given keeps the input cell order (default: reverse Cuthill–McKee).
 // Without --mesh, a warped box of NX×NY×NZ hexes (default 68×68×68 ≈ 314 k cells) with far
 // field all round, in a non-uniform supersonic state so that the limiters work.
 #include <chrono>
@@ -53,6 +54,7 @@ int main(int argc, char** argv) {
   int nx = 68, ny = 68, nz = 68, evals = 20;
   std::string mesh_path;
   Limiter limiter = Limiter::minmod;
+  CellOrdering ordering = CellOrdering::reverse_cuthill_mckee;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--box") && i + 3 < argc) {
       nx = std::atoi(argv[++i]), ny = std::atoi(argv[++i]), nz = std::atoi(argv[++i]);
@@ -60,12 +62,14 @@ int main(int argc, char** argv) {
       evals = std::atoi(argv[++i]);
     } else if (!std::strcmp(argv[i], "--mesh") && i + 1 < argc) {
       mesh_path = argv[++i];
+    } else if (!std::strcmp(argv[i], "--as-given")) {
+      ordering = CellOrdering::as_given;
     } else if (!std::strcmp(argv[i], "--limiter") && i + 1 < argc) {
       const std::string l = argv[++i];
       for (int k = 0; k < 5; ++k)
         if (l == limiter_names[k]) limiter = static_cast<Limiter>(k);
     } else {
-      std::fprintf(stderr, "usage: bench_solver [--mesh mesh.cgns | --box NX NY NZ] [--evals N] [--limiter NAME]\n");
+      std::fprintf(stderr, "usage: bench_solver [--mesh mesh.cgns | --box NX NY NZ] [--evals N] [--limiter NAME] [--as-given]\n");
       return 2;
     }
   }
@@ -88,7 +92,7 @@ int main(int argc, char** argv) {
     what = "warped box " + std::to_string(nx) + "x" + std::to_string(ny) + "x" + std::to_string(nz);
   }
   const auto t_build = std::chrono::steady_clock::now();
-  const FvMesh mesh = build_fv_mesh(um);
+  const FvMesh mesh = build_fv_mesh(um, ordering);
   const double build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_build).count();
   um = mesh::UnstructuredMesh();  // the solver keeps only its own arrays
   const index_t n = mesh.n_cells;

@@ -30,26 +30,32 @@ inline double limiter_none(double) { return 1.0; }
 struct LimiterMinmod {
   static double psi(double r) { return limiter_minmod(r); }
   static double increment(double a, double d) {
-    return a * d > 0.0 ? (d > 0.0 ? std::min(a, d) : std::max(a, d)) : 0.0;
+    // minmod(a, d) without branches: (sign a + sign d)/2 · min(|a|, |d|).
+    return (std::copysign(0.5, a) + std::copysign(0.5, d)) * std::min(std::abs(a), std::abs(d));
   }
 };
 struct LimiterVanLeer {
   static double psi(double r) { return limiter_van_leer(r); }
-  static double increment(double a, double d) { return a * d > 0.0 ? 2.0 * a * d / (a + d) : 0.0; }
+  static double increment(double a, double d) {
+    const double ad = a * d;  // selects, not branches: the signs are unpredictable
+    const double den = ad > 0.0 ? a + d : 1.0;
+    return ad > 0.0 ? 2.0 * ad / den : 0.0;
+  }
 };
 struct LimiterVanAlbada {
   static double psi(double r) { return limiter_van_albada(r); }
   static double increment(double a, double d) {
-    return a * d > 0.0 ? a * (a + d) * d / (a * a + d * d) : 0.0;
+    const double ad = a * d;
+    const double den = ad > 0.0 ? a * a + d * d : 1.0;
+    return ad > 0.0 ? (a + d) * ad / den : 0.0;
   }
 };
 struct LimiterSuperbee {
   static double psi(double r) { return limiter_superbee(r); }
   static double increment(double a, double d) {
-    if (!(a * d > 0.0)) return 0.0;
     const double aa = std::abs(a), ad = std::abs(d);
     const double m = std::max(std::min(2.0 * aa, ad), std::min(aa, 2.0 * ad));
-    return d > 0.0 ? m : -m;
+    return (std::copysign(0.5, a) + std::copysign(0.5, d)) * m;
   }
 };
 struct LimiterNone {
