@@ -4,16 +4,6 @@
 
 namespace dynstab::app {
 
-namespace {
-// Sections that later stages will own; until they exist a case may not set them, so a
-// user never believes a parameter took effect when nothing read it.
-void reject_unbuilt(const CaseFile& f, std::string_view section, std::string_view stage) {
-  if (f.section(section).present())
-    throw InputError(f.file() + ": section [" + std::string(section) + "] is read by the " +
-                     std::string(stage) + " stage, which this version of dynstab does not have yet");
-}
-}  // namespace
-
 Case load_case(const std::filesystem::path& path, const std::filesystem::path& out_override) {
   Case c = load_case(CaseFile::load(path), path.stem().string(), out_override);
   expand_sweep(c);  // validates every member before anything runs
@@ -21,7 +11,7 @@ Case load_case(const std::filesystem::path& path, const std::filesystem::path& o
 }
 
 Case load_case(CaseFile file, const std::string& default_name, const std::filesystem::path& out_override) {
-  Case c{std::move(file), {}, {}, {}, {}, {}, {}, {}, {}};
+  Case c{std::move(file), {}, {}, {}, {}, {}, {}, {}, {}, {}};
   c.file.check_sections({"case", "geometry", "mesh", "flow", "solver", "motion", "derive", "sweep"});
 
   Section meta = c.file.section("case");
@@ -38,7 +28,11 @@ Case load_case(CaseFile file, const std::string& default_name, const std::filesy
   c.mesh.validate(c.file.file(), c.geometry);
   if (c.file.section("flow").present()) c.flow = solver::FlowConfig::from_section(c.file.section("flow"));
   c.solver = solver::SolverConfig::from_section(c.file.section("solver"));
-  reject_unbuilt(c.file, "motion", "solve");
+  c.motions = motion::motions_from_section(c.file.section("motion"));
+  if (!c.motions.empty() && !c.flow)
+    throw InputError(c.file.file() + ": the motions of [motion] need a [flow] table with at least mach = <M>");
+  for (const auto& m : c.motions)  // every run's kinematics, checked up front
+    for (std::size_t run = 0; run < m.n_runs(); ++run) m.motion(c.flow->mach, run);
   c.derive = postproc::DeriveConfig::from_section(c.file.section("derive"));
 
   c.out_dir = out_override.empty() ? std::filesystem::path("runs") / c.name : out_override;

@@ -9,6 +9,7 @@
 #include "dynstab/case_file.hpp"
 #include "dynstab/geometry.hpp"
 #include "dynstab/mesher.hpp"
+#include "dynstab/motion.hpp"
 #include "dynstab/postproc.hpp"
 #include "dynstab/solver/config.hpp"
 
@@ -24,6 +25,7 @@ struct Case {
   mesher::MeshConfig mesh;          // [mesh]
   std::optional<solver::FlowConfig> flow;  // [flow]; required by the solve stage
   solver::SolverConfig solver;      // [solver]
+  std::vector<motion::MotionConfig> motions;  // [motion] or [motion.<name>]; need [flow]
 };
 
 /// Loads and validates `path`; `out_override` (if non-empty) replaces runs/<name>/.

@@ -85,15 +85,16 @@ int main(int argc, char** argv) {
     } else if (mesh->parsed()) {
       return run_pipeline(app::plan_case(c, app::StageName::mesh), a, "mesh");
     } else if (solve->parsed()) {
-      return run_pipeline(app::plan_case(c, app::StageName::steady), a, "steady");
+      return run_pipeline(app::plan_case(c, app::StageName::motion), a, "steady");
     } else if (derive->parsed()) {
       throw NotImplementedError("dynstab derive: the post-processing stage is not built yet");
     } else if (run->parsed()) {
-      // The chain runs up to the steady solve when the case has a [flow] table.
-      const int code = run_pipeline(app::plan_case(c, c.flow ? app::StageName::steady : app::StageName::mesh), a, "geometry");
+      // The chain runs up to the steady solve and the motions when the case has a [flow] table.
+      const int code = run_pipeline(app::plan_case(c, c.flow ? app::StageName::motion : app::StageName::mesh), a, "geometry");
       if (code != 0 || a.dry_run) return code;
       throw NotImplementedError(std::string("dynstab run: the chain ends after the ") +
-                                (c.flow ? "steady solve" : "mesh stage (the case has no [flow])") + " in this version");
+                                (c.flow ? "steady solve and the motions" : "mesh stage (the case has no [flow])") +
+                                " in this version");
     }
   } catch (const Error& e) {
     std::fprintf(stderr, "dynstab: error: %s\n", e.what());

@@ -3,6 +3,7 @@
 #include <map>
 #include <tuple>
 
+#include "stage_motion.hpp"
 #include "stages.hpp"
 
 namespace dynstab::app {
@@ -51,7 +52,21 @@ void add_member(SharedTasks& tasks, const Case& c, const std::string& member, St
   steady.deps = {mesh_index};
   tasks.add(labelled(std::move(steady), member));
   if (last == StageName::steady) return;
-  throw NotImplementedError("this version of dynstab has no stage after the steady solve");
+  // Each motion run starts from the steady solution at its initial attitude: the [flow]
+  // steady task when that is the same attitude, else one of its own (stage_motion.hpp).
+  for (const auto& m : c.motions)
+    for (std::size_t run = 0; run < m.n_runs(); ++run) {
+      StageFolders start_folders = steady_folders;
+      start_folders.steady = steady_folder_for(c, folders, m, run);
+      Task start = steady_task(steady_case_for(c, m, run), start_folders);
+      start.deps = {mesh_index};
+      const int start_index = tasks.add(labelled(std::move(start), member));
+      Task motion = motion_task(c, steady_folders, m, run, tasks.dir(start_index));
+      motion.deps = {mesh_index, start_index};
+      tasks.add(labelled(std::move(motion), member));
+    }
+  if (last == StageName::motion) return;
+  throw NotImplementedError("this version of dynstab has no stage after the motion runs");
 }
 
 }  // namespace

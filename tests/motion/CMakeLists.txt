@@ -28,3 +28,11 @@ if(TARGET dynstab::mesher)
     SOURCES test_motion_finner.cpp one_thread.cpp
     LIBS dynstab::motion dynstab::mesher)
 endif()
+
+# `dynstab solve` with motions, end to end (level-0 Basic Finner, a few steps per run).
+if(TARGET dynstab)
+  dynstab_add_test(test_motion_command LABELS pipeline
+    SOURCES test_motion_command.cpp
+    LIBS dynstab::solver)
+  add_dependencies(test_motion_command dynstab)
+endif()

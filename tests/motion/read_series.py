@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Opens a CGNS time series with VTK's vtkCGNSReader (ParaView's CGNS reader) and prints,
 per time step, what the reader sees: the time, the cell count, the bounds of the points and
-the mean of each cell array. Usage: read_series.py FILE. The C++ test compares."""
+the mean of each cell array (per component). Usage: read_series.py FILE. The C++ test compares."""
 import sys
 
 import vtk
@@ -36,8 +36,10 @@ def main(path):
         for a in range(cd.GetNumberOfArrays()):
             arr = cd.GetArray(a)
             n = arr.GetNumberOfTuples()
-            mean = sum(arr.GetTuple1(i) for i in range(n)) / max(n, 1)
-            print("field %s %.17g" % (arr.GetName(), mean))
+            # VelocityX/Y/Z come back as one 3-component "Velocity": mean of each component
+            comps = arr.GetNumberOfComponents()
+            means = [sum(arr.GetComponent(i, k) for i in range(n)) / max(n, 1) for k in range(comps)]
+            print("field %s %s" % (arr.GetName(), " ".join("%.17g" % m for m in means)))
 
 
 if __name__ == "__main__":

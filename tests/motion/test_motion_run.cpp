@@ -297,6 +297,7 @@ TEST(MotionRun, WritesTheLoadHistoryEveryStepAndASolutionSeriesParaViewPlaysBack
   out.forces_csv = dir / "forces.csv";
   out.solution_cgns = dir / "solution.cgns";
   out.mesh = &um;
+  out.dimensional = solver::Dimensional{};  // the steady solution's SI fields
   RunSettings s;
   s.frames = cfg.frames;
   const RunStats stats = run_motion(motion, residual, u, ref, s, out);
@@ -339,6 +340,14 @@ TEST(MotionRun, WritesTheLoadHistoryEveryStepAndASolutionSeriesParaViewPlaysBack
   const long expected_frames = stats.steps / stride + 1 + (stats.steps % stride ? 1 : 0);
   EXPECT_EQ(text.substr(0, text.find('\n')), "steps " + std::to_string(expected_frames)) << text;
   EXPECT_NE(text.find("field Mach"), std::string::npos);
+  EXPECT_NE(text.find("field Temperature"), std::string::npos);
+  FILE* c = popen(("cgnscheck " + out.solution_cgns.string() + " 2>&1").c_str(), "r");
+  ASSERT_NE(c, nullptr);
+  std::string check;
+  while (fgets(buf, sizeof buf, c)) check += buf;
+  EXPECT_EQ(pclose(c), 0) << check;
+  EXPECT_EQ(check.find("WARNING"), std::string::npos) << check;
+  EXPECT_EQ(check.find("ERROR"), std::string::npos) << check;
 }
 
 }  // namespace

@@ -59,7 +59,8 @@ TEST(SolutionSeries, OpensInVtkWithOneTimeStepPerFrameAndTheMovedCoordinates) {
         sum += rho[c];
       }
       expected_mean[k] = sum / static_cast<double>(n_cells);
-      const CellField fields[] = {{"Density", rho}, {"Pressure", p}};
+      const CellField fields[] = {{"Density", rho, std::array<float, 5>{1, -3, 0, 0, 0}},
+                                  {"Pressure", p, std::array<float, 5>{1, -1, -2, 0, 0}}};
       series.add_frame(10 * k, 0.25 * k, placement_of_frame(k), fields);
     }
     EXPECT_FALSE(fs::exists(file));  // not before close()
@@ -113,6 +114,7 @@ TEST(SolutionSeries, OpensInVtkWithOneTimeStepPerFrameAndTheMovedCoordinates) {
   const std::string check = run("cgnscheck " + file.string() + " 2>&1", status);
   EXPECT_EQ(status, 0) << check;
   EXPECT_EQ(check.find("ERROR"), std::string::npos) << check;
+  EXPECT_EQ(check.find("WARNING"), std::string::npos) << check;
 }
 
 TEST(SolutionSeries, RejectsAFieldOfTheWrongSize) {

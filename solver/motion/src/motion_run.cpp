@@ -97,7 +97,10 @@ struct FrameFields {
     });
   }
   std::vector<CellField> views() const {
-    return {{"Density", rho}, {"VelocityX", u}, {"VelocityY", v}, {"VelocityZ", w}, {"Pressure", p}, {"Mach", mach}};
+    using E = std::array<float, 5>;  // exponents of mass, length, time, temperature, angle
+    return {{"Density", rho, E{1, -3, 0, 0, 0}},  {"VelocityX", u, E{0, 1, -1, 0, 0}},
+            {"VelocityY", v, E{0, 1, -1, 0, 0}},  {"VelocityZ", w, E{0, 1, -1, 0, 0}},
+            {"Pressure", p, E{1, -1, -2, 0, 0}}, {"Mach", mach}};
   }
 };
 
@@ -177,12 +180,21 @@ RunStats run_motion(const Motion& motion, solver::Residual& residual, solver::St
     const solver::Loads loads = solver::integrate_loads(mesh, u, residual.free_stream(), ref);
     history.row(k, t, a, loads);
     if (series && (k % stride == 0 || k == n_steps)) {
-      fields.fill(u, mesh, gas);
-      const auto views = fields.views();
       Placement pl;
       pl.R = a.R;
       pl.cg_body = cg;
-      series->add_frame(static_cast<int>(k), t, pl, views);
+      if (outputs.dimensional) {
+        const auto f = solver::flow_fields(mesh, u, residual.free_stream(), *outputs.dimensional,
+                                           rigid_frame(a, cg), true);
+        std::vector<CellField> views;
+        for (const auto& field : f)
+          views.push_back({field.name, field.values,
+                           field.dimensional ? std::optional<std::array<float, 5>>(field.exponents) : std::nullopt});
+        series->add_frame(static_cast<int>(k), t, pl, views, FieldUnits::si);
+      } else {
+        fields.fill(u, mesh, gas);
+        series->add_frame(static_cast<int>(k), t, pl, fields.views());
+      }
     }
     if (on_step) on_step({k, t, &a, &loads, &u});
     stats.output_s += seconds_since(t0);

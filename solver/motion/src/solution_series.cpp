@@ -69,7 +69,7 @@ SolutionSeries::SolutionSeries(const std::filesystem::path& path, const mesh::Un
 SolutionSeries::~SolutionSeries() = default;
 
 void SolutionSeries::add_frame(int step, double time, const Placement& placement,
-                               std::span<const CellField> fields) {
+                               std::span<const CellField> fields, FieldUnits units) {
   if (!out_) throw IoError(shown_ + ": time series already closed");
   const auto n_cells = static_cast<std::size_t>(mesh_.n_cells());
   std::vector<std::string> names;
@@ -107,16 +107,37 @@ void SolutionSeries::add_frame(int step, double time, const Placement& placement
   for (int d = 0; d < 3; ++d)
     file.check(cg_array_write(coord_names[d], CGNS_ENUMV(RealDouble), 1, &n_nodes, xyz[d].data()),
                "write " + gname + "/" + coord_names[d]);
+  for (int d = 0; d < 3; ++d) {  // lengths (in D), as the mesh's own GridCoordinates
+    file.check(cg_goto(fn, base, "Zone_t", zone, "GridCoordinates_t", grid, "DataArray_t", d + 1, "end"),
+               "go to " + gname + "/" + coord_names[d]);
+    const float length[5] = {0, 1, 0, 0, 0};
+    file.check(cg_exponents_write(CGNS_ENUMV(RealSingle), length), "write exponents of " + gname + "/" + coord_names[d]);
+  }
 
   // 2. Cell-centred fields.
   int sol = 0;
   const std::string sname = solution_name(frame);
   file.check(cg_sol_write(fn, base, zone, sname.c_str(), CGNS_ENUMV(CellCenter), &sol), "write " + sname);
+  file.check(cg_goto(fn, base, "Zone_t", zone, "FlowSolution_t", sol, "end"), "go to " + sname);
+  if (units == FieldUnits::si) {
+    file.check(cg_dataclass_write(CGNS_ENUMV(Dimensional)), "write DataClass of " + sname);
+    file.check(cg_units_write(CGNS_ENUMV(Kilogram), CGNS_ENUMV(Meter), CGNS_ENUMV(Second), CGNS_ENUMV(Kelvin),
+                              CGNS_ENUMV(Radian)),
+               "write DimensionalUnits of " + sname);
+  } else {
+    file.check(cg_dataclass_write(CGNS_ENUMV(NormalizedByUnknownDimensional)), "write DataClass of " + sname);
+  }
   for (const CellField& f : fields) {
     int field = 0;
     file.check(cg_field_write(fn, base, zone, sol, CGNS_ENUMV(RealDouble), f.name.c_str(),
                               f.values.data(), &field),
                "write " + sname + "/" + f.name);
+    file.check(cg_goto(fn, base, "Zone_t", zone, "FlowSolution_t", sol, "DataArray_t", field, "end"),
+               "go to " + sname + "/" + f.name);
+    if (f.exponents)
+      file.check(cg_exponents_write(CGNS_ENUMV(RealSingle), f.exponents->data()), "write exponents of " + f.name);
+    else
+      file.check(cg_dataclass_write(CGNS_ENUMV(NondimensionalParameter)), "write DataClass of " + f.name);
   }
 
   steps_.push_back(step);

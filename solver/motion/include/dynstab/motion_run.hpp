@@ -16,10 +16,12 @@
 #include <Eigen/Core>
 #include <filesystem>
 #include <functional>
+#include <optional>
 
 #include "dynstab/mesh.hpp"
 #include "dynstab/motion.hpp"
 #include "dynstab/solver/loads.hpp"
+#include "dynstab/solver/output.hpp"
 #include "dynstab/solver/residual.hpp"
 #include "dynstab/solver/rigid_frame.hpp"
 #include "dynstab/solver/time_integrator.hpp"
@@ -47,6 +49,11 @@ struct RunOutputs {
   std::filesystem::path forces_csv;     // empty: not written
   std::filesystem::path solution_cgns;  // empty: not written (needs the mesh)
   const mesh::UnstructuredMesh* mesh = nullptr;  // the mesh the FvMesh was built from
+  // Fields of the solution frames: with `dimensional`, those of the steady solution.cgns
+  // (solver::flow_fields: SI Density, VelocityX/Y/Z, Pressure, Temperature, Mach) with the
+  // velocity in inertial axes, the axes of the moved coordinates; without, non-dimensional
+  // Density, VelocityX/Y/Z (inertial), Pressure, Mach.
+  std::optional<solver::Dimensional> dimensional;
 };
 
 /// What on_step sees after every step (and for step 0).

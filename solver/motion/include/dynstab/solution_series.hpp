@@ -4,8 +4,9 @@
 // BC_t, families; GridCoordinates at the reference attitude, body frame), then per output
 // frame k
 //   GridCoordinates_k   the nodes moved rigidly to their inertial position at that step,
-//                       r_i = r_cg + d_cg + R (r_b − r_cg)
-//   FlowSolution_k      cell-centred fields (GridLocation CellCenter)
+//                       r_i = r_cg + d_cg + R (r_b − r_cg), in D (length exponents, as the mesh's)
+//   FlowSolution_k      cell-centred fields (GridLocation CellCenter), with DataClass and,
+//                       for SI fields, DimensionalUnits and DimensionalExponents
 // and, rewritten after every frame so that an interrupted run still plays back,
 //   BaseIterativeData   TimeValues (t in D/c∞), IterationValues (steps, 32-bit integers:
 //                       VTK's reader needs them so)
@@ -16,8 +17,10 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -29,9 +32,20 @@ namespace dynstab::motion {
 
 /// One cell-centred field, values in the mesh's cell order [n_cells].
 struct CellField {
+  CellField(std::string name_, std::span<const double> values_,
+            std::optional<std::array<float, 5>> exponents_ = std::nullopt)
+      : name(std::move(name_)), values(values_), exponents(exponents_) {}
+
   std::string name;  // CGNS SIDS name where there is one: Density, VelocityX, Pressure, ...
   std::span<const double> values;
+  // Exponents of mass, length, time, temperature, angle (DimensionalExponents); none: a
+  // NondimensionalParameter (Mach).
+  std::optional<std::array<float, 5>> exponents;
 };
+
+/// Units of a frame's fields: SI (DataClass Dimensional, DimensionalUnits kg m s K rad) or
+/// the solver's (NormalizedByUnknownDimensional: ρ∞ = c∞ = 1, lengths in D).
+enum class FieldUnits { solver, si };
 
 /// The rigid placement of the mesh at one output frame.
 struct Placement {
@@ -50,7 +64,8 @@ class SolutionSeries {
 
   /// Appends a frame at step `step`, time `time`. Throws IoError, or InputError when a
   /// field's size is not the mesh's cell count or the field names change between frames.
-  void add_frame(int step, double time, const Placement& placement, std::span<const CellField> fields);
+  void add_frame(int step, double time, const Placement& placement, std::span<const CellField> fields,
+                 FieldUnits units = FieldUnits::solver);
   /// Number of frames written so far.
   int frames() const { return static_cast<int>(steps_.size()); }
   /// Renames the file onto its target. Without close(), the temporary file is removed.

@@ -1,0 +1,133 @@
+// Motion stage tasks (see stage_motion.hpp; paper §2.4, Chapter 3).
+#include "stage_motion.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+
+#include "dynstab/mesh.hpp"
+#include "dynstab/motion_run.hpp"
+#include "dynstab/solver/output.hpp"
+#include "dynstab/solver/parallel.hpp"
+
+namespace dynstab::app {
+
+namespace {
+
+constexpr double rad_to_deg = 180.0 / std::numbers::pi;
+
+/// Initial attitude (degrees) of run `run`: the steady solution it starts from.
+std::pair<double, double> initial_attitude_deg(const Case& c, const motion::MotionConfig& m, std::size_t run) {
+  if (!c.flow)
+    throw InputError(c.file.file() + ": the motion runs need a [flow] table with at least mach = <M>");
+  const motion::Attitude a = m.motion(c.flow->mach, run).initial();
+  return {a.alpha * rad_to_deg, a.phi * rad_to_deg};
+}
+
+bool same_angle(double a, double b) { return std::abs(a - b) <= 1e-9 * (1.0 + std::abs(a)); }
+
+std::string angle_text(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  std::string s = buf;
+  for (char& ch : s)
+    if (ch == '-') ch = 'm';
+  return s;
+}
+
+}  // namespace
+
+std::filesystem::path motion_folder(const std::filesystem::path& root, const std::string& run_name) {
+  return root / ("motion_" + run_name);
+}
+
+Case steady_case_for(const Case& c, const motion::MotionConfig& m, std::size_t run) {
+  const auto [alpha, phi] = initial_attitude_deg(c, m, run);
+  Case s = c;
+  s.flow->alpha_deg = alpha;
+  s.flow->phi_deg = phi;
+  return s;
+}
+
+std::filesystem::path steady_folder_for(const Case& c, const StageFolders& folders,
+                                        const motion::MotionConfig& m, std::size_t run) {
+  const auto [alpha, phi] = initial_attitude_deg(c, m, run);
+  if (same_angle(alpha, c.flow->alpha_deg) && same_angle(phi, c.flow->phi_deg)) return folders.steady;
+  return folders.steady.parent_path() /
+         (folders.steady.filename().string() + "_alpha" + angle_text(alpha) + "_phi" + angle_text(phi));
+}
+
+Task motion_task(const Case& c, const StageFolders& folders, const motion::MotionConfig& m, std::size_t run,
+                 const std::filesystem::path& steady_dir) {
+  const auto [alpha0, phi0] = initial_attitude_deg(c, m, run);
+  const std::string name = m.run_name(run);
+  Task t;
+  t.label = "motion " + name;
+  t.stage = "motion";
+  t.dir = motion_folder(c.out_dir, name);
+  // The CG, D and the steady start come through the upstream tasks' hashes.
+  t.parameters = m.canonical() + "\nrun=" + std::to_string(run) + "\n" + c.flow->canonical() + "\n" +
+                 c.solver.canonical();
+  t.outputs = {loads::history_file, solver::solution_file};
+  const solver::FlowConfig flow = *c.flow;
+  const solver::SolverConfig solver_config = c.solver;
+  const motion::MotionConfig config = m;
+  const double cg_x = c.geometry.cg_x, diameter_m = c.geometry.diameter_m;
+  const std::filesystem::path mesh_path = folders.mesh / mesh::mesh_file;
+  const std::filesystem::path steady_path = steady_dir / solver::solution_file;
+  t.action = [=](const TaskContext& ctx) {
+    solver::set_threads(solver_config.threads > 0 ? solver_config.threads : ctx.threads);
+    const mesh::UnstructuredMesh um = mesh::read_cgns(mesh_path);
+    const solver::FvMesh fv = solver::build_fv_mesh(um);
+    solver::SolutionInfo info;
+    solver::State u = solver::read_solution(steady_path, fv, &info);
+    if (!same_angle(info.alpha_deg, alpha0) || !same_angle(info.phi_deg, phi0) || !same_angle(info.mach, flow.mach))
+      throw CheckError(steady_path.string() + ": steady solution at M " + std::to_string(info.mach) + ", alpha " +
+                       std::to_string(info.alpha_deg) + ", phi " + std::to_string(info.phi_deg) + "; motion " +
+                       name + " starts at M " + std::to_string(flow.mach) + ", alpha " + std::to_string(alpha0) +
+                       ", phi " + std::to_string(phi0));
+    const solver::FreeStream fs = flow.free_stream();
+    solver::Residual residual(fv, fs, solver_config.scheme);
+    const motion::Motion motion = config.motion(flow.mach, run);
+
+    motion::RunSettings s;
+    s.time_scheme = config.time_integrator.value_or(solver_config.time_integrator);
+    s.cfl = config.cfl > 0.0 ? config.cfl : solver_config.cfl;
+    s.time_step = config.time_step;
+    s.frames = config.frames;
+    solver::LoadReference ref;
+    ref.cg_body = Eigen::Vector3d(cg_x, 0.0, 0.0);
+    motion::RunOutputs out;
+    out.forces_csv = ctx.task.dir / loads::history_file;
+    out.solution_cgns = ctx.task.dir / solver::solution_file;
+    out.mesh = &um;
+    out.dimensional = flow.dimensional(diameter_m);
+
+    long n_steps = 0;
+    const double dt = motion::motion_time_step(motion, residual, u, ref.cg_body, s, &n_steps);
+    s.time_step = dt;  // sampled once
+    std::printf("motion %s: %s, %ld steps of %.4g D/c (%s, %d cells, %d threads)\n", name.c_str(),
+                std::string(motion::motion_type_name(config.type())).c_str(), n_steps, dt,
+                std::string(solver::time_scheme_name(s.time_scheme)).c_str(), fv.n_cells, solver::max_threads());
+    std::fflush(stdout);
+    const long every = std::max(1L, n_steps / 20);
+    const auto t0 = std::chrono::steady_clock::now();
+    const motion::RunStats stats = motion::run_motion(motion, residual, u, ref, s, out, [&](const motion::StepRecord& r) {
+      if (r.step % every != 0 || r.step == 0) return;
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const auto& k = r.loads->total.coefficients;
+      std::printf("  step %7ld  t %9.4f  alpha %7.3f  phi %8.3f  CN %9.5f  Cm %9.5f  Cl %10.6f  (%.0f s left)\n",
+                  r.step, r.time, r.attitude->alpha * rad_to_deg, r.attitude->phi * rad_to_deg, k[2], k[4], k[3],
+                  wall / static_cast<double>(r.step) * static_cast<double>(n_steps - r.step));
+      std::fflush(stdout);
+    });
+    std::printf("motion %s: %s (%ld steps, %.1f s, %.3f us per cell and step, largest Courant number %.3f)\n",
+                name.c_str(), out.forces_csv.c_str(), stats.steps, stats.wall_s,
+                1e6 * stats.step_s / (static_cast<double>(stats.steps) * fv.n_cells), stats.max_courant);
+    std::fflush(stdout);
+  };
+  return t;
+}
+
+}  // namespace dynstab::app

@@ -1,0 +1,110 @@
+// `dynstab solve` with motions, end to end on the level-0 Basic Finner (a few steps each):
+// every motion run gets the steady solution at its own initial attitude (shared where the
+// attitude is the same), writes forces.csv and a solution.cgns time series into
+// motion_<run>/, a bad [motion] key is rejected before anything runs, and an up-to-date
+// rerun skips everything.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "dynstab/load_history.hpp"
+#include "dynstab/solver/output.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string run(const std::string& cmd, int& status) {
+  std::string out;
+  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
+  std::array<char, 4096> b;
+  std::size_t n;
+  while (p && (n = std::fread(b.data(), 1, b.size(), p)) > 0) out.append(b.data(), n);
+  const int raw = p ? pclose(p) : -1;
+  status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  return out;
+}
+
+TEST(MotionCommand, RunsEachMotionFromTheSteadySolutionAtItsInitialAttitude) {
+  const fs::path dir = fs::path(DYNSTAB_BINARY_DIR) / "tests_out" / "motion" / "MotionCommand";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string exe = std::string(DYNSTAB_BINARY_DIR) + "/app/dynstab";
+  int status = 0;
+
+  std::ofstream(dir / "bad.toml") << "[flow]\nmach = 2\n[motion]\ntype = \"harmonic_pitch\"\nperiod = 3\n";
+  const std::string bad = run(exe + " solve " + (dir / "bad.toml").string() + " --out " + (dir / "bad").string(), status);
+  EXPECT_EQ(status, 2) << bad;
+  EXPECT_NE(bad.find("motion.period"), std::string::npos) << bad;
+  EXPECT_FALSE(fs::exists(dir / "bad"));
+
+  // Fast motions, so that each run is a handful of steps.
+  const fs::path case_file = dir / "finner.toml";
+  std::ofstream(case_file) << R"([case]
+name = "finner_motions"
+[mesh]
+level = 0
+[flow]
+mach = 1.89
+[solver]
+max_steps = 20
+print_interval = 10
+threads = 1
+[motion.pitch]
+type = "harmonic_pitch"
+amplitude_deg = 1.0
+reduced_frequency = 2.0
+periods = 0.05
+frames = 3
+[motion.cprm]
+type = "constant_pitch_rate"
+alpha_start_deg = 1.0
+alpha_end_deg = 0.0
+rate = [-0.5, -1.0]
+frames = 2
+[motion.crrm]
+type = "constant_roll_rate"
+alpha_deg = 2.0
+rate = 0.5
+roll_angle_deg = 1.0
+frames = 2
+)";
+  const fs::path out = dir / "run";
+  const std::string log = run(exe + " solve " + case_file.string() + " --out " + out.string(), status);
+  ASSERT_EQ(status, 0) << log;
+  // Steady starts: alpha 0 ([flow], harmonic pitch), alpha 1 (both CPRM rates), alpha 2 (CRRM).
+  EXPECT_TRUE(fs::exists(out / "steady" / dynstab::solver::solution_file)) << log;
+  EXPECT_TRUE(fs::exists(out / "steady_alpha1_phi0" / dynstab::solver::solution_file)) << log;
+  EXPECT_TRUE(fs::exists(out / "steady_alpha2_phi0" / dynstab::solver::solution_file)) << log;
+  EXPECT_NE(log.find("9 ran, 0 up to date"), std::string::npos) << log;  // geometry, mesh, 3 steady, 4 motions
+  for (const char* run_name : {"pitch", "cprm_1", "cprm_2", "crrm"}) {
+    const fs::path folder = out / (std::string("motion_") + run_name);
+    EXPECT_TRUE(fs::exists(folder / dynstab::solver::solution_file)) << run_name;
+    EXPECT_TRUE(fs::exists(folder / "motion.manifest.json")) << run_name;
+    ASSERT_TRUE(fs::exists(folder / dynstab::loads::history_file)) << run_name;
+  }
+  // CPRM: from alpha 1 to alpha 0 exactly, q* in every row; the steady start's loads as step 0.
+  const auto h = dynstab::solver::LoadHistory::read(out / "motion_cprm_1" / dynstab::loads::history_file);
+  ASSERT_GT(h.rows().size(), 2u);
+  EXPECT_EQ(h.families(), (std::vector<std::string>{"nose", "body", "base", "fin1", "fin2", "fin3", "fin4"}));
+  EXPECT_NEAR(h.rows().front().alpha_deg, 1.0, 1e-12);
+  EXPECT_NEAR(h.rows().back().alpha_deg, 0.0, 1e-9);
+  for (const auto& r : h.rows()) EXPECT_NEAR(r.q_star, -0.5, 1e-12);
+  const auto steady = dynstab::solver::LoadHistory::read(out / "steady_alpha1_phi0" / dynstab::loads::history_file);
+  for (int k = 0; k < 6; ++k) EXPECT_NEAR(h.rows().front().total[k], steady.rows().back().total[k], 1e-9) << k;
+  // CRRM at incidence: rolls through 1 degree at p* = 0.5, alpha stays 2.
+  const auto r = dynstab::solver::LoadHistory::read(out / "motion_crrm" / dynstab::loads::history_file);
+  EXPECT_NEAR(r.rows().back().phi_deg, 1.0, 1e-9);
+  EXPECT_NEAR(r.rows().back().alpha_deg, 2.0, 1e-12);
+  EXPECT_NEAR(r.rows().back().p_star, 0.5, 1e-12);
+
+  const std::string again = run(exe + " solve " + case_file.string() + " --out " + out.string(), status);
+  EXPECT_EQ(status, 0) << again;
+  EXPECT_NE(again.find("0 ran, 9 up to date"), std::string::npos) << again;
+}
+
+}  // namespace
