@@ -34,12 +34,9 @@ inline void off_diagonal(const double* q, double sx, double sy, double sz_, doub
   out[4] = 0.5 * ((d[4] + dp) * theta + rh * dtheta + dp * phi - beta_lambda * d[4]);
 }
 
-// |U·S − φ_s| + c|S| of a cell state q (ρ, u, v, w, ρH).
-inline double spectral_radius(const double* q, double sx, double sy, double sz_, double mag, double phi,
-                              double gm1) {
-  const double u = q[1], v = q[2], w = q[3];
-  const double c2 = gm1 * (q[4] / q[0] - 0.5 * (u * u + v * v + w * w));
-  return std::abs(u * sx + v * sy + w * sz_ - phi) + std::sqrt(std::max(c2, 0.0)) * mag;
+// |U·S − φ_s| + c|S| of a cell record q (ρ, u, v, w, ρH, c).
+inline double spectral_radius(const double* q, double sx, double sy, double sz_, double mag, double phi) {
+  return std::abs(q[1] * sx + q[2] * sy + q[3] * sz_ - phi) + q[5] * mag;
 }
 
 }  // namespace
@@ -51,7 +48,7 @@ LuSgs::LuSgs(const solver::FvMesh& mesh, solver::Gas gas, LuSgsSettings settings
     throw InputError("implicit: LU-SGS dissipation factor must be >= 1, got " + std::to_string(settings_.dissipation));
   if (settings_.block_cells < 1) throw InputError("implicit: LU-SGS block size must be >= 1");
   const std::size_t n = sz(mesh_.n_cells);
-  q_.assign(n * 5, 0.0);
+  q_.assign(n * n_rec, 0.0);
   phi_s_.assign(sz(mesh_.n_faces), 0.0);
   lambda_.assign(sz(mesh_.n_faces), 0.0);
   wave_sum_.assign(n, 0.0);
@@ -80,8 +77,9 @@ void LuSgs::linearise(const solver::State& u, const solver::RigidFrame& frame) {
     const double rho = u.rho[i], inv = 1.0 / rho;
     const Eigen::Vector3d m = rt * Eigen::Vector3d(u.mx[i], u.my[i], u.mz[i]);
     const double p = gm1 * (u.energy[i] - 0.5 * m.squaredNorm() * inv);
-    double* q = &q_[i * 5];
+    double* q = &q_[i * n_rec];
     q[0] = rho, q[1] = m.x() * inv, q[2] = m.y() * inv, q[3] = m.z() * inv, q[4] = u.energy[i] + p;
+    q[5] = std::sqrt(std::max(gas_.gamma * p * inv, 0.0));
   });
   // 2. Grid volume flux φ_s = v_o·S + ω·G (exact rigid motion) and λ_f|S_f| per face.
   const bool moving = frame.moving();
@@ -96,8 +94,8 @@ void LuSgs::linearise(const solver::State& u, const solver::RigidFrame& frame) {
                                     om.y() * mesh_.gy[f] + om.z() * mesh_.gz[f]
                               : 0.0;
     phi_s_[f] = phi;
-    double lam = spectral_radius(&q_[sz(mesh_.owner[f]) * 5], sx, sy, s_z, mag, phi, gm1);
-    if (fi < ni) lam = std::max(lam, spectral_radius(&q_[sz(mesh_.neighbour[f]) * 5], sx, sy, s_z, mag, phi, gm1));
+    double lam = spectral_radius(&q_[sz(mesh_.owner[f]) * n_rec], sx, sy, s_z, mag, phi);
+    if (fi < ni) lam = std::max(lam, spectral_radius(&q_[sz(mesh_.neighbour[f]) * n_rec], sx, sy, s_z, mag, phi));
     lambda_[f] = lam;
   });
   // 3. Σ_f λ_f|S_f| per cell (gather, no atomics).
@@ -146,7 +144,7 @@ void LuSgs::half_sweep(index_t block, bool forward, bool first) {
         d = &x_old_[sz(j) * 5];
       }
       const double sgn = ef >= 0 ? 1.0 : -1.0;  // S_ij out of cell i
-      off_diagonal(&q_[sz(j) * 5], sgn * mesh_.sx[sz(f)], sgn * mesh_.sy[sz(f)], sgn * mesh_.sz[sz(f)],
+      off_diagonal(&q_[sz(j) * n_rec], sgn * mesh_.sx[sz(f)], sgn * mesh_.sy[sz(f)], sgn * mesh_.sz[sz(f)],
                    sgn * phi_s_[sz(f)], beta * lambda_[sz(f)], d, gm1, o);
       for (int v = 0; v < 5; ++v) acc[v] += o[v];
     }

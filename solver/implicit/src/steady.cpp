@@ -19,7 +19,7 @@ using Clock = std::chrono::steady_clock;
 
 PseudoTimeIterator::PseudoTimeIterator(const solver::FvMesh& mesh, solver::Gas gas, PseudoTimeSettings settings)
     : mesh_(mesh), gas_(gas), settings_(settings), lusgs_(mesh, gas, settings.lusgs), cfl_(settings.cfl_start),
-      r_(mesh.n_cells), du_(mesh.n_cells), inv_dtau_(sz(mesh.n_cells), 0.0) {
+      r_(mesh.n_cells), du_(mesh.n_cells), inv_dtau_(sz(mesh.n_cells), 0.0), theta_(sz(mesh.n_cells), 1.0) {
   if (!(settings_.cfl_start > 0.0) || !(settings_.cfl_max >= settings_.cfl_start))
     throw InputError("implicit: need 0 < cfl_start <= cfl_max, got " + std::to_string(settings_.cfl_start) + ", " +
                      std::to_string(settings_.cfl_max));
@@ -33,10 +33,19 @@ std::array<double, 5> PseudoTimeIterator::iterate(solver::State& u, const solver
                                                   const PseudoRhs& rhs, double a) {
   const index_t n = mesh_.n_cells;
   // 1. The defect.
+  auto tic = Clock::now();
+  auto toc = [&](double& acc) {
+    const auto now = Clock::now();
+    acc += std::chrono::duration<double>(now - tic).count();
+    tic = now;
+  };
+  ++timings_.iterations;
   rhs(u, r_);
   const std::array<double, 5> norms = solver::residual_norms(r_);
+  toc(timings_.rhs);
   // 2. The first-order operator at u.
   lusgs_.linearise(u, frame);
+  toc(timings_.linearise);
   const auto ws = lusgs_.wave_sum();
   const double gm1 = gas_.gamma - 1.0;
   const double mc = settings_.max_change;
@@ -45,31 +54,29 @@ std::array<double, 5> PseudoTimeIterator::iterate(solver::State& u, const solver
     const double cfl = cfl_;
     solver::parallel_for(n, [&](index_t c) { inv_dtau_[sz(c)] = ws[sz(c)] / (2.0 * cfl * mesh_.volume[sz(c)]); });
     lusgs_.solve(r_, inv_dtau_, a, du_);
+    toc(timings_.solve);
     // 4. Local under-relaxation θ_c, then the new state, written only if every cell is valid.
-    auto theta_of = [&](std::size_t i) {
+    const double bad = solver::parallel_min(n, [&](index_t c) {
+      const std::size_t i = sz(c);
       const double rho = u.rho[i], inv = 1.0 / rho;
       const double ux = u.mx[i] * inv, uy = u.my[i] * inv, uz = u.mz[i] * inv;
       const double p = gm1 * (u.energy[i] - 0.5 * rho * (ux * ux + uy * uy + uz * uz));
       const double drho = du_.rho[i];
       const double dp = gm1 * (du_.energy[i] - (ux * du_.mx[i] + uy * du_.my[i] + uz * du_.mz[i]) +
                                0.5 * (ux * ux + uy * uy + uz * uz) * drho);
-      double theta = 1.0;
-      if (std::abs(drho) > mc * rho) theta = std::min(theta, mc * rho / std::abs(drho));
-      if (std::abs(dp) > mc * p) theta = std::min(theta, mc * p / std::abs(dp));
-      return theta;
-    };
-    const double bad = solver::parallel_min(n, [&](index_t c) {
-      const std::size_t i = sz(c);
-      const double th = theta_of(i);
-      const double rho = u.rho[i] + th * du_.rho[i];
+      double th = 1.0;
+      if (std::abs(drho) > mc * rho) th = std::min(th, mc * rho / std::abs(drho));
+      if (std::abs(dp) > mc * p) th = std::min(th, mc * p / std::abs(dp));
+      theta_[i] = th;
+      const double rho1 = rho + th * drho;
       const double mx = u.mx[i] + th * du_.mx[i], my = u.my[i] + th * du_.my[i], mz = u.mz[i] + th * du_.mz[i];
-      const double p = gas_.pressure(rho, mx, my, mz, u.energy[i] + th * du_.energy[i]);
-      return (rho > 0.0 && p > 0.0) ? std::numeric_limits<double>::infinity() : static_cast<double>(c);
+      const double p1 = gas_.pressure(rho1, mx, my, mz, u.energy[i] + th * du_.energy[i]);
+      return (rho1 > 0.0 && p1 > 0.0) ? std::numeric_limits<double>::infinity() : static_cast<double>(c);
     });
     if (bad == std::numeric_limits<double>::infinity()) {
       solver::parallel_for(n, [&](index_t c) {
         const std::size_t i = sz(c);
-        const double th = theta_of(i);
+        const double th = theta_[i];
         u.rho[i] += th * du_.rho[i];
         u.mx[i] += th * du_.mx[i];
         u.my[i] += th * du_.my[i];
@@ -78,8 +85,10 @@ std::array<double, 5> PseudoTimeIterator::iterate(solver::State& u, const solver
       });
       // 5. The CFL ramp.
       cfl_ = std::min(settings_.cfl_max, cfl_ * settings_.cfl_growth);
+      toc(timings_.update);
       return norms;
     }
+    toc(timings_.update);
     cfl_ *= 0.25;
     if (cfl_ < 1e-6 * settings_.cfl_start) {
       const std::size_t i = static_cast<std::size_t>(bad);
@@ -137,6 +146,7 @@ SteadyResult solve_steady(const solver::FvMesh& mesh, const solver::FreeStream& 
     }
   }
   res.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  res.timings = it.timings();
   return res;
 }
 

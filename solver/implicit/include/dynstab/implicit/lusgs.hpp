@@ -73,7 +73,8 @@ class LuSgs {
   solver::Gas gas_;
   LuSgsSettings settings_;
   Eigen::Matrix3d r_ = Eigen::Matrix3d::Identity();  // body → inertial of the last linearise
-  std::vector<double> q_;         // [n_cells × 5] body axes: ρ, u, v, w, ρH = ρE + p
+  static constexpr std::size_t n_rec = 6;
+  std::vector<double> q_;         // [n_cells × 6] body axes: ρ, u, v, w, ρH = ρE + p, c
   std::vector<double> phi_s_;     // [n_interior_faces] grid volume flux φ_s (0 when fixed)
   std::vector<double> lambda_;    // [n_interior_faces] λ_f|S_f|
   std::vector<double> wave_sum_;  // [n_cells] Σ_f λ_f|S_f| (interior and boundary)

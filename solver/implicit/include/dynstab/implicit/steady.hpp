@@ -35,6 +35,13 @@ struct PseudoTimeSettings {
   LuSgsSettings lusgs;
 };
 
+/// Seconds spent in each step of the iterations, summed over calls.
+struct PseudoTimeTimings {
+  double rhs = 0, linearise = 0, solve = 0, update = 0;
+  long iterations = 0;
+  double total() const { return rhs + linearise + solve + update; }
+};
+
 /// r(u): the right-hand side driven to zero, per unit volume with momentum in inertial
 /// axes (solver::Residual::evaluate's dU/dt form) [n_cells].
 using PseudoRhs = std::function<void(const solver::State& u, solver::State& r)>;
@@ -54,6 +61,7 @@ class PseudoTimeIterator {
   void set_cfl(double cfl) { cfl_ = cfl; }
   const solver::State& residual() const { return r_; }
   const PseudoTimeSettings& settings() const { return settings_; }
+  const PseudoTimeTimings& timings() const { return timings_; }
   LuSgs& smoother() { return lusgs_; }
   std::size_t memory_bytes() const { return lusgs_.memory_bytes() + r_.memory_bytes() + du_.memory_bytes(); }
 
@@ -65,6 +73,8 @@ class PseudoTimeIterator {
   double cfl_;
   solver::State r_, du_;
   std::vector<double> inv_dtau_;  // [n_cells]
+  std::vector<double> theta_;     // [n_cells] under-relaxation factor of the update
+  PseudoTimeTimings timings_;
 };
 
 struct SteadySettings {
@@ -92,6 +102,7 @@ struct SteadyResult {
   double loads_change = 0.0;
   solver::Loads loads;   // of the final state
   double wall_s = 0.0;
+  PseudoTimeTimings timings;
 };
 
 /// Converges u (in place) to a steady state of residual on the mesh fixed at `frame`

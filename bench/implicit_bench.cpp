@@ -1,0 +1,329 @@
+// Wall time to the same derivative by the explicit reference and the fast paths (issue 7
+// "Performance"): Cmq + Cmα̇ (and Cmα) of harmonic pitch by explicit time stepping, BDF2 dual
+// time and time-spectral; Clp of constant roll rate by explicit CRRM, dual-time CRRM and
+// the steady rotating frame. Not a test: prints a table (docs/fast_paths.md).
+//
+//   bench_implicit [--level L] [--mach M] [--k K] [--amplitude-deg A] [--periods P]
+//                  [--p-star P] [--roll-deg R] [--cg X] [--cfl C] [--scheme euler|ssp_rk2|ssp_rk3]
+//                  [--explicit-max-steps N] [--spp N] [--steps-per-deg N] [--instances N]
+//                  [--only pitch|roll] [--threads T]
+//
+// The Basic Finner mesh of level L is built in memory by the mesher (dynstab::mesher).
+// Every method starts from the same implicit steady state at α = 0 (timed separately).
+// The explicit run takes Δt at Courant number C, rounded to whole steps per T/100 (pitch)
+// or to divide the roll time; with --explicit-max-steps it stops early and its wall time
+// to the end of the motion is extrapolated from the time per step (marked "extrapolated").
+// Derivatives come from the last period (pitch: Fourier, paper Eq. 3.9) and the last
+// rolling moment (Clp = C̄l/p*, Eq. 3.17).
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <functional>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "dynstab/implicit/dual_time.hpp"
+#include "dynstab/implicit/rotating_frame.hpp"
+#include "dynstab/implicit/steady.hpp"
+#include "dynstab/implicit/time_spectral.hpp"
+#include "dynstab/mesher.hpp"
+#include "dynstab/solver/loads.hpp"
+#include "dynstab/solver/residual.hpp"
+#include "dynstab/solver/time_integrator.hpp"
+
+using namespace dynstab;
+using namespace dynstab::implicit;
+using solver::RigidFrame;
+using solver::State;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+constexpr double deg = std::numbers::pi / 180.0;
+
+struct Options {
+  int level = 0;
+  double mach = 1.89, k = 0.1, amplitude_deg = 1.0, periods = 2.0;
+  double p_star = 0.01, roll_deg = 45.0, cg = 5.5, cfl = 0.5;
+  solver::TimeScheme scheme = solver::TimeScheme::euler;
+  long explicit_max_steps = 0;
+  int spp = 100, instances = 5;
+  double steps_per_deg = 1.0;
+  std::string only;
+  int threads = 0;
+  bool verbose = false;
+  // Fast-path settings (defaults: the library's).
+  SteadySettings steady;
+  DualTimeSettings dual;
+};
+
+// Harmonic pitch about the CG: α = αA sin ωt, R = R_y(α), ω_body = α̇ e_y.
+struct Pitch {
+  double amplitude, omega;
+  Eigen::Vector3d cg;
+  RigidFrame operator()(double t) const {
+    RigidFrame f = RigidFrame::attitude(amplitude * std::sin(omega * t), 0.0, cg);
+    f.omega_body = Eigen::Vector3d(0, amplitude * omega * std::cos(omega * t), 0);
+    return f;
+  }
+};
+
+// CRRM at α = 0: φ = pt, R = R_x(−φ), ω_body = −p e_x.
+struct Roll {
+  double p;
+  Eigen::Vector3d cg;
+  RigidFrame operator()(double t) const {
+    RigidFrame f = RigidFrame::attitude(0.0, p * t, cg);
+    f.omega_body = Eigen::Vector3d(-p, 0, 0);
+    return f;
+  }
+};
+
+struct Row {
+  std::string method, setting;
+  double seconds = 0;
+  bool extrapolated = false;
+  double value = NAN, value2 = NAN;  // Cmq + Cmα̇ and Cmα, or Clp
+  std::string cost;
+};
+
+std::vector<double> last_period(const std::vector<double>& cm, int spp) {
+  return {cm.end() - spp - 1, cm.end() - 1};  // samples t = (P−1)T .. PT − T/spp
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i < argc; ++i) {
+    auto next = [&]() -> const char* {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "bench_implicit: %s needs a value\n", argv[i]);
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    const std::string a = argv[i];
+    if (a == "--level") o.level = std::atoi(next());
+    else if (a == "--mach") o.mach = std::atof(next());
+    else if (a == "--k") o.k = std::atof(next());
+    else if (a == "--amplitude-deg") o.amplitude_deg = std::atof(next());
+    else if (a == "--periods") o.periods = std::atof(next());
+    else if (a == "--p-star") o.p_star = std::atof(next());
+    else if (a == "--roll-deg") o.roll_deg = std::atof(next());
+    else if (a == "--cg") o.cg = std::atof(next());
+    else if (a == "--cfl") o.cfl = std::atof(next());
+    else if (a == "--explicit-max-steps") o.explicit_max_steps = std::atol(next());
+    else if (a == "--spp") o.spp = std::atoi(next());
+    else if (a == "--steps-per-deg") o.steps_per_deg = std::atof(next());
+    else if (a == "--instances") o.instances = std::atoi(next());
+    else if (a == "--only") o.only = next();
+    else if (a == "--threads") o.threads = std::atoi(next());
+    else if (a == "--verbose") o.verbose = true;
+    else if (a == "--sweeps") o.steady.pseudo.lusgs.sweeps = o.dual.pseudo.lusgs.sweeps = std::atoi(next());
+    else if (a == "--beta") o.steady.pseudo.lusgs.dissipation = o.dual.pseudo.lusgs.dissipation = std::atof(next());
+    else if (a == "--block") o.steady.pseudo.lusgs.block_cells = o.dual.pseudo.lusgs.block_cells = std::atoi(next());
+    else if (a == "--cfl-max") o.steady.pseudo.cfl_max = std::atof(next());
+    else if (a == "--residual-drop") o.steady.residual_drop = std::atof(next());
+    else if (a == "--max-iterations") o.steady.max_iterations = std::atoi(next());
+    else if (a == "--inner-drop") o.dual.inner_drop = std::atof(next());
+    else if (a == "--inner-cfl") o.dual.pseudo.cfl_start = std::atof(next());
+    else if (a == "--max-inner") o.dual.max_inner = std::atoi(next());
+    else if (a == "--scheme") {
+      const std::string s = next();
+      o.scheme = s == "ssp_rk3" ? solver::TimeScheme::ssp_rk3 : s == "ssp_rk2" ? solver::TimeScheme::ssp_rk2
+                                                                              : solver::TimeScheme::euler;
+    } else {
+      std::fprintf(stderr, "bench_implicit: unknown option %s (see the header of bench/implicit_bench.cpp)\n", a.c_str());
+      return 2;
+    }
+  }
+  solver::set_threads(o.threads);
+
+  // 1. Mesh and steady start.
+  auto t0 = Clock::now();
+  geometry::GeometryConfig geo;
+  geo.cg_x = o.cg;
+  mesher::MeshConfig mc;
+  mc.level = o.level;
+  const solver::FvMesh mesh = solver::build_fv_mesh(mesher::build_mesh(geo, mc).mesh);
+  const double mesh_s = since(t0);
+  const solver::FreeStream fs{o.mach, solver::Gas{1.4}};
+  solver::LoadReference ref;
+  ref.cg_body = Eigen::Vector3d(o.cg, 0, 0);
+  solver::Residual residual(mesh, fs, solver::Scheme{});
+  std::printf("Basic Finner level %d: %d cells, mesh %.1f s; M %.2f, CG %.2f D, %d threads, explicit %s at CFL %.2f\n",
+              o.level, mesh.n_cells, mesh_s, o.mach, o.cg, solver::max_threads(),
+              std::string(solver::time_scheme_name(o.scheme)).c_str(), o.cfl);
+  State steady = solver::uniform_state(mesh.n_cells, fs.inertial(), fs.gas);
+  const SteadySettings& ss = o.steady;
+  t0 = Clock::now();
+  const auto progress = [&](const SteadyIteration& it) {
+    if (o.verbose && it.iteration % 25 == 0)
+      std::printf("    %5d cfl %8.3g drop %9.3e dC %9.3e CA %.8f Cl %.8f\n", it.iteration, it.cfl, it.residual_drop,
+                  it.loads_change, it.coefficients[0], it.coefficients[3]);
+  };
+  const SteadyResult sr = solve_steady(residual, steady, RigidFrame::attitude(0, 0, ref.cg_body), ref, ss, progress);
+  const auto& tm = sr.timings;
+  std::printf("  per iteration: residual %.1f ms, linearise %.1f ms, LU-SGS %.1f ms, update %.1f ms\n",
+              1e3 * tm.rhs / tm.iterations, 1e3 * tm.linearise / tm.iterations, 1e3 * tm.solve / tm.iterations,
+              1e3 * tm.update / tm.iterations);
+  std::printf("steady (implicit LU-SGS): %d iterations, %.1f s, density residual drop %.2e, loads change %.2e%s; CA %.5f\n",
+              sr.iterations, since(t0), sr.residual_drop, sr.loads_change, sr.converged ? "" : " (NOT converged)",
+              sr.loads.total.coefficients[0]);
+  std::fflush(stdout);
+  if (o.only == "steady") return 0;
+
+  std::vector<Row> rows;
+  auto explicit_run = [&](const std::function<RigidFrame(double)>& frame, double dt, long n_steps, int sample_every,
+                          int coefficient, std::vector<double>& samples, Row& row) {
+    State u = steady, dudt(mesh.n_cells);
+    solver::TimeIntegrator integrator(o.scheme);
+    const solver::RhsFunction rhs = [&](const State& v, double t, State& d) { residual.evaluate(v, frame(t), d); };
+    samples = {solver::integrate_loads(mesh, u, fs, ref).total.coefficients[static_cast<std::size_t>(coefficient)]};
+    const long run = o.explicit_max_steps > 0 ? std::min(o.explicit_max_steps, n_steps) : n_steps;
+    const auto t1 = Clock::now();
+    for (long k = 0; k < run; ++k) {
+      rhs(u, k * dt, dudt);
+      integrator.step(u, k * dt, solver::StepSize{dt, {}}, dudt, rhs);
+      if ((k + 1) % sample_every == 0)
+        samples.push_back(solver::integrate_loads(mesh, u, fs, ref).total.coefficients[static_cast<std::size_t>(coefficient)]);
+    }
+    row.seconds = since(t1) * double(n_steps) / double(run);
+    row.extrapolated = run < n_steps;
+    row.cost = std::to_string(n_steps) + " steps";
+    return run == n_steps;
+  };
+
+  // 2. Harmonic pitch: α = αA sin ωt, ω = 2kM (Eq. 3.1–3.2).
+  if (o.only.empty() || o.only == "pitch") {
+    const double amp = o.amplitude_deg * deg, omega = 2 * o.k * o.mach, period = 2 * std::numbers::pi / omega;
+    const Pitch pitch{amp, omega, ref.cg_body};
+    const int n_periods = static_cast<int>(std::lround(o.periods));
+    std::printf("harmonic pitch: k %.3f, amplitude %.2f deg, period %.3f D/c, %d periods\n", o.k, o.amplitude_deg,
+                period, n_periods);
+    auto derive = [&](const std::vector<double>& cm, int spp, Row& row) {
+      const auto d = pitch_derivatives(first_harmonic(last_period(cm, spp)), amp, o.k);
+      row.value = d.cm_q_plus_cm_alpha_dot, row.value2 = d.cm_alpha;
+    };
+    {  // explicit
+      Row row{"explicit " + std::string(solver::time_scheme_name(o.scheme)), "", 0, false, NAN, NAN, ""};
+      State dudt(mesh.n_cells);
+      residual.evaluate(steady, pitch(0.0), dudt);  // t = 0: largest pitch rate
+      const double dt_cfl = residual.time_step(o.cfl);
+      const long per_sample = static_cast<long>(std::ceil(period / o.spp / dt_cfl));
+      const double dt = period / o.spp / per_sample;
+      row.setting = "CFL " + std::to_string(o.cfl).substr(0, 4) + ", dt " + std::to_string(dt);
+      std::vector<double> cm;
+      if (explicit_run(pitch, dt, per_sample * o.spp * n_periods, static_cast<int>(per_sample), 4, cm, row)) derive(cm, o.spp, row);
+      rows.push_back(row);
+      std::printf("  explicit: %.1f s%s\n", row.seconds, row.extrapolated ? " (extrapolated)" : "");
+      std::fflush(stdout);
+    }
+    for (const int spp : {o.spp, 2 * o.spp}) {  // dual time, and with the step halved
+      Row row{"dual time BDF2", std::to_string(spp) + " steps/period", 0, false, NAN, NAN, ""};
+      State u = steady;
+      DualTimeIntegrator dual(residual, ref, o.dual);
+      dual.start_from_steady(u);
+      const double dt = period / spp;
+      std::vector<double> cm{solver::integrate_loads(mesh, u, fs, ref).total.coefficients[4]};
+      const auto t1 = Clock::now();
+      for (int k = 0; k < spp * n_periods; ++k) cm.push_back(dual.step(u, k * dt, dt, pitch((k + 1) * dt)).loads.total.coefficients[4]);
+      row.seconds = since(t1);
+      derive(cm, spp, row);
+      row.cost = std::to_string(dual.steps()) + " steps, " + std::to_string(dual.inner_iterations()) + " inner";
+      rows.push_back(row);
+      std::printf("  dual time %d: %.1f s\n", spp, row.seconds);
+      std::fflush(stdout);
+    }
+    for (const int n : {o.instances - 2, o.instances, o.instances + 2}) {
+      if (n < 3) continue;
+      Row row{"time-spectral", "N = " + std::to_string(n), 0, false, NAN, NAN, ""};
+      TimeSpectralSettings ts;
+      ts.instances = n;
+      ts.iterations.residual_drop = 1e-6;
+      ts.iterations.loads_tolerance = 1e-7;
+      ts.iterations.max_iterations = 1000;
+      std::vector<State> inst;
+      const TimeSpectralResult r = solve_time_spectral(residual, inst, steady, period, pitch, ref, ts);
+      std::vector<double> cm;
+      for (const auto& c : r.coefficients) cm.push_back(c[4]);
+      const auto d = pitch_derivatives(first_harmonic(cm), amp, o.k);
+      row.seconds = r.wall_s;
+      row.value = d.cm_q_plus_cm_alpha_dot, row.value2 = d.cm_alpha;
+      row.cost = std::to_string(r.iterations) + " sweeps" + (r.converged ? "" : " (not converged)");
+      rows.push_back(row);
+      std::printf("  time-spectral %d: %.1f s\n", n, row.seconds);
+      std::fflush(stdout);
+    }
+  }
+
+  // 3. Constant roll rate at α = 0: φ = pt, p = 2p*M (Eqs. 3.14–3.15), through roll_deg.
+  if (o.only.empty() || o.only == "roll") {
+    const double p = 2 * o.p_star * o.mach, duration = o.roll_deg * deg / p;
+    const Roll roll{p, ref.cg_body};
+    std::printf("constant roll rate: p* %.4f, %.0f deg in %.3f D/c\n", o.p_star, o.roll_deg, duration);
+    {
+      Row row{"explicit " + std::string(solver::time_scheme_name(o.scheme)), "", 0, false, NAN, NAN, ""};
+      State dudt(mesh.n_cells);
+      residual.evaluate(steady, roll(0.0), dudt);
+      const long n = static_cast<long>(std::ceil(duration / residual.time_step(o.cfl)));
+      const double dt = duration / n;
+      row.setting = "CFL " + std::to_string(o.cfl).substr(0, 4) + ", dt " + std::to_string(dt);
+      std::vector<double> cl;
+      if (explicit_run(roll, dt, n, 1, 3, cl, row)) row.value = cl.back() / o.p_star;
+      rows.push_back(row);
+      std::printf("  explicit: %.1f s%s\n", row.seconds, row.extrapolated ? " (extrapolated)" : "");
+      std::fflush(stdout);
+    }
+    for (const double spd : {o.steps_per_deg, 2 * o.steps_per_deg}) {
+      Row row{"dual time BDF2", std::to_string(spd).substr(0, 4) + " steps/deg", 0, false, NAN, NAN, ""};
+      long n = 0;
+      const double dt = physical_time_step(duration, deg / p, spd, &n);
+      State u = steady;
+      DualTimeIntegrator dual(residual, ref, o.dual);
+      dual.start_from_steady(u);
+      const auto t1 = Clock::now();
+      double cl = 0;
+      for (long k = 0; k < n; ++k) {
+        const DualTimeStep st = dual.step(u, k * dt, dt, roll((k + 1) * dt));
+        cl = st.loads.total.coefficients[3];
+        if (o.verbose)
+          std::printf("    step %ld: %d inner, drop %.2e, dC %.2e, Cl %.8f\n", k + 1, st.inner_iterations,
+                      st.residual_drop, st.loads_change, cl);
+      }
+      row.seconds = since(t1);
+      row.value = cl / o.p_star;
+      row.cost = std::to_string(dual.steps()) + " steps, " + std::to_string(dual.inner_iterations()) + " inner";
+      rows.push_back(row);
+      std::printf("  dual time %.1f/deg: %.1f s\n", spd, row.seconds);
+      std::fflush(stdout);
+    }
+    {
+      Row row{"rotating frame", "steady, LU-SGS", 0, false, NAN, NAN, ""};
+      State u = steady;
+      const SteadyResult r = solve_rotating_frame(residual, u, o.p_star, ref, ss, progress);
+      row.seconds = r.wall_s;
+      row.value = r.loads.total.coefficients[3] / o.p_star;
+      row.cost = std::to_string(r.iterations) + " iterations" + (r.converged ? "" : " (not converged)");
+      rows.push_back(row);
+      std::printf("  rotating frame: %.1f s\n", row.seconds);
+    }
+  }
+
+  // 4. The table: value, relative to the explicit answer of its motion, speed-up.
+  std::printf("\n| method | setting | cost | wall s | Cmq+Cmad or Clp | Cma | vs explicit | speed-up |\n");
+  std::printf("| --- | --- | --- | --- | --- | --- | --- | --- |\n");
+  const Row* base = nullptr;
+  for (const Row& r : rows) {
+    if (r.method.rfind("explicit", 0) == 0) base = &r;
+    const double rel = base && std::isfinite(base->value) ? (r.value - base->value) / std::abs(base->value) : NAN;
+    std::printf("| %s | %s | %s | %.1f%s | %.4f | %.4f | %+.2f %% | %.1f |\n", r.method.c_str(), r.setting.c_str(),
+                r.cost.c_str(), r.seconds, r.extrapolated ? " (extrap.)" : "", r.value, r.value2, 100 * rel,
+                base ? base->seconds / r.seconds : NAN);
+  }
+  return 0;
+}
