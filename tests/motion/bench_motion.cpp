@@ -9,6 +9,7 @@
 // Default: the mesher's level-0 Basic Finner when the mesher is built, else an annulus.
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <cstring>
 #include <string>
 
@@ -24,6 +25,12 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+// CPU time of this process (all threads): steadier than wall time on a shared machine.
+double cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -102,12 +109,14 @@ int main(int argc, char** argv) {
   ref.cg_body = cg;
 
   double best_fixed = 1e300, best_moving = 1e300, best_moving_out = 1e300, best_fixed_out = 1e300;
+  double best_fixed_cpu = 1e300, best_moving_cpu = 1e300;  // whole loop (steps, loads, history)
   for (int r = 0; r < repeats; ++r) {
     {  // fixed mesh: the same loop with a constant frame, loads every step as well
       solver::State u = u0, dudt(fv.n_cells);
       solver::TimeIntegrator integ(scheme);
       const solver::RhsFunction rhs = [&](const solver::State& a, double, solver::State& dd) { residual.evaluate(a, fixed, dd); };
       double step_s = 0, out_s = 0;
+      const double c0 = cpu_seconds();
       for (int k = 0; k < steps; ++k) {
         auto t0 = Clock::now();
         rhs(u, k * dt, dudt);
@@ -118,12 +127,15 @@ int main(int argc, char** argv) {
         (void)cm;
         out_s += since(t0);
       }
+      best_fixed_cpu = std::min(best_fixed_cpu, (cpu_seconds() - c0) / steps);
       best_fixed = std::min(best_fixed, step_s / steps);
       best_fixed_out = std::min(best_fixed_out, out_s / steps);
     }
     {  // moving mesh: run_motion (frames from the motion at every stage time)
       solver::State u = u0;
+      const double c0 = cpu_seconds();
       const motion::RunStats st = motion::run_motion(motion, residual, u, ref, s, {});
+      best_moving_cpu = std::min(best_moving_cpu, (cpu_seconds() - c0) / static_cast<double>(st.steps));
       best_moving = std::min(best_moving, st.step_s / static_cast<double>(st.steps));
       best_moving_out = std::min(best_moving_out, st.output_s / static_cast<double>(st.steps + 1));
     }
@@ -135,8 +147,10 @@ int main(int argc, char** argv) {
               1e6 * best_fixed / fv.n_cells, best_fixed_out);
   std::printf("moving mesh: %.4f s/step (%.3f us/cell/step), loads+history %.5f s/step\n", best_moving,
               1e6 * best_moving / fv.n_cells, best_moving_out);
-  std::printf("moving-mesh overhead per step: %+.1f %% (with loads: %+.1f %%)\n",
+  std::printf("moving-mesh overhead per step: %+.1f %% wall (with loads: %+.1f %%); CPU time with loads: "
+              "fixed %.4f s, moving %.4f s, %+.1f %%\n",
               100.0 * (best_moving / best_fixed - 1.0),
-              100.0 * ((best_moving + best_moving_out) / (best_fixed + best_fixed_out) - 1.0));
+              100.0 * ((best_moving + best_moving_out) / (best_fixed + best_fixed_out) - 1.0), best_fixed_cpu,
+              best_moving_cpu, 100.0 * (best_moving_cpu / best_fixed_cpu - 1.0));
   return 0;
 }
