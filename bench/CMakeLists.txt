@@ -20,3 +20,6 @@ if(TARGET dynstab::implicit AND TARGET dynstab::mesher)
   add_executable(bench_implicit implicit_bench.cpp)
   target_link_libraries(bench_implicit PRIVATE dynstab::implicit dynstab::mesher dynstab_options)
 endif()
+# dynstab's half of the side-by-side run with rhoCentralFoam (bench/solver_vs_rhocentralfoam.sh).
+add_executable(bench_solver_fixed_dt solver_fixed_dt.cpp)
+target_link_libraries(bench_solver_fixed_dt PRIVATE dynstab::solver dynstab_options)
