@@ -86,15 +86,15 @@ int main(int argc, char** argv) {
       return run_pipeline(app::plan_case(c, app::StageName::mesh), a, "mesh");
     } else if (solve->parsed()) {
       return run_pipeline(app::plan_case(c, app::StageName::motion), a, "steady");
-    } else if (derive->parsed()) {
-      throw NotImplementedError("dynstab derive: the post-processing stage is not built yet");
-    } else if (run->parsed()) {
-      // The chain runs up to the steady solve and the motions when the case has a [flow] table.
-      const int code = run_pipeline(app::plan_case(c, c.flow ? app::StageName::motion : app::StageName::mesh), a, "geometry");
-      if (code != 0 || a.dry_run) return code;
-      throw NotImplementedError(std::string("dynstab run: the chain ends after the ") +
-                                (c.flow ? "steady solve and the motions" : "mesh stage (the case has no [flow])") +
-                                " in this version");
+    } else if (derive->parsed() || run->parsed()) {
+      // The whole chain; without a [flow] table there is nothing to solve, so it ends
+      // after the mesh.
+      if (!c.flow) {
+        if (derive->parsed()) throw InputError(a.case_path + ": dynstab derive needs a [flow] table");
+        std::printf("%s has no [flow] table: the chain ends after the mesh stage\n", a.case_path.c_str());
+        return run_pipeline(app::plan_case(c, app::StageName::mesh), a, "mesh");
+      }
+      return run_pipeline(app::plan_case(c, app::StageName::derive), a, derive->parsed() ? "derive" : "geometry");
     }
   } catch (const Error& e) {
     std::fprintf(stderr, "dynstab: error: %s\n", e.what());

@@ -3,6 +3,8 @@
 #include <map>
 #include <tuple>
 
+#include "dynstab/load_history.hpp"
+#include "stage_derive.hpp"
 #include "stage_motion.hpp"
 #include "stages.hpp"
 
@@ -50,8 +52,17 @@ void add_member(SharedTasks& tasks, const Case& c, const std::string& member, St
   steady_folders.mesh = tasks.dir(mesh_index);
   Task steady = steady_task(c, steady_folders);
   steady.deps = {mesh_index};
-  tasks.add(labelled(std::move(steady), member));
+  const int steady_index = tasks.add(labelled(std::move(steady), member));
   if (last == StageName::steady) return;
+
+  // What the derive task reads: the static history and every motion run's history.
+  DeriveSources sources;
+  sources.mach = c.flow->mach;
+  sources.alpha_deg = c.flow->alpha_deg;
+  sources.mesh_level = c.mesh.level;
+  sources.n_fins = c.geometry.fin_count;
+  sources.steady = tasks.dir(steady_index) / loads::history_file;
+  std::vector<int> derive_deps{steady_index};
   // Each motion run starts from the steady solution at its initial attitude: the [flow]
   // steady task when that is the same attitude, else one of its own (stage_motion.hpp).
   for (const auto& m : c.motions)
@@ -63,10 +74,22 @@ void add_member(SharedTasks& tasks, const Case& c, const std::string& member, St
       const int start_index = tasks.add(labelled(std::move(start), member));
       Task motion = motion_task(c, steady_folders, m, run, tasks.dir(start_index));
       motion.deps = {mesh_index, start_index};
-      tasks.add(labelled(std::move(motion), member));
+      const int motion_index = tasks.add(labelled(std::move(motion), member));
+      derive_deps.push_back(motion_index);
+      const std::filesystem::path history = tasks.dir(motion_index) / loads::history_file;
+      if (const auto* h = std::get_if<motion::HarmonicPitchConfig>(&m.params)) {
+        sources.harmonic.push_back(
+            {m.run_name(run), history, {h->alpha0_deg, h->amplitude_deg, h->reduced_frequency, c.flow->mach, 0.0}});
+      } else {
+        auto& list = m.type() == motion::MotionType::constant_pitch_rate ? sources.cprm : sources.crrm;
+        if (run == 0) list.push_back({m.name, {}});
+        list.back().histories.push_back(history);
+      }
     }
   if (last == StageName::motion) return;
-  throw NotImplementedError("this version of dynstab has no stage after the motion runs");
+  Task derive = derive_task(c, folders, sources);
+  derive.deps = derive_deps;
+  tasks.add(labelled(std::move(derive), member));
 }
 
 }  // namespace

@@ -44,6 +44,8 @@ std::filesystem::path motion_folder(const std::filesystem::path& root, const std
 
 Case steady_case_for(const Case& c, const motion::MotionConfig& m, std::size_t run) {
   const auto [alpha, phi] = initial_attitude_deg(c, m, run);
+  // The case's own attitude (to round-off): the very same steady task, shared by the plan.
+  if (same_angle(alpha, c.flow->alpha_deg) && same_angle(phi, c.flow->phi_deg)) return c;
   Case s = c;
   s.flow->alpha_deg = alpha;
   s.flow->phi_deg = phi;

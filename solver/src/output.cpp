@@ -9,6 +9,7 @@
 
 #include "dynstab/atomic_file.hpp"
 #include "dynstab/errors.hpp"
+#include "dynstab/mesh.hpp"
 
 namespace dynstab::solver {
 
@@ -61,6 +62,7 @@ class Cgns {
   }
 
  private:
+  std::unique_lock<std::recursive_mutex> lock_{mesh::cgns_library_mutex()};  // libcgns is not thread-safe
   std::string shown_;
   int fn_ = -1;
 };

@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <mutex>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -75,6 +76,11 @@ struct UnstructuredMesh {
 ///         GridLocation FaceCenter, FamilyName <family> (what ParaView shows as a patch)
 /// Family names have 1..26 characters. An empty patch is written as its Family_t only.
 void write_cgns(const std::filesystem::path& path, const UnstructuredMesh& mesh);
+/// libcgns keeps process-global state (its open-file table), so two threads must never be
+/// inside it at once: every class that opens a CGNS file holds this lock from cg_open to
+/// cg_close (pipeline tasks run concurrently in one process, `dynstab run -j`).
+std::recursive_mutex& cgns_library_mutex();
+
 /// Reads a mesh written by write_cgns (other nodes, e.g. FlowSolution_t, are ignored).
 /// Each patch comes back with its quads first, then its triangles, each in written order:
 /// the mesh exactly as written when every patch lists its quads before its triangles.

@@ -18,6 +18,11 @@ static_assert(sizeof(cgsize_t) == sizeof(dynstab::mesh::index_t),
 
 namespace dynstab::mesh {
 
+std::recursive_mutex& cgns_library_mutex() {
+  static std::recursive_mutex m;
+  return m;
+}
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -52,6 +57,7 @@ class CgnsFile {
   [[noreturn]] void fail(const std::string& what) const { throw IoError(shown_ + ": " + what); }
 
  private:
+  std::unique_lock<std::recursive_mutex> lock_{mesh::cgns_library_mutex()};  // libcgns is not thread-safe
   int fn_ = -1;
   std::string shown_;
 };

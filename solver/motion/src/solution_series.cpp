@@ -8,6 +8,7 @@
 #include <cstring>
 
 #include "dynstab/errors.hpp"
+#include "dynstab/mesh.hpp"
 
 namespace dynstab::motion {
 
@@ -36,6 +37,7 @@ class File {
   }
 
  private:
+  std::unique_lock<std::recursive_mutex> lock_{mesh::cgns_library_mutex()};  // libcgns is not thread-safe
   int fn_ = -1;
   std::string shown_;
 };
