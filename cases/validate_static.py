@@ -160,6 +160,8 @@ def main():
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--max-steps", type=int, default=8000)
     ap.add_argument("--only", choices=["mach", "alpha"])
+    ap.add_argument("--points", default=None,
+                    help="only these points, e.g. 1.1:0,2.49:0,2.49:10 (mach:alpha_deg)")
     ap.add_argument("--exe", default=os.path.join(ROOT, "build", "release", "app", "dynstab"))
     ap.add_argument("--out", default=None)
     ap.add_argument("--docs", default=os.path.join(ROOT, "docs"))
@@ -170,11 +172,17 @@ def main():
         sys.exit(f"validate_static.py: no dynstab executable at {a.exe} (build it, or pass --exe)")
 
     mach_pts, alpha_pts = [], []
-    if a.only != "alpha":
+    if a.points:
+        for item in a.points.split(","):
+            m, al = (float(v) for v in item.split(":"))
+            p = run_point(a.exe, out_root, a.level, m, al, a.max_steps, a.threads, 0.04572 if m > 2 else 0.030)
+            (alpha_pts if m == 2.49 else mach_pts).append(p)
+            print(p, flush=True)
+    if a.only != "alpha" and not a.points:
         for m in MACH_SWEEP:
             mach_pts.append(run_point(a.exe, out_root, a.level, m, 0.0, a.max_steps, a.threads, 0.030))
             print(mach_pts[-1], flush=True)
-    if a.only != "mach":
+    if a.only != "mach" and not a.points:
         for al in ALPHA_SWEEP:
             alpha_pts.append(run_point(a.exe, out_root, a.level, 2.49, al, a.max_steps, a.threads, 0.04572))
             print(alpha_pts[-1], flush=True)
@@ -193,8 +201,9 @@ def main():
     print("wrote", res_csv)
 
     lines = []
-    if alpha_pts and all(p["ok"] for p in alpha_pts[:2]):
-        a5 = alpha_pts[1]
+    a5s = [p for p in alpha_pts if p["ok"] and p["alpha"] == 5.0]
+    if a5s:
+        a5 = a5s[0]
         cna = a5["CN"] / math.radians(a5["alpha"])
         cma = a5["Cm"] / math.radians(a5["alpha"])
         cna_ref = interp(table_ix("CN_alpha"), 2.49)
