@@ -312,7 +312,7 @@ void Residual::evaluate(const State& u, const RigidFrame& frame, State& dudt) {
   boundary_states(inf_b, vo, om, moving);
   timings_.boundary_states += since(t0);
   t0 = Clock::now();
-  gradients();
+  if (scheme_.limiter != Limiter::none) gradients();  // unlimited interpolation needs none
   timings_.gradients += since(t0);
   t0 = Clock::now();
   dispatch_limiter(scheme_.limiter, [&](auto lim) {
