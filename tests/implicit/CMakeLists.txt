@@ -4,6 +4,6 @@ dynstab_add_test(test_implicit_verification LABELS verification
   LIBS dynstab::implicit)
 target_include_directories(test_implicit_verification PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 dynstab_add_test(test_implicit_unit LABELS unit
-  SOURCES test_lusgs.cpp
+  SOURCES test_lusgs.cpp test_method.cpp
   LIBS dynstab::implicit OpenMP::OpenMP_CXX)
 target_include_directories(test_implicit_unit PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -50,14 +50,11 @@ TEST(ImplicitSteady, ConvergesToTheLoadsOfExplicitLocalTimeStepping) {
 
   State u_imp = u0;
   SteadySettings s;
-  s.max_iterations = 400;
-  const SteadyResult imp = solve_steady(residual, u_imp, frame, ref, s, [](const SteadyIteration& it) {
-    if (it.iteration % 20 == 0)
-      std::printf("%4d cfl %9.3g drop %9.3e dC %9.3e CN %.10f\n", it.iteration, it.cfl, it.residual_drop,
-                  it.loads_change, it.coefficients[2]);
-  });
+  s.max_iterations = 300;
+  s.residual_drop = 1e-8;  // density residual down 8 orders, loads steady to 1e-6
+  const SteadyResult imp = solve_steady(residual, u_imp, frame, ref, s);
   std::printf("implicit: %d iterations, %.3f s\n", imp.iterations, imp.wall_s);
-  EXPECT_TRUE(imp.converged);
+  EXPECT_TRUE(imp.converged);  // within a few hundred iterations
 
   State u_exp = u0;
   const int n_exp = explicit_steady(residual, u_exp, frame, 0.9, 1e-7, 4000);

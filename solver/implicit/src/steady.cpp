@@ -128,7 +128,10 @@ SteadyResult solve_steady(const solver::FvMesh& mesh, const solver::FreeStream& 
     rec.iteration = k;
     rec.cfl = it.cfl();
     rec.residual = it.iterate(u, frame, rhs, 0.0);
-    if (k == 1) r0 = rec.residual[0];
+    if (k == 1) {
+      res.first_residual = rec.residual[0];
+      r0 = s.residual_reference > 0.0 ? s.residual_reference : rec.residual[0];
+    }
     rec.residual_drop = r0 > 0.0 ? rec.residual[0] / r0 : 0.0;
     res.loads = solver::integrate_loads(mesh, u, free_stream, ref);
     rec.coefficients = res.loads.total.coefficients;

@@ -86,7 +86,7 @@ TimeSpectralResult solve_time_spectral(solver::Residual& residual, std::vector<s
     rec.iteration = k;
     rec.cfl = cfl;
     rec.residual[0] = std::sqrt(sumsq / n);
-    if (k == 1) r0 = rec.residual[0];
+    if (k == 1) r0 = s.residual_reference > 0.0 ? s.residual_reference : rec.residual[0];
     rec.residual_drop = r0 > 0.0 ? rec.residual[0] / r0 : 0.0;
     rec.loads_change = 0.0;
     for (int i = 0; i < n; ++i) {

@@ -29,7 +29,7 @@ struct DualTimeSettings {
   PseudoTimeSettings pseudo{.cfl_start = 50.0, .cfl_max = 1.0e4, .cfl_growth = 2.0, .max_change = 0.25, .lusgs = {}};
   int min_inner = 2;              // inner iterations at least
   int max_inner = 50;             // inner iterations at most
-  double inner_drop = 1.0e-3;     // density norm of r* relative to its first value
+  double inner_drop = 1.0e-2;     // density norm of r* relative to its first value
   double inner_floor = 1.0e-12;   // or below this (absolute, c∞/D)
   double loads_tolerance = 1.0e-6;  // largest change of CA..Cn between inner iterations
   bool extrapolate = true;        // start the inner iterations from 2Uⁿ − Uⁿ⁻¹ (else Uⁿ)

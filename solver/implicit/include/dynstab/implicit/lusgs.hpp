@@ -40,7 +40,7 @@ namespace dynstab::implicit {
 using solver::index_t;
 
 struct LuSgsSettings {
-  int sweeps = 1;              // symmetric (forward + backward) sweeps per solve, ≥ 1
+  int sweeps = 2;              // symmetric (forward + backward) sweeps per solve, ≥ 1
   double dissipation = 1.0;    // β ≥ 1 of the split (diagonal dominance needs β ≥ 1)
   index_t block_cells = 16384; // cells per block (blocks run concurrently; fixed size, so
                                // results are independent of the thread count)

@@ -80,7 +80,10 @@ class PseudoTimeIterator {
 struct SteadySettings {
   PseudoTimeSettings pseudo;
   int max_iterations = 1000;
-  double residual_drop = 1.0e-8;   // L2 density residual relative to the first iteration's
+  double residual_drop = 1.0e-6;   // L2 density residual relative to the reference
+  double residual_reference = 0.0; // > 0: the reference norm (e.g. first_residual of the
+                                   // steady solve a restart starts from); 0: the first
+                                   // iteration's norm
   double loads_tolerance = 1.0e-6; // largest change of CA..Cn over the last loads_window
   int loads_window = 10;           // iterations
 };
@@ -98,6 +101,7 @@ struct SteadyIteration {
 struct SteadyResult {
   int iterations = 0;
   bool converged = false;
+  double first_residual = 0.0;  // L2 density norm of the first iteration
   double residual_drop = 1.0;
   double loads_change = 0.0;
   solver::Loads loads;   // of the final state
