@@ -18,14 +18,20 @@ struct SectionData {
   const toml::table* table = nullptr;       // this section (nullptr: absent)
 };
 
-namespace {
-
 std::string format_number(double v) {
   std::ostringstream os;
   os.precision(12);
   os << v;
   return os.str();
 }
+
+void fail_value(const std::string& where, std::string_view section, std::string_view key, double value,
+                std::string_view expected) {
+  throw InputError(where + ": " + std::string(section) + "." + std::string(key) + " = " + format_number(value) +
+                   ": expected " + std::string(expected));
+}
+
+namespace {
 
 std::string type_name(const toml::node& n) {
   switch (n.type()) {

@@ -10,15 +10,11 @@ namespace dynstab::geometry {
 
 namespace {
 
-std::string num(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.12g", v);
-  return buf;
-}
+std::string num(double v) { return format_number(v); }
 
 // Same form as Section::fail: "file: geometry.key = value: expected <what>".
 [[noreturn]] void fail(const std::string& where, const char* key, double value, const std::string& expected) {
-  throw InputError(where + ": geometry." + key + " = " + num(value) + ": expected " + expected);
+  fail_value(where, "geometry", key, value, expected);
 }
 
 }  // namespace

@@ -11,14 +11,10 @@ namespace dynstab::mesher {
 
 namespace {
 
-std::string num(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.12g", v);
-  return buf;
-}
+std::string num(double v) { return format_number(v); }
 
 [[noreturn]] void fail(const std::string& where, const char* key, double value, const std::string& expected) {
-  throw InputError(where + ": mesh." + key + " = " + num(value) + ": expected " + expected);
+  fail_value(where, "mesh", key, value, expected);
 }
 
 }  // namespace

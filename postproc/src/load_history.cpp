@@ -175,9 +175,10 @@ LoadHistory parse_load_history(std::string_view text, std::string source) {
       h.values[c].push_back(v);
     }
     const auto& t = h.values[time_col];
-    if (t.size() > 1 && !(t.back() > t[t.size() - 2])) {
+    // Non-decreasing: a steady history (local time steps, no physical time) keeps time 0.
+    if (t.size() > 1 && !(t.back() >= t[t.size() - 2])) {
       throw fail(line_no, "column 2 (time): " + detail::format_number(t.back()) +
-                              " does not increase (previous row " +
+                              " decreases (previous row " +
                               detail::format_number(t[t.size() - 2]) + ")");
     }
   }

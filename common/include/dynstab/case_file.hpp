@@ -46,6 +46,14 @@ struct Bounds {
   std::string describe(std::string_view what = "a number") const;
 };
 
+/// A number as case-file errors print it (12 significant digits: -0.1, 1e-05, 2.8356).
+std::string format_number(double value);
+
+/// Throws InputError "where: section.key = value: expected <what>", the form of
+/// Section::fail, for checks made after reading (a value against another key).
+[[noreturn]] void fail_value(const std::string& where, std::string_view section, std::string_view key,
+                             double value, std::string_view expected);
+
 struct SectionData;  // the TOML table behind a Section (hidden so toml++ stays in one file)
 
 /// One table of a case file being read. Cheap to copy; keeps the parsed file alive.

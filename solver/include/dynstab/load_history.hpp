@@ -6,7 +6,8 @@
 //   CA, CY, CN, Cl, Cm, Cn,                    (total, body axes about the CG)
 //   then for each wall patch <family> in mesh order:
 //   <family>.CA, <family>.CY, <family>.CN, <family>.Cl, <family>.Cm, <family>.Cn
-// time is non-dimensional, t·c∞/D (the solver's unit: ρ∞ = 1, c∞ = 1, lengths in D);
+// time is non-dimensional, t·c∞/D, non-decreasing (0 on every row of a steady history
+// converged with local time steps, which has no physical time) (the solver's unit: ρ∞ = 1, c∞ = 1, lengths in D);
 // alpha_deg and phi_deg are the body's attitude (angle of attack, roll angle) at that
 // step; p_star, q_star, r_star the rates made non-dimensional with D/(2V) (paper
 // Eqs. 3.11, 3.15). Coefficients: reference area πD²/4, length D, conventions in README.
