@@ -47,6 +47,8 @@ mach = {mach}
 alpha_deg = {alpha}
 [solver]
 max_steps = {max_steps}
+residual_drop = 1e-4
+load_tolerance = 1e-4
 print_interval = 250
 output_interval = 2000
 """

@@ -45,7 +45,7 @@ SolverConfig SolverConfig::from_section(Section s) {
   c.cfl = s.number("cfl", 0.8, Bounds::left_open(0.0, 2.0));
   c.local_time_stepping = s.boolean("local_time_stepping", true);
   c.max_steps = s.integer("max_steps", 20000, Bounds::at_least(1));
-  c.residual_drop = s.number("residual_drop", 1e-4, Bounds{0.0, 1.0, false, true});  // [0, 1)
+  c.residual_drop = s.number("residual_drop", 1e-3, Bounds{0.0, 1.0, false, true});  // [0, 1)
   c.load_tolerance = s.number("load_tolerance", 1e-4, Bounds::non_negative());
   c.load_window = s.integer("load_window", 500, Bounds::at_least(1));
   c.threads = static_cast<int>(s.integer("threads", 0, Bounds::closed(0, 4096)));

@@ -46,7 +46,7 @@ struct SolverConfig {
   double cfl = 0.8;                   // Courant number, (0, 2]
   bool local_time_stepping = true;    // per-cell Δt (steady solutions only)
   std::int64_t max_steps = 20000;     // ≥ 1
-  double residual_drop = 1e-4;        // converged when the density residual (L2) has fallen
+  double residual_drop = 1e-3;        // converged when the density residual (L2) has fallen
                                       // by this factor from its first value (0: off) ...
   double load_tolerance = 1e-4;       // ... and no coefficient moved by more than this over
                                       // the last load_window steps (0: off)
