@@ -213,6 +213,18 @@ TEST(PolyMesh, OpenFoamCheckMeshAcceptsTheExport) {
           "application none; startFrom startTime; startTime 0; stopAt endTime; endTime 1;\n"
           "deltaT 1; writeControl timeStep; writeInterval 1;\n";
   }
+  // checkMesh (OpenFOAM v1912) reads both dictionaries even though it solves nothing.
+  {
+    std::ofstream os(root / "system" / "fvSchemes");
+    os << "FoamFile { version 2.0; format ascii; class dictionary; object fvSchemes; }\n"
+          "ddtSchemes { default Euler; } gradSchemes { default Gauss linear; }\n"
+          "divSchemes { default none; } laplacianSchemes { default Gauss linear corrected; }\n"
+          "interpolationSchemes { default linear; } snGradSchemes { default corrected; }\n";
+  }
+  {
+    std::ofstream os(root / "system" / "fvSolution");
+    os << "FoamFile { version 2.0; format ascii; class dictionary; object fvSolution; }\n";
+  }
   const auto r = test::run_command("bash -c 'export WM_PROJECT_DIR=/usr/share/openfoam; . " +
                                    std::string(bashrc_glob) + " >/dev/null 2>&1; checkMesh -case " +
                                    root.string() + "'");

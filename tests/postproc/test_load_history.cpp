@@ -87,9 +87,10 @@ TEST(LoadHistory, RejectsAnIncompletePatchGroup) {
   EXPECT_NE(msg.find("column 18 is 'fin1.Cn', expected 'fin1.Cm'"), std::string::npos) << msg;
 }
 
-TEST(LoadHistory, RejectsTimeThatDoesNotIncrease) {
+TEST(LoadHistory, RejectsTimeThatDecreases) {
+  // Equal times are allowed (a steady history has time 0 on every row); a step back is not.
   const std::string text = header + "0,0.5,0,0,0,0,0,0.5,0,0.1,0,-0.2,0,0.5,0,0.1,0,-0.2,0\n" +
-                           "1,0.5,0,0,0,0,0,0.5,0,0.1,0,-0.2,0,0.5,0,0.1,0,-0.2,0\n";
+                           "1,0.4,0,0,0,0,0,0.5,0,0.1,0,-0.2,0,0.5,0,0.1,0,-0.2,0\n";
   const std::string msg = message_of(text, "f.csv");
   EXPECT_NE(msg.find("f.csv:3: column 2 (time)"), std::string::npos) << msg;
 }
