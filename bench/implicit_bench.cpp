@@ -5,8 +5,10 @@
 //
 //   bench_implicit [--level L] [--mach M] [--k K] [--amplitude-deg A] [--periods P]
 //                  [--p-star P] [--roll-deg R] [--cg X] [--cfl C] [--scheme euler|ssp_rk2|ssp_rk3]
-//                  [--explicit-max-steps N] [--spp N] [--steps-per-deg N] [--instances N]
-//                  [--only pitch|roll] [--threads T]
+//                  [--explicit-max-steps N] [--spp N,N,..] [--steps-per-deg X,X,..]
+//                  [--instances N,N,..] [--only steady|pitch|roll] [--threads T] [--verbose]
+//                  [--sweeps N] [--beta B] [--block N] [--cfl-max C] [--residual-drop R]
+//                  [--max-iterations N] [--inner-drop R] [--inner-cfl C] [--max-inner N]
 //
 // The Basic Finner mesh of level L is built in memory by the mesher (dynstab::mesher).
 // Every method starts from the same implicit steady state at α = 0 (timed separately).
@@ -19,6 +21,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <functional>
 #include <numbers>
 #include <string>
@@ -42,6 +45,12 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+// Process CPU seconds (all threads): robust to other jobs on a shared machine.
+double cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
 constexpr double deg = std::numbers::pi / 180.0;
 
 struct Options {
@@ -50,14 +59,20 @@ struct Options {
   double p_star = 0.01, roll_deg = 45.0, cg = 5.5, cfl = 0.5;
   solver::TimeScheme scheme = solver::TimeScheme::euler;
   long explicit_max_steps = 0;
-  int spp = 100, instances = 5;
-  double steps_per_deg = 1.0;
+  std::vector<double> spp{100, 50, 25};  // dual-time steps per period
+  std::vector<double> steps_per_deg{1, 0.5};
+  std::vector<int> instances{3, 5, 7};
   std::string only;
   int threads = 0;
   bool verbose = false;
   // Fast-path settings (defaults: the library's).
   SteadySettings steady;
   DualTimeSettings dual;
+  // Extra inner criteria (drop, loads tolerance) to run every dual-time setting with, and
+  // extra loads tolerances for the time-spectral and rotating-frame solves.
+  std::vector<std::pair<double, double>> extra_inner;
+  std::vector<double> extra_loads;
+  int explicit_steady = 0;  // > 0: also converge the steady start by explicit LTS, at most this many steps
 };
 
 // Harmonic pitch about the CG: α = αA sin ωt, R = R_y(α), ω_body = α̇ e_y.
@@ -82,9 +97,20 @@ struct Roll {
   }
 };
 
+std::vector<double> parse_list(const char* s) {
+  std::vector<double> v;
+  for (const char* p = s; *p;) {
+    char* end = nullptr;
+    v.push_back(std::strtod(p, &end));
+    if (end == p) break;
+    p = (*end == ',' || *end == ':') ? end + 1 : end;
+  }
+  return v;
+}
+
 struct Row {
   std::string method, setting;
-  double seconds = 0;
+  double seconds = 0, cpu = 0;
   bool extrapolated = false;
   double value = NAN, value2 = NAN;  // Cmq + Cmα̇ and Cmα, or Clp
   std::string cost;
@@ -117,9 +143,12 @@ int main(int argc, char** argv) {
     else if (a == "--cg") o.cg = std::atof(next());
     else if (a == "--cfl") o.cfl = std::atof(next());
     else if (a == "--explicit-max-steps") o.explicit_max_steps = std::atol(next());
-    else if (a == "--spp") o.spp = std::atoi(next());
-    else if (a == "--steps-per-deg") o.steps_per_deg = std::atof(next());
-    else if (a == "--instances") o.instances = std::atoi(next());
+    else if (a == "--spp") o.spp = parse_list(next());
+    else if (a == "--steps-per-deg") o.steps_per_deg = parse_list(next());
+    else if (a == "--instances") {
+      o.instances.clear();
+      for (double v : parse_list(next())) o.instances.push_back(static_cast<int>(v));
+    }
     else if (a == "--only") o.only = next();
     else if (a == "--threads") o.threads = std::atoi(next());
     else if (a == "--verbose") o.verbose = true;
@@ -132,6 +161,13 @@ int main(int argc, char** argv) {
     else if (a == "--inner-drop") o.dual.inner_drop = std::atof(next());
     else if (a == "--inner-cfl") o.dual.pseudo.cfl_start = std::atof(next());
     else if (a == "--max-inner") o.dual.max_inner = std::atoi(next());
+    else if (a == "--inner-loads") o.dual.loads_tolerance = std::atof(next());
+    else if (a == "--loads-tolerance") o.steady.loads_tolerance = std::atof(next());
+    else if (a == "--extra-inner") {  // drop:loads,drop:loads
+      const auto v = parse_list(next());  // ':' ends a number like ','
+      for (std::size_t j = 0; j + 1 < v.size(); j += 2) o.extra_inner.push_back({v[j], v[j + 1]});
+    } else if (a == "--extra-loads") o.extra_loads = parse_list(next());
+    else if (a == "--explicit-steady") o.explicit_steady = std::atoi(next());
     else if (a == "--scheme") {
       const std::string s = next();
       o.scheme = s == "ssp_rk3" ? solver::TimeScheme::ssp_rk3 : s == "ssp_rk2" ? solver::TimeScheme::ssp_rk2
@@ -161,6 +197,7 @@ int main(int argc, char** argv) {
   State steady = solver::uniform_state(mesh.n_cells, fs.inertial(), fs.gas);
   const SteadySettings& ss = o.steady;
   t0 = Clock::now();
+  const double c0 = cpu_seconds();
   const auto progress = [&](const SteadyIteration& it) {
     if (o.verbose && it.iteration % 25 == 0)
       std::printf("    %5d cfl %8.3g drop %9.3e dC %9.3e CA %.8f Cl %.8f\n", it.iteration, it.cfl, it.residual_drop,
@@ -171,10 +208,38 @@ int main(int argc, char** argv) {
   std::printf("  per iteration: residual %.1f ms, linearise %.1f ms, LU-SGS %.1f ms, update %.1f ms\n",
               1e3 * tm.rhs / tm.iterations, 1e3 * tm.linearise / tm.iterations, 1e3 * tm.solve / tm.iterations,
               1e3 * tm.update / tm.iterations);
-  std::printf("steady (implicit LU-SGS): %d iterations, %.1f s, density residual drop %.2e, loads change %.2e%s; CA %.5f\n",
-              sr.iterations, since(t0), sr.residual_drop, sr.loads_change, sr.converged ? "" : " (NOT converged)",
+  std::printf("steady (implicit LU-SGS): %d iterations, %.1f s (CPU %.1f s), density residual drop %.2e, loads change %.2e%s; CA %.5f\n",
+              sr.iterations, since(t0), cpu_seconds() - c0, sr.residual_drop, sr.loads_change, sr.converged ? "" : " (NOT converged)",
               sr.loads.total.coefficients[0]);
   std::fflush(stdout);
+  if (o.explicit_steady > 0) {  // the explicit local-time-stepping steady start, for comparison
+    State u = solver::uniform_state(mesh.n_cells, fs.inertial(), fs.gas), dudt(mesh.n_cells);
+    solver::TimeIntegrator integrator(o.scheme);
+    const RigidFrame frame = RigidFrame::attitude(0, 0, ref.cg_body);
+    const solver::RhsFunction rhs = [&](const State& v, double, State& d) { residual.evaluate(v, frame, d); };
+    std::vector<double> dt;
+    std::vector<solver::Coefficients> window;
+    double r0 = 0;
+    const auto t1 = Clock::now();
+    const double c1 = cpu_seconds();
+    int k = 0;
+    for (; k < o.explicit_steady; ++k) {
+      residual.evaluate(u, frame, dudt);
+      const double r = solver::residual_norms(dudt)[0];
+      if (k == 0) r0 = r;
+      window.push_back(solver::integrate_loads(mesh, u, fs, ref).total.coefficients);
+      if (window.size() > static_cast<std::size_t>(ss.loads_window)) window.erase(window.begin());
+      const double spread = window.size() == static_cast<std::size_t>(ss.loads_window) ? coefficient_spread(window) : 1.0;
+      if (o.verbose && k % 500 == 0) std::printf("    %6d drop %9.3e dC %9.3e\n", k, r / r0, spread);
+      if (r <= ss.residual_drop * r0 && spread <= ss.loads_tolerance) break;
+      residual.local_time_steps(o.cfl, dt);
+      integrator.step(u, 0.0, solver::StepSize{0.0, dt}, dudt, rhs);
+    }
+    std::printf("steady (explicit %s LTS, CFL %.2f): %d steps, %.1f s (CPU %.1f s); CA %.5f\n",
+                std::string(solver::time_scheme_name(o.scheme)).c_str(), o.cfl, k, since(t1), cpu_seconds() - c1,
+                solver::integrate_loads(mesh, u, fs, ref).total.coefficients[0]);
+    std::fflush(stdout);
+  }
   if (o.only == "steady") return 0;
 
   std::vector<Row> rows;
@@ -186,6 +251,7 @@ int main(int argc, char** argv) {
     samples = {solver::integrate_loads(mesh, u, fs, ref).total.coefficients[static_cast<std::size_t>(coefficient)]};
     const long run = o.explicit_max_steps > 0 ? std::min(o.explicit_max_steps, n_steps) : n_steps;
     const auto t1 = Clock::now();
+    const double c1 = cpu_seconds();
     for (long k = 0; k < run; ++k) {
       rhs(u, k * dt, dudt);
       integrator.step(u, k * dt, solver::StepSize{dt, {}}, dudt, rhs);
@@ -193,9 +259,31 @@ int main(int argc, char** argv) {
         samples.push_back(solver::integrate_loads(mesh, u, fs, ref).total.coefficients[static_cast<std::size_t>(coefficient)]);
     }
     row.seconds = since(t1) * double(n_steps) / double(run);
+    row.cpu = (cpu_seconds() - c1) * double(n_steps) / double(run);
     row.extrapolated = run < n_steps;
     row.cost = std::to_string(n_steps) + " steps";
     return run == n_steps;
+  };
+
+  std::vector<DualTimeSettings> duals{o.dual};
+  for (const auto& [drop, tol] : o.extra_inner) {
+    duals.push_back(o.dual);
+    duals.back().inner_drop = drop, duals.back().loads_tolerance = tol;
+  }
+  auto inner_label = [](const DualTimeSettings& d) {
+    char b[64];
+    std::snprintf(b, sizeof b, ", inner %.0e/%.0e", d.inner_drop, d.loads_tolerance);
+    return std::string(b);
+  };
+  std::vector<SteadySettings> steadies{o.steady};
+  for (double tol : o.extra_loads) {
+    steadies.push_back(o.steady);
+    steadies.back().loads_tolerance = tol;
+  }
+  auto loads_label = [](const SteadySettings& st) {
+    char b[64];
+    std::snprintf(b, sizeof b, ", loads %.0e", st.loads_tolerance);
+    return std::string(b);
   };
 
   // 2. Harmonic pitch: α = αA sin ωt, ω = 2kM (Eq. 3.1–3.2).
@@ -210,45 +298,57 @@ int main(int argc, char** argv) {
       row.value = d.cm_q_plus_cm_alpha_dot, row.value2 = d.cm_alpha;
     };
     {  // explicit
-      Row row{"explicit " + std::string(solver::time_scheme_name(o.scheme)), "", 0, false, NAN, NAN, ""};
+      Row row{"explicit " + std::string(solver::time_scheme_name(o.scheme)), "", 0, 0, false, NAN, NAN, ""};
       State dudt(mesh.n_cells);
       residual.evaluate(steady, pitch(0.0), dudt);  // t = 0: largest pitch rate
       const double dt_cfl = residual.time_step(o.cfl);
-      const long per_sample = static_cast<long>(std::ceil(period / o.spp / dt_cfl));
-      const double dt = period / o.spp / per_sample;
+      const int spp = 100;  // samples per period
+      const long per_sample = static_cast<long>(std::ceil(period / spp / dt_cfl));
+      const double dt = period / spp / per_sample;
       row.setting = "CFL " + std::to_string(o.cfl).substr(0, 4) + ", dt " + std::to_string(dt);
       std::vector<double> cm;
-      if (explicit_run(pitch, dt, per_sample * o.spp * n_periods, static_cast<int>(per_sample), 4, cm, row)) derive(cm, o.spp, row);
+      if (explicit_run(pitch, dt, per_sample * spp * n_periods, static_cast<int>(per_sample), 4, cm, row)) derive(cm, spp, row);
       rows.push_back(row);
       std::printf("  explicit: %.1f s%s\n", row.seconds, row.extrapolated ? " (extrapolated)" : "");
       std::fflush(stdout);
     }
-    for (const int spp : {o.spp, 2 * o.spp}) {  // dual time, and with the step halved
-      Row row{"dual time BDF2", std::to_string(spp) + " steps/period", 0, false, NAN, NAN, ""};
+    for (const DualTimeSettings& dts : duals)
+    for (const double spp_d : o.spp) {
+      const int spp = static_cast<int>(spp_d);
+      Row row{"dual time BDF2", std::to_string(spp) + " steps/period" + inner_label(dts), 0, 0, false, NAN, NAN, ""};
       State u = steady;
-      DualTimeIntegrator dual(residual, ref, o.dual);
+      DualTimeIntegrator dual(residual, ref, dts);
       dual.start_from_steady(u);
       const double dt = period / spp;
       std::vector<double> cm{solver::integrate_loads(mesh, u, fs, ref).total.coefficients[4]};
       const auto t1 = Clock::now();
-      for (int k = 0; k < spp * n_periods; ++k) cm.push_back(dual.step(u, k * dt, dt, pitch((k + 1) * dt)).loads.total.coefficients[4]);
+      const double c1 = cpu_seconds();
+      for (int k = 0; k < spp * n_periods; ++k) {
+        const DualTimeStep st = dual.step(u, k * dt, dt, pitch((k + 1) * dt));
+        cm.push_back(st.loads.total.coefficients[4]);
+        if (o.verbose)
+          std::printf("    step %d: %d inner, drop %.2e, dC %.2e, Cm %.8f\n", k + 1, st.inner_iterations,
+                      st.residual_drop, st.loads_change, cm.back());
+      }
       row.seconds = since(t1);
+      row.cpu = cpu_seconds() - c1;
       derive(cm, spp, row);
       row.cost = std::to_string(dual.steps()) + " steps, " + std::to_string(dual.inner_iterations()) + " inner";
       rows.push_back(row);
       std::printf("  dual time %d: %.1f s\n", spp, row.seconds);
       std::fflush(stdout);
     }
-    for (const int n : {o.instances - 2, o.instances, o.instances + 2}) {
-      if (n < 3) continue;
-      Row row{"time-spectral", "N = " + std::to_string(n), 0, false, NAN, NAN, ""};
+    for (const SteadySettings& sts : steadies)
+    for (const int n : o.instances) {
+      Row row{"time-spectral", "N = " + std::to_string(n) + loads_label(sts), 0, 0, false, NAN, NAN, ""};
       TimeSpectralSettings ts;
       ts.instances = n;
-      ts.iterations.residual_drop = 1e-6;
-      ts.iterations.loads_tolerance = 1e-7;
-      ts.iterations.max_iterations = 1000;
+      ts.iterations = sts;
+      ts.iterations.residual_reference = sr.first_residual;
       std::vector<State> inst;
+      const double c1 = cpu_seconds();
       const TimeSpectralResult r = solve_time_spectral(residual, inst, steady, period, pitch, ref, ts);
+      row.cpu = cpu_seconds() - c1;
       std::vector<double> cm;
       for (const auto& c : r.coefficients) cm.push_back(c[4]);
       const auto d = pitch_derivatives(first_harmonic(cm), amp, o.k);
@@ -267,7 +367,7 @@ int main(int argc, char** argv) {
     const Roll roll{p, ref.cg_body};
     std::printf("constant roll rate: p* %.4f, %.0f deg in %.3f D/c\n", o.p_star, o.roll_deg, duration);
     {
-      Row row{"explicit " + std::string(solver::time_scheme_name(o.scheme)), "", 0, false, NAN, NAN, ""};
+      Row row{"explicit " + std::string(solver::time_scheme_name(o.scheme)), "", 0, 0, false, NAN, NAN, ""};
       State dudt(mesh.n_cells);
       residual.evaluate(steady, roll(0.0), dudt);
       const long n = static_cast<long>(std::ceil(duration / residual.time_step(o.cfl)));
@@ -279,14 +379,16 @@ int main(int argc, char** argv) {
       std::printf("  explicit: %.1f s%s\n", row.seconds, row.extrapolated ? " (extrapolated)" : "");
       std::fflush(stdout);
     }
-    for (const double spd : {o.steps_per_deg, 2 * o.steps_per_deg}) {
-      Row row{"dual time BDF2", std::to_string(spd).substr(0, 4) + " steps/deg", 0, false, NAN, NAN, ""};
+    for (const DualTimeSettings& dts : duals)
+    for (const double spd : o.steps_per_deg) {
+      Row row{"dual time BDF2", std::to_string(spd).substr(0, 4) + " steps/deg" + inner_label(dts), 0, 0, false, NAN, NAN, ""};
       long n = 0;
       const double dt = physical_time_step(duration, deg / p, spd, &n);
       State u = steady;
-      DualTimeIntegrator dual(residual, ref, o.dual);
+      DualTimeIntegrator dual(residual, ref, dts);
       dual.start_from_steady(u);
       const auto t1 = Clock::now();
+      const double c1 = cpu_seconds();
       double cl = 0;
       for (long k = 0; k < n; ++k) {
         const DualTimeStep st = dual.step(u, k * dt, dt, roll((k + 1) * dt));
@@ -296,16 +398,21 @@ int main(int argc, char** argv) {
                       st.residual_drop, st.loads_change, cl);
       }
       row.seconds = since(t1);
+      row.cpu = cpu_seconds() - c1;
       row.value = cl / o.p_star;
       row.cost = std::to_string(dual.steps()) + " steps, " + std::to_string(dual.inner_iterations()) + " inner";
       rows.push_back(row);
       std::printf("  dual time %.1f/deg: %.1f s\n", spd, row.seconds);
       std::fflush(stdout);
     }
-    {
-      Row row{"rotating frame", "steady, LU-SGS", 0, false, NAN, NAN, ""};
+    for (const SteadySettings& sts : steadies) {
+      Row row{"rotating frame", "steady, LU-SGS" + loads_label(sts), 0, 0, false, NAN, NAN, ""};
       State u = steady;
-      const SteadyResult r = solve_rotating_frame(residual, u, o.p_star, ref, ss, progress);
+      SteadySettings rs = sts;
+      rs.residual_reference = sr.first_residual;  // the same drop as the steady start
+      const double c1 = cpu_seconds();
+      const SteadyResult r = solve_rotating_frame(residual, u, o.p_star, ref, rs, progress);
+      row.cpu = cpu_seconds() - c1;
       row.seconds = r.wall_s;
       row.value = r.loads.total.coefficients[3] / o.p_star;
       row.cost = std::to_string(r.iterations) + " iterations" + (r.converged ? "" : " (not converged)");
@@ -315,15 +422,15 @@ int main(int argc, char** argv) {
   }
 
   // 4. The table: value, relative to the explicit answer of its motion, speed-up.
-  std::printf("\n| method | setting | cost | wall s | Cmq+Cmad or Clp | Cma | vs explicit | speed-up |\n");
-  std::printf("| --- | --- | --- | --- | --- | --- | --- | --- |\n");
+  std::printf("\n| method | setting | cost | wall s | CPU s | Cmq+Cmad or Clp | Cma | vs explicit | speed-up (wall) | speed-up (CPU) |\n");
+  std::printf("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
   const Row* base = nullptr;
   for (const Row& r : rows) {
     if (r.method.rfind("explicit", 0) == 0) base = &r;
     const double rel = base && std::isfinite(base->value) ? (r.value - base->value) / std::abs(base->value) : NAN;
-    std::printf("| %s | %s | %s | %.1f%s | %.4f | %.4f | %+.2f %% | %.1f |\n", r.method.c_str(), r.setting.c_str(),
-                r.cost.c_str(), r.seconds, r.extrapolated ? " (extrap.)" : "", r.value, r.value2, 100 * rel,
-                base ? base->seconds / r.seconds : NAN);
+    std::printf("| %s | %s | %s | %.1f%s | %.1f | %.4f | %.4f | %+.2f %% | %.1f | %.1f |\n", r.method.c_str(),
+                r.setting.c_str(), r.cost.c_str(), r.seconds, r.extrapolated ? " (extrap.)" : "", r.cpu, r.value,
+                r.value2, 100 * rel, base ? base->seconds / r.seconds : NAN, base ? base->cpu / r.cpu : NAN);
   }
   return 0;
 }
