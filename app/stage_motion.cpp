@@ -94,10 +94,15 @@ Task motion_task(const Case& c, const StageFolders& folders, const motion::Motio
     const motion::Motion motion = config.motion(flow.mach, run);
 
     motion::RunSettings s;
+    s.method = config.method;
     s.time_scheme = config.time_integrator.value_or(solver_config.time_integrator);
     s.cfl = config.cfl > 0.0 ? config.cfl : solver_config.cfl;
     s.time_step = config.time_step;
     s.frames = config.frames;
+    s.steps_per_period = config.steps_per_period;
+    s.steps_per_degree = config.steps_per_degree;
+    s.instances = config.instances;
+    s.max_iterations = config.max_iterations;
     solver::LoadReference ref;
     ref.cg_body = Eigen::Vector3d(cg_x, 0.0, 0.0);
     motion::RunOutputs out;
@@ -106,27 +111,64 @@ Task motion_task(const Case& c, const StageFolders& folders, const motion::Motio
     out.mesh = &um;
     out.dimensional = flow.dimensional(diameter_m);
 
+    const std::string method = std::string(implicit::method_name(config.method));
+    const std::string type = std::string(motion::motion_type_name(config.type()));
     long n_steps = 0;
-    const double dt = motion::motion_time_step(motion, residual, u, ref.cg_body, s, &n_steps);
-    s.time_step = dt;  // sampled once
-    std::printf("motion %s: %s, %ld steps of %.4g D/c (%s, %d cells, %d threads)\n", name.c_str(),
-                std::string(motion::motion_type_name(config.type())).c_str(), n_steps, dt,
-                std::string(solver::time_scheme_name(s.time_scheme)).c_str(), fv.n_cells, solver::max_threads());
+    std::string stepping;
+    if (config.method == implicit::Method::explicit_time) {
+      const double dt = motion::motion_time_step(motion, residual, u, ref.cg_body, s, &n_steps);
+      s.time_step = dt;  // sampled once
+      stepping = std::to_string(n_steps) + " explicit steps of " + format_number(dt) + " D/c (" +
+                 std::string(solver::time_scheme_name(s.time_scheme)) + ")";
+    } else if (config.method == implicit::Method::dual_time) {
+      const double dt = motion::dual_time_step(motion, s, &n_steps);
+      stepping = std::to_string(n_steps) + " dual-time (BDF2) steps of " + format_number(dt) + " D/c";
+    } else if (config.method == implicit::Method::time_spectral) {
+      stepping = "time-spectral, " + std::to_string(s.instances) + " instances";
+    } else {
+      stepping = "steady rotating frame";
+    }
+    std::printf("motion %s: %s, %s (%d cells, %d threads)\n", name.c_str(), type.c_str(), stepping.c_str(), fv.n_cells,
+                solver::max_threads());
     std::fflush(stdout);
     const long every = std::max(1L, n_steps / 20);
     const auto t0 = std::chrono::steady_clock::now();
-    const motion::RunStats stats = motion::run_motion(motion, residual, u, ref, s, out, [&](const motion::StepRecord& r) {
-      if (r.step % every != 0 || r.step == 0) return;
+    auto left = [&](double done, double total) {
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      return done > 0.0 ? wall / done * (total - done) : 0.0;
+    };
+    const auto on_step = [&](const motion::StepRecord& r) {
+      if (n_steps == 0 || r.step % every != 0 || r.step == 0) return;
       const auto& k = r.loads->total.coefficients;
-      std::printf("  step %7ld  t %9.4f  alpha %7.3f  phi %8.3f  CN %9.5f  Cm %9.5f  Cl %10.6f  (%.0f s left)\n",
-                  r.step, r.time, r.attitude->alpha * rad_to_deg, r.attitude->phi * rad_to_deg, k[2], k[4], k[3],
-                  wall / static_cast<double>(r.step) * static_cast<double>(n_steps - r.step));
+      std::printf("  step %7ld  t %9.4f  alpha %7.3f  phi %8.3f  CN %9.5f  Cm %9.5f  Cl %10.6f", r.step, r.time,
+                  r.attitude->alpha * rad_to_deg, r.attitude->phi * rad_to_deg, k[2], k[4], k[3]);
+      if (r.inner_iterations > 0) std::printf("  inner %2d", r.inner_iterations);
+      std::printf("  (%.0f s left)\n", left(double(r.step), double(n_steps)));
       std::fflush(stdout);
-    });
-    std::printf("motion %s: %s (%ld steps, %.1f s, %.3f us per cell and step, largest Courant number %.3f)\n",
-                name.c_str(), out.forces_csv.c_str(), stats.steps, stats.wall_s,
-                1e6 * stats.step_s / (static_cast<double>(stats.steps) * fv.n_cells), stats.max_courant);
+    };
+    const auto on_iteration = [&](const motion::IterationRecord& r) {
+      if (r.iteration % 10 != 0) return;
+      const auto& k = r.coefficients;
+      // Time left: the density residual's trend towards its drop, bounded by max_iterations.
+      std::printf("  iteration %4d  res %.2e  dC %.1e  CN %9.5f  Cm %9.5f  Cl %10.6f  (at most %.0f s left)\n",
+                  r.iteration, r.residual_drop, r.loads_change, k[2], k[4], k[3],
+                  left(double(r.iteration), double(r.max_iterations)));
+      std::fflush(stdout);
+    };
+    const motion::RunStats stats = motion::run_motion(motion, residual, u, ref, s, out, on_step, on_iteration);
+    if (config.method == implicit::Method::explicit_time || config.method == implicit::Method::dual_time) {
+      std::printf("motion %s: %s (%s, %ld steps, %.1f s, %.3f us per cell and step, largest Courant number %.3f",
+                  name.c_str(), out.forces_csv.c_str(), method.c_str(), stats.steps, stats.wall_s,
+                  1e6 * stats.step_s / (static_cast<double>(std::max(1L, stats.steps)) * fv.n_cells), stats.max_courant);
+      if (config.method == implicit::Method::dual_time)
+        std::printf(", %.1f inner iterations per step, %ld steps at the inner limit",
+                    double(stats.inner_iterations) / double(std::max(1L, stats.steps)), stats.unconverged_steps);
+      std::printf(")\n");
+    } else {
+      std::printf("motion %s: %s (%s, %s after %ld iterations, %.1f s)\n", name.c_str(), out.forces_csv.c_str(),
+                  method.c_str(), stats.converged ? "converged" : "NOT converged (max iterations)", stats.steps,
+                  stats.wall_s);
+    }
     std::fflush(stdout);
   };
   return t;

@@ -20,11 +20,7 @@ target_link_libraries(dynstab_solver
 # sqrt/pow need not set errno in the kernels.
 target_compile_options(dynstab_solver PRIVATE -fno-math-errno)
 
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/motion/CMakeLists.txt)
-  add_subdirectory(motion)
-endif()
-
 # Fast paths (issue 7): implicit steady, dual time, rotating frame, time-spectral.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/implicit/CMakeLists.txt)
-  add_subdirectory(implicit)
-endif()
+add_subdirectory(implicit)
+# Rigid-body motions and the motion runs (issue 5), by any of the methods (issue 7).
+add_subdirectory(motion)

@@ -3,8 +3,10 @@ add_library(dynstab_motion
   src/quaternion.cpp
   src/motion.cpp
   src/solution_series.cpp
-  src/motion_run.cpp)
+  src/run_recorder.cpp
+  src/motion_run.cpp
+  src/fast_runs.cpp)
 add_library(dynstab::motion ALIAS dynstab_motion)
 target_include_directories(dynstab_motion PUBLIC include)
-target_link_libraries(dynstab_motion PUBLIC dynstab::common dynstab::meshio dynstab::solver Eigen3::Eigen
+target_link_libraries(dynstab_motion PUBLIC dynstab::common dynstab::meshio dynstab::solver dynstab::implicit Eigen3::Eigen
                       PRIVATE CGNS::cgns OpenMP::OpenMP_CXX dynstab_options)

@@ -40,17 +40,20 @@ SolverConfig SolverConfig::from_section(Section s) {
                                {"van_albada", Limiter::van_albada},
                                {"superbee", Limiter::superbee},
                                {"none", Limiter::none}});
+  c.steady_method = s.choice("steady_method", SteadyMethod::implicit,
+                             {{"implicit", SteadyMethod::implicit}, {"explicit", SteadyMethod::explicit_time}});
+  const bool implicit = c.steady_method == SteadyMethod::implicit;
   c.time_integrator = s.choice("time_integrator", TimeScheme::ssp_rk2,
                                {{"euler", TimeScheme::euler}, {"ssp_rk2", TimeScheme::ssp_rk2}, {"ssp_rk3", TimeScheme::ssp_rk3}});
   c.cfl = s.number("cfl", 0.8, Bounds::left_open(0.0, 2.0));
   c.local_time_stepping = s.boolean("local_time_stepping", true);
-  c.max_steps = s.integer("max_steps", 20000, Bounds::at_least(1));
+  c.max_steps = s.integer("max_steps", implicit ? 1000 : 20000, Bounds::at_least(1));
   c.residual_drop = s.number("residual_drop", 1e-3, Bounds{0.0, 1.0, false, true});  // [0, 1)
   c.load_tolerance = s.number("load_tolerance", 1e-4, Bounds::non_negative());
-  c.load_window = s.integer("load_window", 500, Bounds::at_least(1));
+  c.load_window = s.integer("load_window", implicit ? 20 : 500, Bounds::at_least(1));
   c.threads = static_cast<int>(s.integer("threads", 0, Bounds::closed(0, 4096)));
   c.output_interval = s.integer("output_interval", 1000, Bounds::at_least(1));
-  c.print_interval = s.integer("print_interval", 100, Bounds::at_least(1));
+  c.print_interval = s.integer("print_interval", implicit ? 10 : 100, Bounds::at_least(1));
   c.restart = s.boolean("restart", false);
   if (c.residual_drop == 0.0 && c.load_tolerance == 0.0)
     s.fail("residual_drop", "a convergence criterion: residual_drop and load_tolerance cannot both be 0");
@@ -58,11 +61,16 @@ SolverConfig SolverConfig::from_section(Section s) {
   return c;
 }
 
+std::string_view steady_method_name(SteadyMethod method) {
+  return method == SteadyMethod::implicit ? "implicit" : "explicit";
+}
+
 std::string SolverConfig::canonical() const {
   // threads, print_interval and output_interval do not change the result; restart does
   // (it continues an earlier solution).
   return std::string("solver flux=") + std::string(flux_scheme_name(scheme.flux)) +
          " limiter=" + std::string(limiter_name(scheme.limiter)) +
+         " steady_method=" + std::string(steady_method_name(steady_method)) +
          " time_integrator=" + std::string(time_scheme_name(time_integrator)) + " cfl=" + num(cfl) +
          " local_time_stepping=" + (local_time_stepping ? "true" : "false") +
          " max_steps=" + std::to_string(max_steps) + " residual_drop=" + num(residual_drop) +

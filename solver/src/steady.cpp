@@ -77,13 +77,22 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
     history.write(csv_path);
   };
 
+  if (cfg.steady_method == SteadyMethod::implicit && !in.update)
+    throw InputError("solve_steady: steady_method = \"implicit\" needs the implicit update (SteadyInputs::update)");
+  const bool use_update = cfg.steady_method == SteadyMethod::implicit;
+  std::string stepping;
+  if (use_update) {
+    stepping = in.update_name.empty() ? "implicit" : in.update_name;
+  } else {
+    char b[96];
+    std::snprintf(b, sizeof b, "%s, CFL %.3g%s", std::string(time_scheme_name(cfg.time_integrator)).c_str(), cfg.cfl,
+                  cfg.local_time_stepping ? " (local time steps)" : "");
+    stepping = b;
+  }
   if (log)
-    std::fprintf(log,
-                 "solve: %d cells, M %.4g, alpha %.4g deg, phi %.4g deg, %s + %s, %s, CFL %.3g%s, %d threads\n",
-                 fv.n_cells, in.flow.mach, in.flow.alpha_deg, in.flow.phi_deg,
-                 std::string(flux_scheme_name(cfg.scheme.flux)).c_str(), std::string(limiter_name(cfg.scheme.limiter)).c_str(),
-                 std::string(time_scheme_name(cfg.time_integrator)).c_str(), cfg.cfl,
-                 cfg.local_time_stepping ? " (local time steps)" : "", max_threads());
+    std::fprintf(log, "solve: %d cells, M %.4g, alpha %.4g deg, phi %.4g deg, %s + %s, %s, %d threads\n", fv.n_cells,
+                 in.flow.mach, in.flow.alpha_deg, in.flow.phi_deg, std::string(flux_scheme_name(cfg.scheme.flux)).c_str(),
+                 std::string(limiter_name(cfg.scheme.limiter)).c_str(), stepping.c_str(), max_threads());
 
   SteadyReport rep;
   double r0 = 0.0, t = info.time;
@@ -158,14 +167,19 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
 
     // 4. Time step.
     StepSize dt;
-    if (cfg.local_time_stepping) {
+    if (use_update) {
+      // Pseudo-time iterations: no physical time passes.
+    } else if (cfg.local_time_stepping) {
       residual.local_time_steps(cfg.cfl, dt_local);
       dt.local = dt_local;
     } else {
       dt.global = residual.time_step(cfg.cfl);
     }
     try {
-      integrator.step(u, t, dt, dudt, rhs);
+      if (use_update)
+        in.update(residual, frame, u, dudt);
+      else
+        integrator.step(u, t, dt, dudt, rhs);
     } catch (const BadStateError& e) {
       save();
       throw CheckError("solve: step " + std::to_string(info.step + 1) + ": " + e.what() + "; the last good state (step " +
@@ -174,7 +188,7 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
     }
     ++steps_run;
     ++info.step;
-    if (!cfg.local_time_stepping) t += dt.global;
+    if (!use_update && !cfg.local_time_stepping) t += dt.global;
     info.time = t;
     history.append(info.step, t, in.flow.alpha_deg, in.flow.phi_deg, 0, 0, 0, integrate_loads(fv, u, fs, ref));
     if (info.step % cfg.output_interval == 0) save();
@@ -186,7 +200,7 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
   const double loop_s = std::chrono::duration<double>(Clock::now() - loop_start).count();
   rep.us_per_cell_step = steps_run > 0 ? 1e6 * loop_s / (double(steps_run) * fv.n_cells) : 0.0;
   if (log)
-    std::fprintf(log, "solve: %s after step %ld (%s); CA %.5f CN %.5f Cm %.5f; %.2f us per cell-step\n",
+    std::fprintf(log, "solve: %s after step %ld (%s); CA %.5f CN %.5f Cm %.5f; %.2f us per cell and step\n",
                  rep.converged ? "converged" : "stopped", rep.steps, rep.reason.c_str(), rep.total[0], rep.total[2],
                  rep.total[4], rep.us_per_cell_step);
   return rep;

@@ -191,6 +191,7 @@ TEST(MotionConfig, NamedTablesGiveSeveralMotions) {
     [motion.roll]
     type = "constant_roll_rate"
     rate = 0.01
+    method = "explicit"
     time_integrator = "euler"
     time_step = 0.002
   )", "test.toml");
@@ -227,6 +228,49 @@ TEST(MotionConfig, BadInputIsAnErrorNamingTheKey) {
   EXPECT_NE(err("[motion]\nalpha0_deg = 1\n").find("motion.alpha0_deg"), std::string::npos);
   EXPECT_NE(err("[motion]\ntype = \"harmonic_pitch\"\ntime_integrator = \"rk4\"\n").find("ssp_rk3"), std::string::npos);
   EXPECT_NE(err("[motion]\ntype = \"harmonic_pitch\"\ncfl = 3\n").find("motion.cfl"), std::string::npos);
+}
+
+// Issue 7: the method per motion by name; the default is the fastest validated one.
+TEST(MotionConfig, MethodIsChosenByNameWithTheFastestValidatedAsDefault) {
+  using dynstab::implicit::Method;
+  auto one = [](const std::string& toml) {
+    auto f = dynstab::CaseFile::parse(toml, "m.toml");
+    return motions_from_section(f.section("motion")).front();
+  };
+  auto err = [&](const std::string& toml) -> std::string {
+    try {
+      one(toml);
+    } catch (const dynstab::InputError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_EQ(one("[motion]\ntype = \"harmonic_pitch\"\n").method, Method::time_spectral);
+  EXPECT_EQ(one("[motion]\ntype = \"harmonic_pitch\"\nroll_rate = 0.01\n").method, Method::dual_time);
+  EXPECT_EQ(one("[motion]\ntype = \"constant_pitch_rate\"\n").method, Method::dual_time);
+  EXPECT_EQ(one("[motion]\ntype = \"constant_roll_rate\"\n").method, Method::rotating_frame);
+  EXPECT_EQ(one("[motion]\ntype = \"constant_roll_rate\"\nalpha_deg = 4\n").method, Method::dual_time);
+  const auto dual = one("[motion]\ntype = \"harmonic_pitch\"\nmethod = \"dual_time\"\nsteps_per_period = 40\n");
+  EXPECT_EQ(dual.method, Method::dual_time);
+  EXPECT_EQ(dual.steps_per_period, 40.0);
+  const auto ts = one("[motion]\ntype = \"harmonic_pitch\"\ninstances = 7\nmax_iterations = 50\n");
+  EXPECT_EQ(ts.instances, 7);
+  EXPECT_EQ(ts.max_iterations, 50);
+  EXPECT_NE(ts.canonical(), one("[motion]\ntype = \"harmonic_pitch\"\n").canonical());
+  EXPECT_EQ(one("[motion]\ntype = \"constant_roll_rate\"\nmethod = \"explicit\"\ncfl = 0.5\n").cfl, 0.5);
+  // Errors name the key and say why.
+  EXPECT_NE(err("[motion]\ntype = \"harmonic_pitch\"\nmethod = \"implicit\"\n").find("motion.method"), std::string::npos);
+  EXPECT_NE(err("[motion]\ntype = \"constant_roll_rate\"\nalpha_deg = 4\nmethod = \"rotating_frame\"\n")
+                .find("alpha_deg = 0"),
+            std::string::npos);
+  EXPECT_NE(err("[motion]\ntype = \"constant_pitch_rate\"\nmethod = \"time_spectral\"\n").find("motion.method"),
+            std::string::npos);
+  EXPECT_NE(err("[motion]\ntype = \"harmonic_pitch\"\nroll_rate = 0.01\nmethod = \"time_spectral\"\n").find("roll_rate = 0"),
+            std::string::npos);
+  EXPECT_NE(err("[motion]\ntype = \"harmonic_pitch\"\ninstances = 4\n").find("motion.instances"), std::string::npos);
+  EXPECT_NE(err("[motion]\ntype = \"harmonic_pitch\"\ncfl = 0.5\n").find("motion.cfl"), std::string::npos);
+  EXPECT_NE(err("[motion]\ntype = \"constant_pitch_rate\"\nsteps_per_period = 50\n").find("motion.steps_per_period"),
+            std::string::npos);  // per degree for constant rates
 }
 
 }  // namespace

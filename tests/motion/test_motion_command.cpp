@@ -2,7 +2,7 @@
 // every motion run gets the steady solution at its own initial attitude (shared where the
 // attitude is the same), writes forces.csv and a solution.cgns time series into
 // motion_<run>/, a bad [motion] key is rejected before anything runs, and an up-to-date
-// rerun skips everything.
+// rerun skips everything. The fast methods chosen by name (issue 7) write the same files.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -42,7 +42,7 @@ TEST(MotionCommand, RunsEachMotionFromTheSteadySolutionAtItsInitialAttitude) {
   EXPECT_NE(bad.find("motion.period"), std::string::npos) << bad;
   EXPECT_FALSE(fs::exists(dir / "bad"));
 
-  // Fast motions, so that each run is a handful of steps.
+  // Fast motions, so that each run is a handful of explicit steps.
   const fs::path case_file = dir / "finner.toml";
   std::ofstream(case_file) << R"([case]
 name = "finner_motions"
@@ -56,18 +56,21 @@ print_interval = 10
 threads = 1
 [motion.pitch]
 type = "harmonic_pitch"
+method = "explicit"
 amplitude_deg = 1.0
 reduced_frequency = 2.0
 periods = 0.05
 frames = 3
 [motion.cprm]
 type = "constant_pitch_rate"
+method = "explicit"
 alpha_start_deg = 1.0
 alpha_end_deg = 0.0
 rate = [-0.5, -1.0]
 frames = 2
 [motion.crrm]
 type = "constant_roll_rate"
+method = "explicit"
 alpha_deg = 2.0
 rate = 0.5
 roll_angle_deg = 1.0
@@ -105,6 +108,90 @@ frames = 2
   const std::string again = run(exe + " solve " + case_file.string() + " --out " + out.string(), status);
   EXPECT_EQ(status, 0) << again;
   EXPECT_NE(again.find("0 ran, 9 up to date"), std::string::npos) << again;
+}
+
+// Issue 7: time-spectral, dual time and rotating frame from the case file, a few
+// iterations each: the same outputs as an explicit run, with what each method implies.
+TEST(MotionCommand, RunsTheFastMethodsChosenByNameIntoTheSameOutputs) {
+  const fs::path dir = fs::path(DYNSTAB_BINARY_DIR) / "tests_out" / "motion" / "MotionCommandFast";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string exe = std::string(DYNSTAB_BINARY_DIR) + "/app/dynstab";
+  const fs::path case_file = dir / "fast.toml";
+  std::ofstream(case_file) << R"([case]
+name = "finner_fast"
+[mesh]
+level = 0
+[flow]
+mach = 1.89
+[solver]
+max_steps = 20
+threads = 1
+[motion.pitch]
+type = "harmonic_pitch"
+method = "time_spectral"
+instances = 3
+max_iterations = 3
+amplitude_deg = 1.0
+reduced_frequency = 0.1
+periods = 2
+frames = 2
+[motion.cprm]
+type = "constant_pitch_rate"
+method = "dual_time"
+steps_per_degree = 2
+alpha_start_deg = 1.0
+alpha_end_deg = 0.0
+rate = -0.5
+frames = 2
+[motion.crrm]
+type = "constant_roll_rate"
+method = "rotating_frame"
+max_iterations = 3
+rate = 0.5
+roll_angle_deg = 2.0
+frames = 2
+)";
+  int status = 0;
+  const fs::path out = dir / "run";
+  const std::string log = run(exe + " solve " + case_file.string() + " --out " + out.string(), status);
+  ASSERT_EQ(status, 0) << log;
+  EXPECT_NE(log.find("time-spectral, 3 instances"), std::string::npos) << log;
+  EXPECT_NE(log.find("2 dual-time (BDF2) steps"), std::string::npos) << log;
+  EXPECT_NE(log.find("steady rotating frame"), std::string::npos) << log;
+  for (const char* run_name : {"pitch", "cprm", "crrm"}) {
+    const fs::path folder = out / (std::string("motion_") + run_name);
+    EXPECT_TRUE(fs::exists(folder / dynstab::solver::solution_file)) << run_name;
+    ASSERT_TRUE(fs::exists(folder / dynstab::loads::history_file)) << run_name;
+  }
+  constexpr double pi = 3.14159265358979323846;
+  // Time-spectral: 64 rows per period over 2 periods, α(t) of the motion, and the
+  // trigonometric interpolant through the instances: row 0 and row 64 (t = T) are instance 0.
+  const auto h = dynstab::solver::LoadHistory::read(out / "motion_pitch" / dynstab::loads::history_file);
+  const auto inst = dynstab::solver::LoadHistory::read(out / "motion_pitch" / "instances.csv");
+  ASSERT_EQ(h.rows().size(), 129u);
+  ASSERT_EQ(inst.rows().size(), 3u);
+  const double period = 2.0 * pi / (2.0 * 0.1 * 1.89);  // ω = 2kM (t in D/c∞)
+  EXPECT_NEAR(h.rows()[64].time, period, 1e-9);
+  EXPECT_NEAR(inst.rows()[1].time, period / 3.0, 1e-9);
+  for (std::size_t k : {std::size_t{16}, std::size_t{40}})
+    EXPECT_NEAR(h.rows()[k].alpha_deg, std::sin(2.0 * pi * double(k) / 64.0), 1e-9) << k;
+  for (int c = 0; c < 6; ++c) {
+    EXPECT_NEAR(h.rows()[0].total[c], inst.rows()[0].total[c], 1e-9) << c;
+    EXPECT_NEAR(h.rows()[64].total[c], inst.rows()[0].total[c], 1e-9) << c;
+  }
+  // Dual time: two steps of 0.5 degree from alpha 1 to alpha 0 at q* = -0.5.
+  const auto d = dynstab::solver::LoadHistory::read(out / "motion_cprm" / dynstab::loads::history_file);
+  ASSERT_EQ(d.rows().size(), 3u);
+  EXPECT_NEAR(d.rows()[1].alpha_deg, 0.5, 1e-9);
+  EXPECT_NEAR(d.rows()[2].alpha_deg, 0.0, 1e-9);
+  // Rotating frame: steady in the body frame, so one row per degree with the same loads.
+  const auto r = dynstab::solver::LoadHistory::read(out / "motion_crrm" / dynstab::loads::history_file);
+  ASSERT_EQ(r.rows().size(), 3u);
+  EXPECT_NEAR(r.rows()[2].phi_deg, 2.0, 1e-9);
+  EXPECT_NEAR(r.rows()[2].p_star, 0.5, 1e-12);
+  for (int c = 0; c < 6; ++c) EXPECT_EQ(r.rows()[0].total[c], r.rows()[2].total[c]) << c;
+  EXPECT_LT(r.rows()[0].total[3], 0.0);  // a roll at p* > 0 is damped: Cl < 0
 }
 
 }  // namespace

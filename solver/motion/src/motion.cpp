@@ -160,6 +160,47 @@ MotionConfig MotionConfig::from_section(Section s, std::string name) {
                                   {"ssp_rk3", solver::TimeScheme::ssp_rk3}});
   m.cfl = s.number("cfl", 0.0, Bounds::left_open(0.0, 2.0));
   m.time_step = s.number("time_step", 0.0, Bounds::positive());
+
+  // Method (issue 7): by name, default the fastest validated for the motion.
+  double alpha_start = 0.0;
+  bool periodic = true;
+  if (auto* h = std::get_if<HarmonicPitchConfig>(&m.params)) {
+    alpha_start = h->alpha0_deg * deg;
+    periodic = h->roll_rate == 0.0;
+  } else if (auto* c = std::get_if<ConstantPitchRateConfig>(&m.params)) {
+    alpha_start = c->alpha_start_deg * deg;
+  } else {
+    alpha_start = std::get<ConstantRollRateConfig>(m.params).alpha_deg * deg;
+  }
+  const auto kind = static_cast<implicit::MotionKind>(type);
+  implicit::Method fallback = implicit::default_method(kind, alpha_start);
+  if (fallback == implicit::Method::time_spectral && !periodic) fallback = implicit::Method::dual_time;
+  m.method = s.choice("method", fallback,
+                      {{"explicit", implicit::Method::explicit_time},
+                       {"dual_time", implicit::Method::dual_time},
+                       {"rotating_frame", implicit::Method::rotating_frame},
+                       {"time_spectral", implicit::Method::time_spectral}});
+  if (!implicit::method_applies(m.method, kind, alpha_start) || (m.method == implicit::Method::time_spectral && !periodic))
+    s.fail("method", m.method == implicit::Method::rotating_frame
+                         ? "\"explicit\" or \"dual_time\" (\"rotating_frame\" needs a constant_roll_rate at alpha_deg = 0)"
+                         : "\"explicit\" or \"dual_time\" (\"time_spectral\" needs a harmonic_pitch with roll_rate = 0)");
+  const bool explicit_run = m.method == implicit::Method::explicit_time;
+  for (const char* key : {"time_integrator", "cfl", "time_step"})
+    if (!explicit_run && s.has(key))
+      s.fail(key, std::string("no ") + key + " with method \"" + std::string(implicit::method_name(m.method)) +
+                      "\" (it sets the explicit run's time step)");
+  if (m.method == implicit::Method::dual_time) {
+    if (type == MotionType::harmonic_pitch)
+      m.steps_per_period = s.number("steps_per_period", m.steps_per_period, Bounds::closed(8.0, 1.0e6));
+    else
+      m.steps_per_degree = s.number("steps_per_degree", m.steps_per_degree, Bounds::left_open(0.0, 1.0e4));
+  }
+  if (m.method == implicit::Method::time_spectral) {
+    m.instances = static_cast<int>(s.integer("instances", m.instances, Bounds::closed(3, 31)));
+    if (m.instances % 2 == 0) s.fail("instances", "an odd number of time instances (3, 5, 7, ...)");
+  }
+  if (m.method == implicit::Method::time_spectral || m.method == implicit::Method::rotating_frame)
+    m.max_iterations = static_cast<int>(s.integer("max_iterations", m.max_iterations, Bounds::closed(1, 1000000)));
   s.finish();
   return m;
 }
@@ -169,7 +210,12 @@ std::string MotionConfig::canonical() const {
   os.precision(17);
   os << "name=" << name << ";type=" << motion_type_name(type()) << ";frames=" << frames
      << ";time_integrator=" << (time_integrator ? solver::time_scheme_name(*time_integrator) : "solver")
-     << ";cfl=" << cfl << ";time_step=" << time_step;
+     << ";cfl=" << cfl << ";time_step=" << time_step << ";method=" << implicit::method_name(method);
+  if (method == implicit::Method::dual_time)
+    os << ";steps_per_period=" << steps_per_period << ";steps_per_degree=" << steps_per_degree;
+  if (method == implicit::Method::time_spectral) os << ";instances=" << instances;
+  if (method == implicit::Method::time_spectral || method == implicit::Method::rotating_frame)
+    os << ";max_iterations=" << max_iterations;
   if (auto* h = std::get_if<HarmonicPitchConfig>(&params))
     os << ";alpha0_deg=" << h->alpha0_deg << ";amplitude_deg=" << h->amplitude_deg
        << ";reduced_frequency=" << h->reduced_frequency << ";periods=" << h->periods

@@ -2,7 +2,7 @@
 // validated once when parsed (errors name the file and key and list the valid choices).
 //
 //   [flow]    mach (required, > 0), alpha_deg, phi_deg, pressure_pa, temperature_k, gamma
-//   [solver]  flux, limiter, time_integrator, cfl, local_time_stepping, max_steps,
+//   [solver]  flux, limiter, steady_method, time_integrator, cfl, local_time_stepping, max_steps,
 //             residual_drop, load_tolerance, load_window, threads, output_interval,
 //             print_interval, restart
 // README "Case file" lists every key with its default and range.
@@ -39,21 +39,34 @@ struct FlowConfig {
   }
 };
 
+/// How the steady solution is converged: "implicit" (LU-SGS pseudo-time iterations with a
+/// CFL ramp, dynstab/implicit/steady.hpp, the default: the same converged loads as explicit
+/// local time stepping, tests/implicit) or "explicit" (time_integrator at cfl, local time
+/// steps). The solver library runs the explicit update itself; the implicit one is plugged
+/// in by the caller (SteadyInputs::update), so that the solver does not depend on it.
+enum class SteadyMethod { implicit, explicit_time };
+std::string_view steady_method_name(SteadyMethod method);
+
 /// [solver]: scheme, time integration, convergence and output of the steady solution.
 struct SolverConfig {
   Scheme scheme;                                 // flux = "knp" | "kt"; limiter = "minmod" | ...
+  // "implicit" | "explicit". The case file's default is implicit; this struct's is explicit,
+  // the one the solver library runs without the implicit update, with the defaults below
+  // (a case file with steady_method = "implicit" defaults max_steps, load_window and
+  // print_interval to 1000, 20 and 10).
+  SteadyMethod steady_method = SteadyMethod::explicit_time;
   TimeScheme time_integrator = TimeScheme::ssp_rk2;  // "euler" | "ssp_rk2" | "ssp_rk3"
   double cfl = 0.8;                   // Courant number, (0, 2]
   bool local_time_stepping = true;    // per-cell Δt (steady solutions only)
-  std::int64_t max_steps = 20000;     // ≥ 1
+  std::int64_t max_steps = 20000;     // ≥ 1 (steps, or implicit iterations: default 1000)
   double residual_drop = 1e-3;        // converged when the density residual (L2) has fallen
                                       // by this factor from its first value (0: off) ...
   double load_tolerance = 1e-4;       // ... and no coefficient moved by more than this over
                                       // the last load_window steps (0: off)
-  std::int64_t load_window = 500;     // steps, ≥ 1
+  std::int64_t load_window = 500;     // steps, ≥ 1 (implicit iterations: default 20)
   int threads = 0;                    // OpenMP threads; 0: the pipeline's share / all cores
   std::int64_t output_interval = 1000;  // write solution.cgns and forces.csv every N steps
-  std::int64_t print_interval = 100;    // progress line every N steps
+  std::int64_t print_interval = 100;    // progress line every N steps (implicit: 10)
   bool restart = false;               // continue from the solution.cgns in the output folder
 
   static SolverConfig from_section(Section section);

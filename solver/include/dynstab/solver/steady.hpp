@@ -14,14 +14,22 @@
 #include <Eigen/Core>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <string>
 
 #include "dynstab/mesh.hpp"
 #include "dynstab/solver/config.hpp"
 #include "dynstab/solver/fv_mesh.hpp"
 #include "dynstab/solver/loads.hpp"
+#include "dynstab/solver/residual.hpp"
+#include "dynstab/solver/rigid_frame.hpp"
 
 namespace dynstab::solver {
+
+/// One update of step 4 in place of the explicit time step: advances u given dudt = R(u)
+/// just evaluated on the mesh placed by `frame` (e.g. one implicit pseudo-time iteration,
+/// dynstab/implicit/steady.hpp). Throws BadStateError like the explicit step.
+using SteadyUpdate = std::function<void(Residual& residual, const RigidFrame& frame, State& u, const State& dudt)>;
 
 struct SteadyInputs {
   const mesh::UnstructuredMesh* mesh = nullptr;  // written into solution.cgns
@@ -32,6 +40,8 @@ struct SteadyInputs {
   double diameter_m = 1.0;                            // dimensional outputs only
   std::filesystem::path out_dir;                      // solution.cgns, forces.csv
   int threads = 0;                                    // used when solver.threads = 0
+  SteadyUpdate update;      // set: replaces the explicit step (solver.steady_method = implicit)
+  std::string update_name;  // its name in the progress lines
 };
 
 struct SteadyReport {

@@ -30,6 +30,7 @@
 #include <vector>
 
 #include "dynstab/case_file.hpp"
+#include "dynstab/implicit/method.hpp"
 #include "dynstab/quaternion.hpp"
 #include "dynstab/solver/time_integrator.hpp"
 
@@ -129,6 +130,15 @@ struct MotionConfig {
   std::optional<solver::TimeScheme> time_integrator;  // "euler" (the paper's), "ssp_rk2", "ssp_rk3"
   double cfl = 0.0;        // Courant number of Δt, (0, 2]; 0: [solver] cfl
   double time_step = 0.0;  // fixed Δt in D/c∞, > 0; 0: from the CFL number
+  // The method of the run (dynstab/implicit/method.hpp): "explicit", "dual_time",
+  // "rotating_frame", "time_spectral"; default the fastest validated for the motion
+  // (implicit::default_method: time-spectral for harmonic pitch, rotating frame for a roll
+  // at α = 0, dual time otherwise).
+  implicit::Method method = implicit::Method::dual_time;
+  double steps_per_period = 100.0;  // dual time, harmonic pitch, ≥ 8
+  double steps_per_degree = 1.0;    // dual time, constant rates, > 0
+  int instances = 5;                // time-spectral, odd, 3..31
+  int max_iterations = 1000;        // time-spectral, rotating frame: pseudo-time iterations
 
   MotionType type() const { return static_cast<MotionType>(params.index()); }
   /// Runs of this motion (one per rate of CPRM / CRRM, one for harmonic pitch).

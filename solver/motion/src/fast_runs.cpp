@@ -1,0 +1,213 @@
+// The fast motion-run methods (dynstab/motion_run.hpp; issue 7): dual time, time-spectral
+// and rotating frame, each writing the same outputs as the explicit run.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+#include <span>
+
+#include "dynstab/errors.hpp"
+#include "dynstab/implicit/dual_time.hpp"
+#include "dynstab/implicit/rotating_frame.hpp"
+#include "dynstab/implicit/time_spectral.hpp"
+#include "dynstab/motion_run.hpp"
+#include "run_recorder.hpp"
+
+namespace dynstab::motion {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+constexpr double deg = std::numbers::pi / 180.0;
+
+/// The trigonometric interpolant of N = 2K + 1 samples c_n at ωt_n = 2πn/N, at phase ωt:
+///   c(t) = a₀ + Σ_{j=1..K} a_j cos jωt + b_j sin jωt,  a_j = (2/N) Σ c_n cos jωt_n, ...
+double trigonometric_interpolant(std::span<const double> c, double phase) {
+  const int n = static_cast<int>(c.size());
+  const int k_max = (n - 1) / 2;
+  double v = 0.0;
+  for (int i = 0; i < n; ++i) v += c[static_cast<std::size_t>(i)];
+  v /= n;
+  for (int j = 1; j <= k_max; ++j) {
+    double a = 0.0, b = 0.0;
+    for (int i = 0; i < n; ++i) {
+      const double th = 2.0 * std::numbers::pi * j * i / n;
+      a += c[static_cast<std::size_t>(i)] * std::cos(th);
+      b += c[static_cast<std::size_t>(i)] * std::sin(th);
+    }
+    v += 2.0 / n * (a * std::cos(j * phase) + b * std::sin(j * phase));
+  }
+  return v;
+}
+
+/// Loads at phase ωt from the instances' loads (every coefficient, total and per patch).
+solver::Loads interpolate_loads(const std::vector<solver::Loads>& instances, double phase) {
+  solver::Loads out = instances.front();
+  std::vector<double> c(instances.size());
+  auto fill = [&](auto&& get) {
+    for (std::size_t i = 0; i < instances.size(); ++i) c[i] = get(instances[i]);
+    return trigonometric_interpolant(c, phase);
+  };
+  for (std::size_t q = 0; q < 6; ++q) {
+    out.total.coefficients[q] = fill([&](const solver::Loads& l) { return l.total.coefficients[q]; });
+    for (std::size_t p = 0; p < out.patches.size(); ++p)
+      out.patches[p].coefficients[q] = fill([&](const solver::Loads& l) { return l.patches[p].coefficients[q]; });
+  }
+  return out;
+}
+
+implicit::SteadySettings iteration_settings(const RunSettings& s) {
+  implicit::SteadySettings it;
+  it.max_iterations = s.max_iterations;
+  it.residual_drop = s.residual_drop;
+  it.loads_tolerance = s.loads_tolerance;
+  it.loads_window = 20;
+  return it;
+}
+
+std::function<void(const implicit::SteadyIteration&)> forward(const std::function<void(const IterationRecord&)>& cb,
+                                                              int max_iterations) {
+  if (!cb) return {};
+  return [&cb, max_iterations](const implicit::SteadyIteration& it) {
+    cb({it.iteration, max_iterations, it.residual_drop, it.loads_change, it.coefficients});
+  };
+}
+
+}  // namespace
+
+double dual_time_step(const Motion& m, const RunSettings& s, long* n_steps) {
+  const implicit::MotionKind kind = motion_kind(m);
+  double period = 0.0, steps = 0.0;
+  if (kind == implicit::MotionKind::harmonic_pitch) {
+    period = 2.0 * std::numbers::pi / std::abs(m.pitch().omega);
+    steps = s.steps_per_period;
+  } else {
+    const double rate = kind == implicit::MotionKind::constant_pitch_rate ? m.pitch().rate : m.roll().rate;
+    period = deg / std::abs(rate);  // the time to turn one degree
+    steps = s.steps_per_degree;
+  }
+  if (!(steps > 0.0)) throw InputError("motion " + m.name() + ": dual-time steps per period or degree must be > 0");
+  return implicit::physical_time_step(m.duration(), period, steps, n_steps);
+}
+
+namespace detail {
+
+RunStats run_dual_time(const Motion& motion, solver::Residual& residual, solver::State& u,
+                       const solver::LoadReference& ref, const RunSettings& s, const RunOutputs& outputs,
+                       const std::function<void(const StepRecord&)>& on_step) {
+  const auto t_start = Clock::now();
+  RunStats stats;
+  stats.dt = dual_time_step(motion, s, &stats.steps_planned);
+  const double dt = stats.dt;
+  const long n_steps = s.max_steps > 0 ? std::min(s.max_steps, stats.steps_planned) : stats.steps_planned;
+  Recorder recorder(motion, residual, ref, outputs, s.frames, stats.steps_planned, n_steps, stats, on_step);
+
+  implicit::DualTimeSettings ds;
+  ds.max_inner = s.max_inner;
+  implicit::DualTimeIntegrator dual(residual, ref, ds);
+  dual.start_from_steady(u);  // the steady state fills both time levels: BDF2 from step one
+  recorder.record(0, 0.0, motion.at(0.0), u);
+  for (long k = 0; k < n_steps; ++k) {
+    const auto t0 = Clock::now();
+    const double t1 = static_cast<double>(k + 1) * dt;
+    const Attitude a1 = motion.at(t1);
+    const implicit::DualTimeStep step = dual.step(u, static_cast<double>(k) * dt, dt, rigid_frame(a1, ref.cg_body));
+    stats.max_courant = std::max(stats.max_courant, dt / residual.time_step(1.0));
+    stats.step_s += seconds_since(t0);
+    stats.inner_iterations += step.inner_iterations;
+    if (!step.converged) ++stats.unconverged_steps;
+    ++stats.steps;
+    recorder.record(k + 1, t1, a1, u, &step.loads, step.inner_iterations);
+  }
+  recorder.commit();
+  stats.wall_s = seconds_since(t_start);
+  return stats;
+}
+
+RunStats run_time_spectral(const Motion& motion, solver::Residual& residual, solver::State& u,
+                           const solver::LoadReference& ref, const RunSettings& s, const RunOutputs& outputs,
+                           const std::function<void(const StepRecord&)>& on_step,
+                           const std::function<void(const IterationRecord&)>& on_iteration) {
+  if (motion.roll().rate != 0.0)
+    throw InputError("motion " + motion.name() + ": method \"time_spectral\" needs a periodic motion (roll_rate = 0)");
+  const auto t_start = Clock::now();
+  const double omega = std::abs(motion.pitch().omega);
+  const double period = 2.0 * std::numbers::pi / omega;
+  implicit::TimeSpectralSettings ts;
+  ts.instances = s.instances;
+  ts.iterations = iteration_settings(s);
+  std::vector<solver::State> instances;
+  const implicit::FrameAtTime frame_at = [&](double t) { return rigid_frame(motion.at(t), ref.cg_body); };
+  const implicit::TimeSpectralResult res = implicit::solve_time_spectral(
+      residual, instances, u, period, frame_at, ref, ts, forward(on_iteration, s.max_iterations));
+
+  RunStats stats;
+  stats.steps = res.iterations;
+  stats.converged = res.converged;
+  stats.step_s = res.wall_s;
+  // The periodic solution over the motion's periods, 64 samples per period.
+  constexpr int samples_per_period = 64;
+  const long n_rows = std::max(1L, std::lround(motion.duration() / period * samples_per_period));
+  stats.steps_planned = n_rows;
+  stats.dt = period / samples_per_period;
+  Recorder recorder(motion, residual, ref, outputs, s.frames, n_rows, n_rows, stats, on_step);
+  const auto t_out = Clock::now();
+  std::vector<solver::Loads> loads;
+  for (const auto& v : instances) loads.push_back(solver::integrate_loads(residual.mesh(), v, residual.free_stream(), ref));
+  for (long k = 0; k <= n_rows; ++k) {
+    const double t = static_cast<double>(k) * stats.dt;
+    recorder.row(k, t, motion.at(t), interpolate_loads(loads, omega * t));
+  }
+  // The instances: their own table and the solution frames.
+  if (!outputs.forces_csv.empty()) {
+    HistoryWriter table(outputs.forces_csv.parent_path() / "instances.csv", residual.mesh());
+    for (std::size_t n = 0; n < instances.size(); ++n) table.row(static_cast<long>(n), res.times[n], motion.at(res.times[n]), loads[n]);
+    table.commit();
+  }
+  for (std::size_t n = 0; n < instances.size(); ++n)
+    recorder.frame(static_cast<long>(n), res.times[n], motion.at(res.times[n]), instances[n]);
+  recorder.commit();
+  stats.output_s = seconds_since(t_out);
+  u = instances.front();
+  stats.wall_s = seconds_since(t_start);
+  return stats;
+}
+
+RunStats run_rotating_frame(const Motion& motion, solver::Residual& residual, solver::State& u,
+                            const solver::LoadReference& ref, const RunSettings& s, const RunOutputs& outputs,
+                            const std::function<void(const StepRecord&)>& on_step,
+                            const std::function<void(const IterationRecord&)>& on_iteration) {
+  const auto t_start = Clock::now();
+  const Attitude a0 = motion.initial();
+  // Body-axis momentum of the steady start; the solve is in the rolling body frame.
+  solver::State u_body = implicit::rotate_momentum(u, a0.R.transpose());
+  const implicit::SteadyResult res = implicit::solve_rotating_frame(
+      residual, u_body, a0.p_star, ref, iteration_settings(s), forward(on_iteration, s.max_iterations));
+  RunStats stats;
+  stats.steps = res.iterations;
+  stats.converged = res.converged;
+  stats.step_s = res.wall_s;
+
+  // Steady in the body frame: the same body-axis loads at every attitude, one row per degree.
+  const double roll_deg = std::abs(motion.roll().rate) * motion.duration() / deg;
+  const long n_rows = std::max(2L, static_cast<long>(std::ceil(roll_deg - 1e-9)));
+  stats.steps_planned = n_rows;
+  stats.dt = motion.duration() / static_cast<double>(n_rows);
+  Recorder recorder(motion, residual, ref, outputs, s.frames, n_rows, n_rows, stats, on_step);
+  const auto t_out = Clock::now();
+  for (long k = 0; k <= n_rows; ++k) {
+    const double t = static_cast<double>(k) * stats.dt;
+    const Attitude a = motion.at(t);
+    recorder.row(k, t, a, res.loads);
+    if (recorder.frame_due(k)) recorder.frame(k, t, a, implicit::rotate_momentum(u_body, a.R));
+  }
+  recorder.commit();
+  stats.output_s = seconds_since(t_out);
+  u = implicit::rotate_momentum(u_body, motion.at(motion.duration()).R);
+  stats.wall_s = seconds_since(t_start);
+  return stats;
+}
+
+}  // namespace detail
+}  // namespace dynstab::motion

@@ -1,0 +1,153 @@
+// Outputs shared by every motion-run method (run_recorder.hpp).
+#include "run_recorder.hpp"
+
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <optional>
+
+#include "dynstab/errors.hpp"
+#include "dynstab/load_history.hpp"
+#include "dynstab/solver/parallel.hpp"
+
+namespace dynstab::motion::detail {
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+constexpr double rad_to_deg = 180.0 / std::numbers::pi;
+
+// Cell-centred fields in the input mesh's cell order: ρ, U (inertial axes), p, Mach.
+struct FrameFields {
+  std::vector<double> rho, u, v, w, p, mach;
+
+  void fill(const solver::State& s, const solver::FvMesh& mesh, const solver::Gas& gas) {
+    const auto n = static_cast<std::size_t>(mesh.n_cells);
+    for (auto* f : {&rho, &u, &v, &w, &p, &mach}) f->resize(n);
+    solver::parallel_for(mesh.n_cells, [&](solver::index_t c) {
+      const solver::Primitive q = s.primitive(c, gas);
+      const auto k = static_cast<std::size_t>(mesh.cell_from_mesh[static_cast<std::size_t>(c)]);
+      rho[k] = q.rho;
+      u[k] = q.u;
+      v[k] = q.v;
+      w[k] = q.w;
+      p[k] = q.p;
+      mach[k] = std::sqrt(q.u * q.u + q.v * q.v + q.w * q.w) / gas.sound_speed(q.rho, q.p);
+    });
+  }
+  std::vector<CellField> views() const {
+    using E = std::array<float, 5>;  // exponents of mass, length, time, temperature, angle
+    return {{"Density", rho, E{1, -3, 0, 0, 0}},  {"VelocityX", u, E{0, 1, -1, 0, 0}},
+            {"VelocityY", v, E{0, 1, -1, 0, 0}},  {"VelocityZ", w, E{0, 1, -1, 0, 0}},
+            {"Pressure", p, E{1, -1, -2, 0, 0}}, {"Mach", mach}};
+  }
+};
+
+}  // namespace
+
+HistoryWriter::HistoryWriter(fs::path path, const solver::FvMesh& mesh) : path_(std::move(path)) {
+  if (path_.empty()) return;
+  if (path_.has_parent_path()) fs::create_directories(path_.parent_path());
+  partial_ = path_;
+  partial_ += ".partial";
+  out_.open(partial_, std::ios::trunc);
+  if (!out_) throw IoError(partial_.string() + ": cannot open for writing");
+  std::vector<std::string> columns(loads::kinematic_columns.begin(), loads::kinematic_columns.end());
+  columns.insert(columns.end(), loads::coefficient_names.begin(), loads::coefficient_names.end());
+  for (const auto& p : mesh.patches)
+    if (p.kind == mesh::PatchKind::wall)
+      for (auto c : loads::coefficient_names) columns.push_back(loads::patch_column(p.family, c));
+  for (std::size_t i = 0; i < columns.size(); ++i) out_ << (i ? "," : "") << columns[i];
+  out_ << '\n';
+}
+
+void HistoryWriter::row(long step, double t, const Attitude& a, const solver::Loads& l) {
+  if (path_.empty()) return;
+  char buf[64];
+  std::string line;
+  auto put = [&](double v) {
+    std::snprintf(buf, sizeof buf, ",%.12g", v);
+    line += buf;
+  };
+  line = std::to_string(step);
+  put(t);
+  put(a.alpha * rad_to_deg);
+  put(a.phi * rad_to_deg);
+  put(a.p_star);
+  put(a.q_star);
+  put(a.r_star);
+  for (double c : l.total.coefficients) put(c);
+  for (const auto& p : l.patches)
+    for (double c : p.coefficients) put(c);
+  out_ << line << '\n';
+  if (++rows_ % 256 == 0) out_.flush();
+  if (!out_) throw IoError(partial_.string() + ": write failed");
+}
+
+void HistoryWriter::commit() {
+  if (path_.empty()) return;
+  out_.close();
+  if (!out_) throw IoError(partial_.string() + ": write failed");
+  fs::rename(partial_, path_);
+}
+
+Recorder::Recorder(const Motion& motion, solver::Residual& residual, const solver::LoadReference& ref,
+                   const RunOutputs& outputs, int frames, long steps_planned, long last_step, RunStats& stats,
+                   const std::function<void(const StepRecord&)>& on_step)
+    : motion_(motion),
+      residual_(residual),
+      ref_(ref),
+      outputs_(outputs),
+      stride_(std::max(1L, steps_planned / std::max(1, frames))),
+      last_step_(last_step),
+      stats_(stats),
+      on_step_(on_step),
+      history_(outputs.forces_csv, residual.mesh()) {
+  if (frames > 0 && !outputs.solution_cgns.empty()) {
+    if (!outputs.mesh) throw InputError("motion " + motion.name() + ": writing solutions needs the mesh");
+    series_ = std::make_unique<SolutionSeries>(outputs.solution_cgns, *outputs.mesh);
+  }
+}
+
+void Recorder::record(long k, double t, const Attitude& a, const solver::State& u, const solver::Loads* given,
+                      int inner_iterations) {
+  const auto t0 = Clock::now();
+  const solver::Loads loads = given ? *given : solver::integrate_loads(residual_.mesh(), u, residual_.free_stream(), ref_);
+  history_.row(k, t, a, loads);
+  if (frame_due(k)) frame(k, t, a, u);
+  if (on_step_) on_step_({k, t, &a, &loads, &u, inner_iterations});
+  stats_.output_s += std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+void Recorder::row(long k, double t, const Attitude& a, const solver::Loads& loads) { history_.row(k, t, a, loads); }
+
+void Recorder::frame(long k, double t, const Attitude& a, const solver::State& u) {
+  if (!series_) return;
+  const solver::FvMesh& mesh = residual_.mesh();
+  Placement pl;
+  pl.R = a.R;
+  pl.cg_body = ref_.cg_body;
+  if (outputs_.dimensional) {
+    const auto f = solver::flow_fields(mesh, u, residual_.free_stream(), *outputs_.dimensional,
+                                       rigid_frame(a, ref_.cg_body), true);
+    std::vector<CellField> views;
+    for (const auto& field : f)
+      views.push_back({field.name, field.values,
+                       field.dimensional ? std::optional<std::array<float, 5>>(field.exponents) : std::nullopt});
+    series_->add_frame(static_cast<int>(k), t, pl, views, FieldUnits::si);
+  } else {
+    FrameFields fields;
+    fields.fill(u, mesh, residual_.free_stream().gas);
+    series_->add_frame(static_cast<int>(k), t, pl, fields.views());
+  }
+}
+
+void Recorder::commit() {
+  history_.commit();
+  if (series_) series_->close();
+}
+
+}  // namespace dynstab::motion::detail

@@ -1,0 +1,65 @@
+// What every motion run writes, whatever its method (internal to dynstab::motion):
+// the load history (forces.csv, written as "<path>.partial" row by row and renamed at the
+// end, so that a killed run never leaves a truncated history under the final name), the
+// CGNS time series of solution frames, and the on_step callback.
+#pragma once
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "dynstab/motion_run.hpp"
+#include "dynstab/solution_series.hpp"
+
+namespace dynstab::motion::detail {
+
+/// forces.csv rows: step, time, α, φ, p*, q*, r* and the coefficients (total, per patch).
+class HistoryWriter {
+ public:
+  HistoryWriter(std::filesystem::path path, const solver::FvMesh& mesh);
+  void row(long step, double t, const Attitude& a, const solver::Loads& loads);
+  void commit();
+
+ private:
+  std::filesystem::path path_, partial_;
+  std::ofstream out_;
+  long rows_ = 0;
+};
+
+class Recorder {
+ public:
+  /// `last_step`: the step of the last row (its frame is always written); frames are
+  /// written every steps_planned / frames steps.
+  Recorder(const Motion& motion, solver::Residual& residual, const solver::LoadReference& ref,
+           const RunOutputs& outputs, int frames, long steps_planned, long last_step, RunStats& stats,
+           const std::function<void(const StepRecord&)>& on_step);
+
+  /// Row, frame when due and callback for state u (inertial momentum) at step k; the loads
+  /// are integrated unless given.
+  void record(long k, double t, const Attitude& a, const solver::State& u, const solver::Loads* loads = nullptr,
+              int inner_iterations = 0);
+  /// Whether step k gets a solution frame.
+  bool frame_due(long k) const { return k % stride_ == 0 || k == last_step_; }
+  /// A history row alone (a row of a periodic or rotating-frame solution).
+  void row(long k, double t, const Attitude& a, const solver::Loads& loads);
+  /// A solution frame alone.
+  void frame(long k, double t, const Attitude& a, const solver::State& u);
+  /// Renames forces.csv and the time series onto their names.
+  void commit();
+
+ private:
+  const Motion& motion_;
+  solver::Residual& residual_;
+  solver::LoadReference ref_;
+  RunOutputs outputs_;
+  long stride_ = 1, last_step_ = 0;
+  RunStats& stats_;
+  const std::function<void(const StepRecord&)>& on_step_;
+  HistoryWriter history_;
+  std::unique_ptr<SolutionSeries> series_;
+};
+
+}  // namespace dynstab::motion::detail
