@@ -248,6 +248,8 @@ TEST(MotionConfig, MethodIsChosenByNameWithTheFastestValidatedAsDefault) {
   EXPECT_EQ(one("[motion]\ntype = \"harmonic_pitch\"\n").method, Method::time_spectral);
   EXPECT_EQ(one("[motion]\ntype = \"harmonic_pitch\"\nroll_rate = 0.01\n").method, Method::dual_time);
   EXPECT_EQ(one("[motion]\ntype = \"constant_pitch_rate\"\n").method, Method::dual_time);
+  EXPECT_EQ(one("[motion]\ntype = \"constant_pitch_rate\"\n").steps_per_degree, 40.0);  // resolves the start
+  EXPECT_EQ(one("[motion]\ntype = \"constant_roll_rate\"\nalpha_deg = 4\n").steps_per_degree, 1.0);
   EXPECT_EQ(one("[motion]\ntype = \"constant_roll_rate\"\n").method, Method::rotating_frame);
   EXPECT_EQ(one("[motion]\ntype = \"constant_roll_rate\"\nalpha_deg = 4\n").method, Method::dual_time);
   const auto dual = one("[motion]\ntype = \"harmonic_pitch\"\nmethod = \"dual_time\"\nsteps_per_period = 40\n");

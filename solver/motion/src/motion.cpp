@@ -193,7 +193,12 @@ MotionConfig MotionConfig::from_section(Section s, std::string name) {
     if (type == MotionType::harmonic_pitch)
       m.steps_per_period = s.number("steps_per_period", m.steps_per_period, Bounds::closed(8.0, 1.0e6));
     else
-      m.steps_per_degree = s.number("steps_per_degree", m.steps_per_degree, Bounds::left_open(0.0, 1.0e4));
+      // CPRM reads Cm at the end of a run of a few flow-through times that starts
+      // impulsively, so the transient must be resolved in time: on level 0 (M 1.89,
+      // q* = −0.002/−0.003, 2° → 0°) 2, 10, 40 steps per degree give Cmq + Cmα̇ −0.9 %,
+      // +0.6 %, −0.03 % from the explicit run (docs/fast_paths.md). A steady roll needs few.
+      m.steps_per_degree = s.number("steps_per_degree", type == MotionType::constant_pitch_rate ? 40.0 : 1.0,
+                                    Bounds::left_open(0.0, 1.0e4));
   }
   if (m.method == implicit::Method::time_spectral) {
     m.instances = static_cast<int>(s.integer("instances", m.instances, Bounds::closed(3, 31)));

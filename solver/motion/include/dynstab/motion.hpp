@@ -136,7 +136,7 @@ struct MotionConfig {
   // at α = 0, dual time otherwise).
   implicit::Method method = implicit::Method::dual_time;
   double steps_per_period = 100.0;  // dual time, harmonic pitch, ≥ 8
-  double steps_per_degree = 1.0;    // dual time, constant rates, > 0
+  double steps_per_degree = 1.0;    // dual time, constant rates, > 0 (case file: 40 for CPRM)
   int instances = 5;                // time-spectral, odd, 3..31
   int max_iterations = 1000;        // time-spectral, rotating frame: pseudo-time iterations
 
