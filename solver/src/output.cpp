@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "dynstab/atomic_file.hpp"
+#include "dynstab/cgns_file.hpp"
 #include "dynstab/errors.hpp"
 #include "dynstab/mesh.hpp"
 
@@ -17,55 +18,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-/// An open CGNS file that closes itself; check() turns a CGNS error into IoError.
-class Cgns {
- public:
-  Cgns(const fs::path& path, int mode, std::string shown) : shown_(std::move(shown)) {
-    check(cg_open(path.c_str(), mode, &fn_), "open");
-  }
-  Cgns(const Cgns&) = delete;
-  Cgns& operator=(const Cgns&) = delete;
-  ~Cgns() {
-    if (fn_ >= 0) cg_close(fn_);
-  }
-  void close() {
-    const int fn = fn_;
-    fn_ = -1;
-    check(cg_close(fn), "close");
-  }
-  void check(int status, const std::string& what) const {
-    if (status != CG_OK) throw IoError(shown_ + ": CGNS: cannot " + what + ": " + cg_get_error());
-  }
-  [[noreturn]] void fail(const std::string& what) const { throw IoError(shown_ + ": " + what); }
-  int fn() const { return fn_; }
-
-  int base(const char* name) const {
-    int n = 0;
-    check(cg_nbases(fn_, &n), "count bases");
-    for (int b = 1; b <= n; ++b) {
-      char nm[33];
-      int cd = 0, pd = 0;
-      check(cg_base_read(fn_, b, nm, &cd, &pd), "read base");
-      if (std::string(nm) == name) return b;
-    }
-    fail(std::string("no base '") + name + "'");
-  }
-  int zone(int b, const char* name, cgsize_t* size) const {
-    int n = 0;
-    check(cg_nzones(fn_, b, &n), "count zones");
-    for (int z = 1; z <= n; ++z) {
-      char nm[33];
-      check(cg_zone_read(fn_, b, z, nm, size), "read zone");
-      if (std::string(nm) == name) return z;
-    }
-    fail(std::string("no zone '") + name + "'");
-  }
-
- private:
-  std::unique_lock<std::recursive_mutex> lock_{mesh::cgns_library_mutex()};  // libcgns is not thread-safe
-  std::string shown_;
-  int fn_ = -1;
-};
+using Cgns = mesh::CgnsFile;
 
 std::string fmt(double v) {
   char b[32];

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <deque>
+#include <limits>
 #include <numbers>
 
 #include "dynstab/solver/output.hpp"
@@ -96,7 +97,8 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
 
   SteadyReport rep;
   double r0 = 0.0, t = info.time;
-  std::deque<std::pair<long, double>> trend;  // (step, log10 ratio) at print points
+  std::deque<std::pair<long, double>> trend;       // (step, log10 ratio) at print points
+  std::deque<std::pair<long, double>> load_trend;  // (step, log10 load change) at print points
   const auto loop_start = Clock::now();
   long steps_run = 0;
   rep.reason = "max_steps";
@@ -152,11 +154,22 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
       const double lr = std::log10(std::max(rep.residual_ratio, 1e-300));
       trend.emplace_back(info.step, lr);
       while (trend.size() > 10) trend.pop_front();
+      const double lc = std::log10(std::max(rep.load_change, 1e-300));
+      if (full_window) load_trend.emplace_back(info.step, lc);
+      while (load_trend.size() > 10) load_trend.pop_front();
+      // Steps until a criterion that does not hold yet would hold at its recent rate.
+      auto steps_to = [](const std::deque<std::pair<long, double>>& tr, double target, double now) -> long {
+        if (tr.size() < 3 || now <= target) return 0;
+        const double slope = (tr.back().second - tr.front().second) / double(tr.back().first - tr.front().first);
+        return slope < 0 ? static_cast<long>((target - now) / slope) : std::numeric_limits<long>::max();
+      };
       long left = static_cast<long>(cfg.max_steps) - steps_run;
-      if (cfg.residual_drop > 0.0 && trend.size() >= 3) {
-        const double slope = (trend.back().second - trend.front().second) / double(trend.back().first - trend.front().first);
-        if (slope < 0) left = std::min(left, static_cast<long>((std::log10(cfg.residual_drop) - lr) / slope));
-      }
+      long needed = 0;
+      if (cfg.residual_drop > 0.0) needed = std::max(needed, steps_to(trend, std::log10(cfg.residual_drop), lr));
+      if (cfg.load_tolerance > 0.0)
+        needed = std::max(needed, full_window ? steps_to(load_trend, std::log10(cfg.load_tolerance), lc)
+                                              : static_cast<long>(cfg.load_window) - steps_run);
+      left = std::min(left, needed);
       const Coefficients& c = rows.back().total;
       std::fprintf(log, "  step %7ld  res %.3e  CA %+.5f CN %+.5f Cm %+.5f  dC %.1e  %.3f s/step  left ~%s\n",
                    info.step, rep.residual_ratio, c[0], c[2], c[4], rep.load_change, per_step,

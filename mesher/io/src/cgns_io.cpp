@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "dynstab/atomic_file.hpp"
+#include "dynstab/cgns_file.hpp"
 #include "dynstab/errors.hpp"
 #include "dynstab/mesh.hpp"
 
@@ -31,36 +32,6 @@ constexpr const char* cells_hexa_name = "cells_HEXA_8";
 constexpr const char* cells_penta_name = "cells_PENTA_6";
 constexpr const char* cells_mixed_name = "cells_MIXED";
 
-// An open CGNS file, closed when it goes out of scope. Every libcgns call goes through
-// check(), which turns an error into an IoError naming the file and the step.
-class CgnsFile {
- public:
-  CgnsFile(const fs::path& path, int mode, std::string shown)
-      : shown_(std::move(shown)) {
-    if (mode == CG_MODE_WRITE) check(cg_set_file_type(CG_FILE_HDF5), "select HDF5");
-    check(cg_open(path.c_str(), mode, &fn_), mode == CG_MODE_WRITE ? "create" : "open");
-  }
-  CgnsFile(const CgnsFile&) = delete;
-  CgnsFile& operator=(const CgnsFile&) = delete;
-  ~CgnsFile() {
-    if (fn_ >= 0) cg_close(fn_);
-  }
-  void close() {
-    const int fn = fn_;
-    fn_ = -1;
-    check(cg_close(fn), "close");
-  }
-  int fn() const { return fn_; }
-  void check(int status, const std::string& what) const {
-    if (status != CG_OK) throw IoError(shown_ + ": CGNS: cannot " + what + ": " + cg_get_error());
-  }
-  [[noreturn]] void fail(const std::string& what) const { throw IoError(shown_ + ": " + what); }
-
- private:
-  std::unique_lock<std::recursive_mutex> lock_{mesh::cgns_library_mutex()};  // libcgns is not thread-safe
-  int fn_ = -1;
-  std::string shown_;
-};
 
 CGNS_ENUMT(BCType_t) bc_type_of(PatchKind kind) {
   switch (kind) {

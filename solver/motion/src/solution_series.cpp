@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstring>
 
+#include "dynstab/cgns_file.hpp"
 #include "dynstab/errors.hpp"
 #include "dynstab/mesh.hpp"
 
@@ -16,31 +17,6 @@ namespace {
 
 constexpr int name_width = 32;  // CGNS names and the *Pointers arrays: char[32] each
 
-class File {
- public:
-  File(const std::filesystem::path& path, std::string shown) : shown_(std::move(shown)) {
-    check(cg_open(path.c_str(), CG_MODE_MODIFY, &fn_), "open");
-  }
-  ~File() {
-    if (fn_ >= 0) cg_close(fn_);
-  }
-  File(const File&) = delete;
-  File& operator=(const File&) = delete;
-  void close() {
-    const int fn = fn_;
-    fn_ = -1;
-    check(cg_close(fn), "close");
-  }
-  int fn() const { return fn_; }
-  void check(int status, const std::string& what) const {
-    if (status != CG_OK) throw IoError(shown_ + ": CGNS: cannot " + what + ": " + cg_get_error());
-  }
-
- private:
-  std::unique_lock<std::recursive_mutex> lock_{mesh::cgns_library_mutex()};  // libcgns is not thread-safe
-  int fn_ = -1;
-  std::string shown_;
-};
 
 std::vector<char> pointer_array(const std::vector<std::string>& names) {
   std::vector<char> out(names.size() * name_width, ' ');
@@ -88,7 +64,7 @@ void SolutionSeries::add_frame(int step, double time, const Placement& placement
   field_names_ = names;
 
   const int frame = frames();
-  File file(out_->temp_path(), shown_);
+  mesh::CgnsFile file(out_->temp_path(), CG_MODE_MODIFY, shown_);
   const int fn = file.fn(), base = 1, zone = 1;
 
   // 1. Moved coordinates: r_i = r_cg + d_cg + R (r_b − r_cg).
