@@ -60,6 +60,7 @@ void add_member(SharedTasks& tasks, const Case& c, const std::string& member, St
   sources.mach = c.flow->mach;
   sources.alpha_deg = c.flow->alpha_deg;
   sources.mesh_level = c.mesh.level;
+  sources.mesh_quality = tasks.dir(mesh_index) / mesh::quality_file;
   sources.n_fins = c.geometry.fin_count;
   sources.steady = tasks.dir(steady_index) / loads::history_file;
   std::vector<int> derive_deps{steady_index};

@@ -3,10 +3,13 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <set>
 #include <sstream>
 
+#include "dynstab/atomic_file.hpp"
+#include "dynstab/errors.hpp"
 #include "dynstab/manifest.hpp"
 
 namespace dynstab::app {
@@ -17,6 +20,20 @@ double wall_of(const std::filesystem::path& history, const std::string& stage) {
   Manifest m;
   if (read_manifest(history.parent_path(), stage, m)) return m.wall_s;
   return std::numeric_limits<double>::quiet_NaN();
+}
+
+/// "n_cells" of a mesh_quality.json (-1 when the file or the key is missing: the column
+/// is then left empty rather than failing the derivation).
+std::int64_t cells_of(const std::filesystem::path& quality) {
+  std::string text;
+  try {
+    text = read_file(quality);
+  } catch (const IoError&) {
+    return -1;
+  }
+  const auto k = text.find("\"n_cells\":");
+  if (k == std::string::npos) return -1;
+  return std::strtoll(text.c_str() + k + 10, nullptr, 10);
 }
 
 }  // namespace
@@ -53,7 +70,9 @@ Task derive_task(const Case& c, const StageFolders& folders, const DeriveSources
   const double cg = c.geometry.cg_x;
   t.action = [config, name, cg, sources](const TaskContext& ctx) {
     postproc::DeriveInputs in;
-    in.run = {name, sources.mach, sources.alpha_deg, cg, sources.mesh_level, sources.cells};
+    const std::int64_t cells = sources.cells >= 0 || sources.mesh_quality.empty() ? sources.cells
+                                                                                   : cells_of(sources.mesh_quality);
+    in.run = {name, sources.mach, sources.alpha_deg, cg, sources.mesh_level, cells};
     in.n_fins = sources.n_fins;
     if (!sources.steady.empty()) {
       in.steady = postproc::read_load_history(sources.steady);

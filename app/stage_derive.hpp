@@ -22,7 +22,8 @@ struct DeriveSources {
   double mach = 0.0;
   double alpha_deg = 0.0;  // attitude of the case (the table's alpha_deg column)
   int mesh_level = -1;
-  std::int64_t cells = -1;
+  std::int64_t cells = -1;          // < 0: read "n_cells" from mesh_quality when the task runs
+  std::filesystem::path mesh_quality;  // the mesh task's mesh_quality.json
   int n_fins = 4;
 
   std::filesystem::path steady;  // empty: no static rows

@@ -66,5 +66,14 @@ TEST(StageDerive, TaskReadsTheHistoriesAndWritesTheTable) {
     }
   }
   for (const auto& f : t.outputs) EXPECT_TRUE(fs::exists(t.dir / f)) << f;
+
+  // Without a count from the plan, the cells column comes from the mesh task's report.
+  write_file_atomic(root / "mesh_quality.json", "{\n  \"level\": 0,\n  \"n_cells\": 42732,\n  \"n_faces\": 9\n}\n");
+  src.cells = -1;
+  src.mesh_quality = root / "mesh_quality.json";
+  const app::Task t2 = app::derive_task(c, folders, src);
+  t2.action(app::TaskContext{t2, 1});
+  for (const auto& r : pp::parse_derivatives_csv(read_file(t2.dir / "derivatives.csv"), "derivatives.csv"))
+    EXPECT_EQ(r.cells, 42732);
   fs::remove_all(root);
 }
