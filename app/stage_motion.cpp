@@ -103,6 +103,8 @@ Task motion_task(const Case& c, const StageFolders& folders, const motion::Motio
     s.steps_per_degree = config.steps_per_degree;
     s.instances = config.instances;
     s.max_iterations = config.max_iterations;
+    s.residual_drop = config.residual_drop;
+    s.loads_tolerance = config.loads_tolerance;
     solver::LoadReference ref;
     ref.cg_body = Eigen::Vector3d(cg_x, 0.0, 0.0);
     motion::RunOutputs out;

@@ -258,6 +258,10 @@ TEST(MotionConfig, MethodIsChosenByNameWithTheFastestValidatedAsDefault) {
   const auto ts = one("[motion]\ntype = \"harmonic_pitch\"\ninstances = 7\nmax_iterations = 50\n");
   EXPECT_EQ(ts.instances, 7);
   EXPECT_EQ(ts.max_iterations, 50);
+  EXPECT_EQ(ts.residual_drop, 1e-2);
+  EXPECT_EQ(one("[motion]\ntype = \"constant_roll_rate\"\nloads_tolerance = 1e-6\n").loads_tolerance, 1e-6);
+  EXPECT_NE(err("[motion]\ntype = \"constant_roll_rate\"\nresidual_drop = 1\n").find("motion.residual_drop"),
+            std::string::npos);
   EXPECT_NE(ts.canonical(), one("[motion]\ntype = \"harmonic_pitch\"\n").canonical());
   EXPECT_EQ(one("[motion]\ntype = \"constant_roll_rate\"\nmethod = \"explicit\"\ncfl = 0.5\n").cfl, 0.5);
   // Errors name the key and say why.

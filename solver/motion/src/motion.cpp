@@ -204,8 +204,11 @@ MotionConfig MotionConfig::from_section(Section s, std::string name) {
     m.instances = static_cast<int>(s.integer("instances", m.instances, Bounds::closed(3, 31)));
     if (m.instances % 2 == 0) s.fail("instances", "an odd number of time instances (3, 5, 7, ...)");
   }
-  if (m.method == implicit::Method::time_spectral || m.method == implicit::Method::rotating_frame)
+  if (m.method == implicit::Method::time_spectral || m.method == implicit::Method::rotating_frame) {
     m.max_iterations = static_cast<int>(s.integer("max_iterations", m.max_iterations, Bounds::closed(1, 1000000)));
+    m.residual_drop = s.number("residual_drop", m.residual_drop, Bounds::open(0.0, 1.0));
+    m.loads_tolerance = s.number("loads_tolerance", m.loads_tolerance, Bounds::positive());
+  }
   s.finish();
   return m;
 }
@@ -220,7 +223,8 @@ std::string MotionConfig::canonical() const {
     os << ";steps_per_period=" << steps_per_period << ";steps_per_degree=" << steps_per_degree;
   if (method == implicit::Method::time_spectral) os << ";instances=" << instances;
   if (method == implicit::Method::time_spectral || method == implicit::Method::rotating_frame)
-    os << ";max_iterations=" << max_iterations;
+    os << ";max_iterations=" << max_iterations << ";residual_drop=" << residual_drop
+       << ";loads_tolerance=" << loads_tolerance;
   if (auto* h = std::get_if<HarmonicPitchConfig>(&params))
     os << ";alpha0_deg=" << h->alpha0_deg << ";amplitude_deg=" << h->amplitude_deg
        << ";reduced_frequency=" << h->reduced_frequency << ";periods=" << h->periods

@@ -138,7 +138,9 @@ struct MotionConfig {
   double steps_per_period = 100.0;  // dual time, harmonic pitch, ≥ 8
   double steps_per_degree = 1.0;    // dual time, constant rates, > 0 (case file: 40 for CPRM)
   int instances = 5;                // time-spectral, odd, 3..31
-  int max_iterations = 1000;        // time-spectral, rotating frame: pseudo-time iterations
+  int max_iterations = 1000;        // time-spectral, rotating frame: pseudo-time iterations,
+  double residual_drop = 1.0e-2;    // converged when the density residual has dropped by this
+  double loads_tolerance = 1.0e-5;  // and the loads are steady to this over 20 iterations
 
   MotionType type() const { return static_cast<MotionType>(params.index()); }
   /// Runs of this motion (one per rate of CPRM / CRRM, one for harmonic pitch).

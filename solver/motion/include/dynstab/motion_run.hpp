@@ -69,7 +69,10 @@ struct RunSettings {
   int instances = 5;                // N, odd, ≥ 3
   // time_spectral and rotating_frame: the pseudo-time iterations
   int max_iterations = 1000;
-  double residual_drop = 1.0e-3;    // density residual relative to the first iteration ...
+  // Both start from a converged steady state, whose residual is already small: the drop
+  // relative to the first iteration levels off early on fine meshes (the wakes), so the
+  // loads are the main criterion.
+  double residual_drop = 1.0e-2;    // density residual relative to the first iteration ...
   double loads_tolerance = 1.0e-5;  // ... and loads steady to this over 20 iterations
 };
 
