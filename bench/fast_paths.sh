@@ -1,28 +1,36 @@
 #!/bin/sh
-# Reproduces docs/fast_paths.md's benchmark table (issue 7 "Performance"):
-#   bench/fast_paths.sh BUILD_DIR [0|1|all]
-# Level 0: every method in full (explicit included). Level 1: the fast paths in full, the
-# explicit runs cut after EXPLICIT_STEPS steps (their wall/CPU time to the end of the motion
-# extrapolated from the time per step; the bench marks them "extrap.").
-# One thread, passive OpenMP waits, nice 5 (the machine is shared); logs to docs/fast_paths/.
+# Reproduces docs/fast_paths.md's benchmark tables (issue 7 "Performance"):
+#   bench/fast_paths.sh BUILD_DIR [0|1|1quick|all]
+# Level 0: every method in full (explicit included).
+# Level 1: the fast paths in full, the explicit runs cut after EXPLICIT_STEPS (200) steps:
+# their wall/CPU time to the end of the motion is extrapolated from the time per step (the
+# bench marks them "extrap."; no explicit derivative). residual_drop 1e-5 (the level-1 steady
+# start does not reach 1e-6 in 1000 iterations, level1_drop1e-6_partial.log); LEVEL1_ARGS
+# overrides the settings lists ("1" did not finish on the shared machine, level1_stopped.log).
+# "1quick" (what docs/fast_paths.md reports for level 1): time-spectral N = 3, dual-time CRRM
+# 0.5 step/deg and the rotating frame.
+# One thread, passive OpenMP waits, nice 5 (the machine is shared); logs and CSV tables to
+# docs/fast_paths/.
 set -eu
-build=${1:?usage: bench/fast_paths.sh BUILD_DIR [0|1|all]}
+build=${1:?usage: bench/fast_paths.sh BUILD_DIR [0|1|1quick|all]}
 which=${2:-all}
 root=$(cd "$(dirname "$0")/.." && pwd)
 bench="$build/bench/bench_implicit"
 out="$root/docs/fast_paths"
 mkdir -p "$out"
 export OMP_WAIT_POLICY=passive
-run() {  # run LOG ARGS..
-  log=$1; shift
+run() {  # run NAME ARGS..: NAME.log (raw) and NAME.csv (the final table)
+  name=$1; shift
   { echo "# $(date -u +%FT%TZ) $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //')"
-    echo "# OMP_WAIT_POLICY=passive nice -n 5 bench_implicit $*"; } | tee "$out/$log"
-  nice -n 5 "$bench" "$@" 2>&1 | tee -a "$out/$log"
+    echo "# OMP_WAIT_POLICY=passive nice -n 5 bench_implicit $*"; } | tee "$out/$name.log"
+  nice -n 5 "$bench" "$@" 2>&1 | tee -a "$out/$name.log"
+  awk -F'|' '/^\| /{ if ($2 ~ /---/) next; l=""; for (i = 2; i < NF; i++) { f = $i; gsub(/^ +| +$/, "", f);
+               gsub(/"/, "\"\"", f); l = l (i > 2 ? "," : "") "\"" f "\"" } print l }' \
+    "$out/$name.log" > "$out/$name.csv"
 }
-if [ "$which" = 0 ] || [ "$which" = all ]; then
-  run level0.log --level 0 --threads 1
-fi
-if [ "$which" = 1 ] || [ "$which" = all ]; then
-  run level1.log --level 1 --threads 1 --explicit-max-steps "${EXPLICIT_STEPS:-200}" \
-    ${LEVEL1_ARGS:-}
-fi
+level1="--level 1 --threads 1 --explicit-max-steps ${EXPLICIT_STEPS:-200} --residual-drop 1e-5"
+case $which in 0|all) run level0 --level 0 --threads 1 ;; esac
+# shellcheck disable=SC2086
+case $which in 1|all) run level1 $level1 ${LEVEL1_ARGS:---spp 100,25 --instances 3,5 --steps-per-deg 1,0.5} ;; esac
+# shellcheck disable=SC2086
+case $which in 1quick) run level1_quick $level1 --spp "" --instances 3 --steps-per-deg 0.5 ;; esac
