@@ -9,6 +9,7 @@
 
 #include "dynstab/atomic_file.hpp"
 #include "dynstab/geometry.hpp"
+#include "run_command.hpp"
 
 namespace dynstab::geometry {
 namespace {
@@ -21,14 +22,8 @@ struct CommandResult {
 };
 
 CommandResult run(const std::string& command) {
-  CommandResult r;
-  FILE* p = ::popen((command + " 2>&1").c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, p)) > 0;) r.output.append(buf, n);
-  const int status = ::pclose(p);
-  r.rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  auto r = dynstab::test::run_command(command);
+  return {r.status, r.output};
 }
 
 class GeometryCli : public ::testing::Test {

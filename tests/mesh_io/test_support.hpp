@@ -1,6 +1,8 @@
 // Test support: a scratch folder per test and running an external tool.
 #pragma once
 
+#include "run_command.hpp"
+
 #include <gtest/gtest.h>
 
 #include <array>
@@ -21,27 +23,8 @@ inline std::filesystem::path scratch_dir() {
   return dir;
 }
 
-struct CommandResult {
-  int status = -1;     // exit status, or -1 if it could not run
-  std::string output;  // stdout and stderr together
-};
-
-/// Runs a shell command line and captures its output.
-inline CommandResult run_command(const std::string& command) {
-  CommandResult r;
-  FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buf;
-  std::size_t n;
-  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) r.output.append(buf.data(), n);
-  const int raw = ::pclose(pipe);
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  return r;
-}
-
-/// True if `program` is on the PATH (or is an executable path).
-inline bool have_program(const std::string& program) {
-  return run_command("command -v " + program + " >/dev/null").status == 0;
-}
+using dynstab::test::CommandResult;
+using dynstab::test::have_program;
+using dynstab::test::run_command;
 
 }  // namespace dynstab::mesh::test

@@ -13,20 +13,16 @@
 
 #include "dynstab/load_history.hpp"
 #include "dynstab/solver/output.hpp"
+#include "run_command.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 
 std::string run(const std::string& cmd, int& status) {
-  std::string out;
-  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-  std::array<char, 4096> b;
-  std::size_t n;
-  while (p && (n = std::fread(b.data(), 1, b.size(), p)) > 0) out.append(b.data(), n);
-  const int raw = p ? pclose(p) : -1;
-  status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  return out;
+  auto r = dynstab::test::run_command(cmd);
+  status = r.status;
+  return r.output;
 }
 
 TEST(MotionCommand, RunsEachMotionFromTheSteadySolutionAtItsInitialAttitude) {

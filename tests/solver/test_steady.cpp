@@ -13,6 +13,7 @@
 #include "dynstab/case_file.hpp"
 #include "dynstab/solver.hpp"
 #include "test_meshes.hpp"
+#include "run_command.hpp"
 
 namespace dynstab::solver {
 namespace {
@@ -29,18 +30,9 @@ fs::path scratch() {
 }
 
 std::string run(const std::string& cmd, int& status) {
-  std::string out;
-  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-  if (!p) {
-    status = -1;
-    return out;
-  }
-  std::array<char, 4096> b;
-  std::size_t n;
-  while ((n = std::fread(b.data(), 1, b.size(), p)) > 0) out.append(b.data(), n);
-  const int raw = pclose(p);
-  status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  return out;
+  auto r = dynstab::test::run_command(cmd);
+  status = r.status;
+  return r.output;
 }
 
 TEST(SolverConfig, ReadsTheFlowAndSolverTables) {

@@ -1,0 +1,35 @@
+// Running a shell command from a test (the dynstab CLI, cgnscheck, checkMesh, ...).
+#pragma once
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <string>
+
+namespace dynstab::test {
+
+struct CommandResult {
+  int status = -1;     // exit status, or -1 if it could not run or did not exit
+  std::string output;  // stdout and stderr together
+};
+
+/// Runs a shell command line and captures its output.
+inline CommandResult run_command(const std::string& command) {
+  CommandResult r;
+  FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
+  if (!pipe) return r;
+  std::array<char, 4096> buf;
+  std::size_t n;
+  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) r.output.append(buf.data(), n);
+  const int raw = ::pclose(pipe);
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  return r;
+}
+
+/// True if `program` is on the PATH (or is an executable path).
+inline bool have_program(const std::string& program) {
+  return run_command("command -v " + program + " >/dev/null").status == 0;
+}
+
+}  // namespace dynstab::test
