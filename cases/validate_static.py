@@ -130,23 +130,27 @@ def tail_band(path, n=100):
 
 
 def solve_summary(log):
-    """The last solve of a point's log: its final line ('solve: converged|stopped after step N
-    (reason); ...'), the last progress line's density residual ratio and load change (max change
-    of any coefficient over the last load_window iterations) and seconds per iteration."""
-    final, res, dc, per_step, wall = None, float("nan"), float("nan"), float("nan"), float("nan")
+    """The solves of a point's log (a restart appends its own): the last final line ('solve:
+    converged|stopped after step N (reason); ...'), the density residual ratio against the first
+    solve's start (a restart measures its drop from its own start, the previous solve's last
+    residual, so the ratios multiply), the last load change (max change of any coefficient over
+    the last load_window iterations), seconds per iteration and the solves' wall time."""
+    final, dc, per_step, wall = None, float("nan"), float("nan"), float("nan")
+    cum, seg = 1.0, float("nan")
     done = re.compile(r"^\s*done steady .* in (\S+) s")
     prog = re.compile(r"^\s+step\s+(\d+)\s+res\s+(\S+)\s.*dC\s+(\S+)\s+(\S+) s/step")
     with open(log) as f:
         for line in f:
             if line.startswith("solve: converged") or line.startswith("solve: stopped"):
                 final = line.strip()
+                cum *= seg
             d = done.match(line)
-            if d:  # a restart adds its solve
+            if d:
                 wall = (0.0 if math.isnan(wall) else wall) + float(d.group(1))
             m = prog.match(line)
             if m:
-                res, dc, per_step = float(m.group(2)), float(m.group(3)), float(m.group(4))
-    return final, res, dc, per_step, wall
+                seg, dc, per_step = float(m.group(2)), float(m.group(3)), float(m.group(4))
+    return final, cum, dc, per_step, wall
 
 
 def run_point(exe, out_root, level, mach, alpha, max_steps, threads, diameter, restart=False, run=True):
@@ -179,7 +183,9 @@ def run_point(exe, out_root, level, mach, alpha, max_steps, threads, diameter, r
     with open(timing) as f:
         tj = json.load(f)
     out = {"mach": mach, "alpha": alpha, "ok": True, "steps": steps,
-           "converged": bool(final and final.startswith("solve: converged")),
+           # Converged: the solver said so, or (after a restart) both criteria of case_text()
+           # hold against the first solve's residual.
+           "converged": bool(final and final.startswith("solve: converged")) or (res <= 1e-3 and dc <= 1e-5),
            "residual_ratio": res, "load_change": dc, "s_per_iter": per_step,
            "wall_s": solve_wall if not math.isnan(solve_wall) else tj["wall_s"], "load": tj["load"],
            "status": final or "?"}
