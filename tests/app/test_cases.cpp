@@ -56,12 +56,18 @@ TEST(ShippedCases, PitchDampingSweepHasSixteenMachNumbersAndThreeRunsEach) {
   EXPECT_EQ(count_stage(p, "derive"), 16u);
 }
 
-TEST(ShippedCases, QuickstartRunsStaticHarmonicPitchAndRollAtMach189Level0) {
+TEST(ShippedCases, QuickstartRunsStaticHarmonicPitchAndRollAtMach189Level1ByTheFastMethods) {
   const Case c = load_case(cases_dir() / "quickstart.toml", "");
   ASSERT_TRUE(c.flow.has_value());
   EXPECT_DOUBLE_EQ(c.flow->mach, 1.89);
   EXPECT_DOUBLE_EQ(c.geometry.cg_x, 5.5);
-  EXPECT_EQ(c.mesh.level, 0);
+  EXPECT_EQ(c.mesh.level, 1);
+  EXPECT_EQ(c.solver.steady_method, dynstab::solver::SteadyMethod::implicit);
+  ASSERT_EQ(c.motions.size(), 2u);
+  for (const auto& m : c.motions)  // the defaults: time-spectral pitch, rotating-frame roll
+    EXPECT_EQ(m.method, m.type() == dynstab::motion::MotionType::harmonic_pitch
+                            ? dynstab::implicit::Method::time_spectral
+                            : dynstab::implicit::Method::rotating_frame);
   const Pipeline p = plan_case(c, StageName::derive);
   EXPECT_EQ(count_stage(p, "steady"), 1u);
   EXPECT_EQ(count_stage(p, "motion"), 2u);
