@@ -27,6 +27,13 @@ inline CommandResult run_command(const std::string& command) {
   return r;
 }
 
+/// The output of a command line; its exit status (or -1) into `status`.
+inline std::string run(const std::string& command, int& status) {
+  CommandResult r = run_command(command);
+  status = r.status;
+  return r.output;
+}
+
 /// True if `program` is on the PATH (or is an executable path).
 inline bool have_program(const std::string& program) {
   return run_command("command -v " + program + " >/dev/null").status == 0;

@@ -19,11 +19,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string run(const std::string& cmd, int& status) {
-  auto r = dynstab::test::run_command(cmd);
-  status = r.status;
-  return r.output;
-}
+using dynstab::test::run;
 
 TEST(MotionCommand, RunsEachMotionFromTheSteadySolutionAtItsInitialAttitude) {
   const fs::path dir = fs::path(DYNSTAB_BINARY_DIR) / "tests_out" / "motion" / "MotionCommand";

@@ -29,11 +29,7 @@ fs::path scratch() {
   return d;
 }
 
-std::string run(const std::string& cmd, int& status) {
-  auto r = dynstab::test::run_command(cmd);
-  status = r.status;
-  return r.output;
-}
+using dynstab::test::run;
 
 TEST(SolverConfig, ReadsTheFlowAndSolverTables) {
   const CaseFile f = CaseFile::parse(R"(
