@@ -151,7 +151,8 @@ Task motion_task(const Case& c, const StageFolders& folders, const motion::Motio
     const auto on_iteration = [&](const motion::IterationRecord& r) {
       if (r.iteration % 10 != 0) return;
       const auto& k = r.coefficients;
-      // Time left: the density residual's trend towards its drop, bounded by max_iterations.
+      // An upper bound on the time left: the iterations up to max_iterations at the mean
+      // rate so far (the solve usually stops earlier, on its criteria).
       std::printf("  iteration %4d  res %.2e  dC %.1e  CN %9.5f  Cm %9.5f  Cl %10.6f  (at most %.0f s left)\n",
                   r.iteration, r.residual_drop, r.loads_change, k[2], k[4], k[3],
                   left(double(r.iteration), double(r.max_iterations)));

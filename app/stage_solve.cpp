@@ -1,6 +1,5 @@
 // Steady solve task: mesh.cgns -> solution.cgns, forces.csv at the [flow] attitude.
 #include <cstdio>
-#include <memory>
 
 #include "dynstab/implicit/steady.hpp"
 #include "dynstab/mesh.hpp"
@@ -39,25 +38,12 @@ Task steady_task(const Case& c, const StageFolders& folders) {
     in.out_dir = ctx.task.dir;
     in.threads = ctx.threads;
     if (config.steady_method == solver::SteadyMethod::implicit) {
-      // One LU-SGS pseudo-time iteration per step of the solver's loop (library defaults:
-      // CFL 5 → 1e4 by ×1.25, two symmetric sweeps; docs/fast_paths.md). The loop has just
-      // evaluated R(u): the iteration reuses it instead of evaluating it again.
-      auto pseudo = std::make_shared<implicit::PseudoTimeIterator>(fv, flow.free_stream().gas);
-      in.update_name = "implicit LU-SGS (CFL " + format_number(pseudo->settings().cfl_start) + " -> " +
-                       format_number(pseudo->settings().cfl_max) + ")";
-      in.update = [pseudo](solver::Residual& residual, const solver::RigidFrame& frame, solver::State& u,
-                           const solver::State& dudt) {
-        bool fresh = true;
-        const implicit::PseudoRhs rhs = [&](const solver::State& v, solver::State& r) {
-          if (fresh) {
-            r = dudt;  // R(u) of this very state
-            fresh = false;
-          } else {
-            residual.evaluate(v, frame, r);
-          }
-        };
-        pseudo->iterate(u, frame, rhs, 0.0);
-      };
+      // LU-SGS pseudo-time iterations, library defaults (CFL ramp, two symmetric sweeps;
+      // docs/fast_paths.md), one per step of the solver's loop.
+      const implicit::PseudoTimeSettings pseudo;
+      in.update = implicit::steady_update(fv, flow.free_stream().gas, pseudo);
+      in.update_name = "implicit LU-SGS (CFL " + format_number(pseudo.cfl_start) + " -> " +
+                       format_number(pseudo.cfl_max) + ")";
     }
     const solver::SteadyReport r = solver::solve_steady(in, stdout);
     std::printf("steady: %s (%s)\n", (ctx.task.dir / solver::solution_file).c_str(), r.reason.c_str());

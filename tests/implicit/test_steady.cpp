@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <numbers>
 
 #include "dynstab/implicit/steady.hpp"
@@ -62,6 +63,43 @@ TEST(ImplicitSteady, ConvergesToTheLoadsOfExplicitLocalTimeStepping) {
   const auto exp_loads = solver::integrate_loads(mesh, u_exp, fs, ref);
   for (int c = 0; c < 6; ++c)
     EXPECT_NEAR(imp.loads.total.coefficients[c], exp_loads.total.coefficients[c], 1e-6) << c;
+}
+
+// The solver stage's steady loop with the implicit update plugged in ([solver]
+// steady_method = "implicit") converges to the loads of the library's implicit solver.
+TEST(ImplicitSteady, DrivesTheSolverStagesSteadyLoopToTheSameLoads) {
+  const mesh::UnstructuredMesh um = testing::body_mesh({});
+  const FvMesh mesh = solver::build_fv_mesh(um);
+  const FreeStream fs{1.89, solver::Gas{1.4}};
+  const solver::RigidFrame frame = solver::RigidFrame::attitude(5.0 * deg, 0.0, Eigen::Vector3d(1.5, 0, 0));
+  solver::LoadReference ref;
+  ref.cg_body = frame.cg_body;
+  Residual residual(mesh, fs, solver::Scheme{});
+  State u_lib = solver::uniform_state(mesh.n_cells, fs.inertial(), fs.gas);
+  SteadySettings s;
+  s.max_iterations = 300;
+  s.residual_drop = 1e-8;
+  const SteadyResult lib = solve_steady(residual, u_lib, frame, ref, s);
+  ASSERT_TRUE(lib.converged);
+
+  solver::SteadyInputs in;
+  in.mesh = &um;
+  in.fv = &mesh;
+  in.flow.mach = 1.89;
+  in.flow.alpha_deg = 5.0;
+  in.solver.steady_method = solver::SteadyMethod::implicit;
+  in.solver.max_steps = 300;
+  in.solver.residual_drop = 1e-8;
+  in.solver.load_tolerance = 1e-6;
+  in.solver.load_window = 10;
+  in.cg_body = frame.cg_body;
+  in.out_dir = std::filesystem::path(DYNSTAB_BINARY_DIR) / "tests_out" / "implicit" / "SteadyLoop";
+  std::filesystem::remove_all(in.out_dir);
+  in.update = steady_update(mesh, fs.gas);
+  const solver::SteadyReport rep = solver::solve_steady(in, nullptr);
+  EXPECT_TRUE(rep.converged) << rep.reason;
+  EXPECT_LT(rep.steps, 300);  // a few hundred iterations, as the library's solver
+  for (int c = 0; c < 6; ++c) EXPECT_NEAR(rep.total[c], lib.loads.total.coefficients[c], 1e-6) << c;
 }
 
 }  // namespace

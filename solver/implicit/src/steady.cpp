@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
 
 #include "dynstab/errors.hpp"
 
@@ -158,6 +159,23 @@ SteadyResult solve_steady(solver::Residual& residual, solver::State& u, const so
                           const std::function<void(const SteadyIteration&)>& on_iteration) {
   const PseudoRhs rhs = [&](const solver::State& v, solver::State& r) { residual.evaluate(v, frame, r); };
   return solve_steady(residual.mesh(), residual.free_stream(), rhs, u, frame, ref, settings, on_iteration);
+}
+
+solver::SteadyUpdate steady_update(const solver::FvMesh& mesh, solver::Gas gas, PseudoTimeSettings settings) {
+  auto pseudo = std::make_shared<PseudoTimeIterator>(mesh, gas, settings);
+  return [pseudo](solver::Residual& residual, const solver::RigidFrame& frame, solver::State& u,
+                  const solver::State& dudt) {
+    bool fresh = true;  // the first evaluation is at u itself: dudt; retries re-evaluate
+    const PseudoRhs rhs = [&](const solver::State& v, solver::State& r) {
+      if (fresh) {
+        r = dudt;
+        fresh = false;
+      } else {
+        residual.evaluate(v, frame, r);
+      }
+    };
+    pseudo->iterate(u, frame, rhs, 0.0);
+  };
 }
 
 }  // namespace dynstab::implicit

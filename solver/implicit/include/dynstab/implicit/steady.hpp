@@ -24,6 +24,7 @@
 #include "dynstab/implicit/lusgs.hpp"
 #include "dynstab/solver/loads.hpp"
 #include "dynstab/solver/residual.hpp"
+#include "dynstab/solver/steady.hpp"
 
 namespace dynstab::implicit {
 
@@ -121,6 +122,11 @@ SteadyResult solve_steady(const solver::FvMesh& mesh, const solver::FreeStream& 
                           solver::State& u, const solver::RigidFrame& frame, const solver::LoadReference& ref,
                           const SteadySettings& settings,
                           const std::function<void(const SteadyIteration&)>& on_iteration = {});
+
+/// The solver stage's steady loop (dynstab/solver/steady.hpp) with these iterations in
+/// place of its explicit step ([solver] steady_method = "implicit"): one pseudo-time
+/// iteration per step of the loop, reusing the R(u) the loop has just evaluated.
+solver::SteadyUpdate steady_update(const solver::FvMesh& mesh, solver::Gas gas, PseudoTimeSettings settings = {});
 
 /// max − min of each coefficient over a window of coefficient sets, the largest of them.
 double coefficient_spread(const std::vector<solver::Coefficients>& window);
