@@ -9,6 +9,7 @@
 //                  [--instances N,N,..] [--only steady|pitch|roll] [--threads T] [--verbose]
 //                  [--sweeps N] [--beta B] [--block N] [--cfl-max C] [--residual-drop R]
 //                  [--max-iterations N] [--inner-drop R] [--inner-cfl C] [--max-inner N]
+//                  [--limiter minmod|van_leer|van_albada|superbee|none] [--freeze-limiter DROP]
 //
 // The Basic Finner mesh of level L is built in memory by the mesher (dynstab::mesher).
 // Every method starts from the same implicit steady state at α = 0 (timed separately).
@@ -72,6 +73,7 @@ struct Options {
   // extra loads tolerances for the time-spectral and rotating-frame solves.
   std::vector<std::pair<double, double>> extra_inner;
   std::vector<double> extra_loads;
+  solver::Scheme scheme_space;  // flux and limiter (solver defaults)
   int explicit_steady = 0;  // > 0: also converge the steady start by explicit LTS, at most this many steps
 };
 
@@ -168,6 +170,17 @@ int main(int argc, char** argv) {
       for (std::size_t j = 0; j + 1 < v.size(); j += 2) o.extra_inner.push_back({v[j], v[j + 1]});
     } else if (a == "--extra-loads") o.extra_loads = parse_list(next());
     else if (a == "--explicit-steady") o.explicit_steady = std::atoi(next());
+    else if (a == "--freeze-limiter") o.steady.freeze_limiter_drop = std::atof(next());
+    else if (a == "--limiter") {
+      const std::string s = next();
+      bool found = false;
+      for (int l = 0; l < static_cast<int>(std::size(solver::limiter_names)); ++l)
+        if (solver::limiter_names[l] == s) o.scheme_space.limiter = static_cast<solver::Limiter>(l), found = true;
+      if (!found) {
+        std::fprintf(stderr, "bench_implicit: unknown limiter %s\n", s.c_str());
+        return 2;
+      }
+    }
     else if (a == "--scheme") {
       const std::string s = next();
       o.scheme = s == "ssp_rk3" ? solver::TimeScheme::ssp_rk3 : s == "ssp_rk2" ? solver::TimeScheme::ssp_rk2
@@ -190,7 +203,7 @@ int main(int argc, char** argv) {
   const solver::FreeStream fs{o.mach, solver::Gas{1.4}};
   solver::LoadReference ref;
   ref.cg_body = Eigen::Vector3d(o.cg, 0, 0);
-  solver::Residual residual(mesh, fs, solver::Scheme{});
+  solver::Residual residual(mesh, fs, o.scheme_space);
   std::printf("Basic Finner level %d: %d cells, mesh %.1f s; M %.2f, CG %.2f D, %d threads, explicit %s at CFL %.2f\n",
               o.level, mesh.n_cells, mesh_s, o.mach, o.cg, solver::max_threads(),
               std::string(solver::time_scheme_name(o.scheme)).c_str(), o.cfl);
@@ -208,9 +221,15 @@ int main(int argc, char** argv) {
   std::printf("  per iteration: residual %.1f ms, linearise %.1f ms, LU-SGS %.1f ms, update %.1f ms\n",
               1e3 * tm.rhs / tm.iterations, 1e3 * tm.linearise / tm.iterations, 1e3 * tm.solve / tm.iterations,
               1e3 * tm.update / tm.iterations);
-  std::printf("steady (implicit LU-SGS): %d iterations, %.1f s (CPU %.1f s), density residual drop %.2e, loads change %.2e%s; CA %.5f\n",
+  std::printf("steady (implicit LU-SGS): %d iterations, %.1f s (CPU %.1f s), density residual drop %.2e, loads change %.2e%s; CA %.8f\n",
               sr.iterations, since(t0), cpu_seconds() - c0, sr.residual_drop, sr.loads_change, sr.converged ? "" : " (NOT converged)",
               sr.loads.total.coefficients[0]);
+  if (sr.limiter_frozen_at > 0) {
+    State d(mesh.n_cells);
+    residual.evaluate(steady, RigidFrame::attitude(0, 0, ref.cg_body), d);  // the live limiter again
+    std::printf("  limiter frozen after iteration %d; live-limiter density residual of the result %.2e (drop %.2e)\n",
+                sr.limiter_frozen_at, solver::residual_norms(d)[0], solver::residual_norms(d)[0] / sr.first_residual);
+  }
   std::fflush(stdout);
   if (o.explicit_steady > 0) {  // the explicit local-time-stepping steady start, for comparison
     State u = solver::uniform_state(mesh.n_cells, fs.inertial(), fs.gas), dudt(mesh.n_cells);
@@ -374,7 +393,15 @@ int main(int argc, char** argv) {
       const double dt = duration / n;
       row.setting = "CFL " + std::to_string(o.cfl).substr(0, 4) + ", dt " + std::to_string(dt);
       std::vector<double> cl;
-      if (explicit_run(roll, dt, n, 1, 3, cl, row)) row.value = cl.back() / o.p_star;
+      if (explicit_run(roll, dt, n, 1, 3, cl, row)) {
+        row.value = cl.back() / o.p_star;
+        // The roll angle after which Cl stays within 0.5 % of its final value: a shorter
+        // explicit run gives the same Clp to that accuracy (docs/fast_paths.md).
+        std::size_t k = cl.size() - 1;
+        while (k > 0 && std::abs(cl[k - 1] - cl.back()) <= 5e-3 * std::abs(cl.back())) --k;
+        std::printf("  explicit Cl within 0.5 %% of its final value from %.2f deg (step %zu of %ld)\n",
+                    o.roll_deg * double(k) / double(n), k, n);
+      }
       rows.push_back(row);
       std::printf("  explicit: %.1f s%s\n", row.seconds, row.extrapolated ? " (extrapolated)" : "");
       std::fflush(stdout);

@@ -51,6 +51,7 @@ SolverConfig SolverConfig::from_section(Section s) {
   c.residual_drop = s.number("residual_drop", 1e-3, Bounds{0.0, 1.0, false, true});  // [0, 1)
   c.load_tolerance = s.number("load_tolerance", 1e-4, Bounds::non_negative());
   c.load_window = s.integer("load_window", implicit ? 20 : 500, Bounds::at_least(1));
+  c.freeze_limiter_drop = s.number("freeze_limiter_drop", 0.0, Bounds{0.0, 1.0, false, true});  // [0, 1)
   c.threads = static_cast<int>(s.integer("threads", 0, Bounds::closed(0, 4096)));
   c.output_interval = s.integer("output_interval", 1000, Bounds::at_least(1));
   c.print_interval = s.integer("print_interval", implicit ? 10 : 100, Bounds::at_least(1));
@@ -75,6 +76,7 @@ std::string SolverConfig::canonical() const {
          " local_time_stepping=" + (local_time_stepping ? "true" : "false") +
          " max_steps=" + std::to_string(max_steps) + " residual_drop=" + num(residual_drop) +
          " load_tolerance=" + num(load_tolerance) + " load_window=" + std::to_string(load_window) +
+         (freeze_limiter_drop > 0.0 ? " freeze_limiter_drop=" + num(freeze_limiter_drop) : std::string()) +
          " restart=" + (restart ? "true" : "false");
 }
 

@@ -48,7 +48,18 @@ Residual::Residual(const FvMesh& mesh, const FreeStream& free_stream, Scheme sch
 
 std::size_t Residual::memory_bytes() const {
   return (prim_.capacity() + bstate_.capacity() + flux_.capacity() + wave_sum_.capacity()) * sizeof(double) +
-         (grad_.capacity() + wave_.capacity()) * sizeof(float);
+         (grad_.capacity() + wave_.capacity()) * sizeof(float) + frozen_psi_.capacity() * sizeof(double);
+}
+
+void Residual::freeze_limiter() {
+  if (limiter_state_ != LimiterState::live) return;
+  frozen_psi_.assign(sz(mesh_.n_interior_faces) * 10, 0.0);
+  limiter_state_ = LimiterState::recording;
+}
+
+void Residual::release_limiter() {
+  limiter_state_ = LimiterState::live;
+  std::vector<double>().swap(frozen_psi_);
 }
 
 Primitive Residual::boundary_state(index_t b) const {
@@ -192,6 +203,8 @@ void Residual::interior_faces(const Eigen::Vector3d& vo, const Eigen::Vector3d& 
   double* out = flux_.data();
   float* wave = wave_.data();
   const double vox = vo.x(), voy = vo.y(), voz = vo.z(), omx = om.x(), omy = om.y(), omz = om.z();
+  double* psi_out = limiter_state_ == LimiterState::recording ? frozen_psi_.data() : nullptr;
+  const double* psi_in = limiter_state_ == LimiterState::frozen ? frozen_psi_.data() : nullptr;
   parallel_for(mesh_.n_interior_faces, [&](index_t fi) {
     const std::size_t f = sz(fi);
     const std::size_t o = sz(own[f]), n = sz(nei[f]);
@@ -202,6 +215,13 @@ void Residual::interior_faces(const Eigen::Vector3d& vo, const Eigen::Vector3d& 
     if constexpr (std::is_same_v<Lim, LimiterNone>) {
       // Unlimited: both sides take the linear interpolate.
       for (int k = 0; k < 5; ++k) lv[k] = rv[k] = qp[k] + wn * (qn[k] - qp[k]);
+    } else if (psi_in) {  // frozen limiter: Ψ_f = Ψ_P + (1 − w) ψ_P Δ, Ψ_N − w ψ_N Δ
+      const double* ps = psi_in + 10 * f;
+      for (int k = 0; k < 5; ++k) {
+        const double delta = qn[k] - qp[k];
+        lv[k] = qp[k] + wn * (ps[k] * delta);
+        rv[k] = qn[k] - wo * (ps[5 + k] * delta);
+      }
     } else {
       const float* gp = grad + o * n_grad;
       const float* gn = grad + n * n_grad;
@@ -211,8 +231,13 @@ void Residual::interior_faces(const Eigen::Vector3d& vo, const Eigen::Vector3d& 
         const double dp = dx * gp[3 * k] + dy * gp[3 * k + 1] + dz * gp[3 * k + 2];
         const double dn = dx * gn[3 * k] + dy * gn[3 * k + 1] + dz * gn[3 * k + 2];
         // ψ(r)Δ with rΔ = 2d·∇Ψ − Δ (Eqs. 2.11–2.12).
-        lv[k] = qp[k] + wn * Lim::increment(2.0 * dp - delta, delta);
-        rv[k] = qn[k] - wo * Lim::increment(2.0 * dn - delta, delta);
+        const double il = Lim::increment(2.0 * dp - delta, delta), ir = Lim::increment(2.0 * dn - delta, delta);
+        lv[k] = qp[k] + wn * il;
+        rv[k] = qn[k] - wo * ir;
+        if (psi_out) {  // ψ = increment/Δ (increment is 0 when Δ is)
+          psi_out[10 * f + k] = delta != 0.0 ? il / delta : 0.0;
+          psi_out[10 * f + 5 + k] = delta != 0.0 ? ir / delta : 0.0;
+        }
       }
     }
     const Primitive l{lv[0], lv[1], lv[2], lv[3], lv[0] * lv[4] * inv_g};
@@ -312,7 +337,8 @@ void Residual::evaluate(const State& u, const RigidFrame& frame, State& dudt) {
   boundary_states(inf_b, vo, om, moving);
   timings_.boundary_states += since(t0);
   t0 = Clock::now();
-  if (scheme_.limiter != Limiter::none) gradients();  // unlimited interpolation needs none
+  // Unlimited interpolation and a frozen limiter need no gradients.
+  if (scheme_.limiter != Limiter::none && limiter_state_ != LimiterState::frozen) gradients();
   timings_.gradients += since(t0);
   t0 = Clock::now();
   dispatch_limiter(scheme_.limiter, [&](auto lim) {
@@ -325,6 +351,7 @@ void Residual::evaluate(const State& u, const RigidFrame& frame, State& dudt) {
     if (scheme_.flux == FluxScheme::kt) run(FluxKtTag{});
     else run(FluxKnpTag{});
   });
+  if (limiter_state_ == LimiterState::recording) limiter_state_ = LimiterState::frozen;
   timings_.faces += since(t0);
   t0 = Clock::now();
   boundary_faces(vo, om, moving);

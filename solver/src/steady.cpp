@@ -177,6 +177,10 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
       std::fflush(log);
     }
     if (last) break;
+    if (cfg.freeze_limiter_drop > 0.0 && !residual.limiter_frozen() && rep.residual_ratio <= cfg.freeze_limiter_drop) {
+      residual.freeze_limiter();  // from the next evaluation on (docs/fast_paths.md, "Limiter freezing")
+      if (log) std::fprintf(log, "  step %7ld  limiter frozen (density residual %.3e <= freeze_limiter_drop)\n", info.step, rep.residual_ratio);
+    }
 
     // 4. Time step.
     StepSize dt;

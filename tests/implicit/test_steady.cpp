@@ -5,7 +5,9 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <cstdlib>
 #include <numbers>
+#include <string>
 
 #include "dynstab/implicit/steady.hpp"
 #include "dynstab/solver/time_integrator.hpp"
@@ -100,6 +102,24 @@ TEST(ImplicitSteady, DrivesTheSolverStagesSteadyLoopToTheSameLoads) {
   EXPECT_TRUE(rep.converged) << rep.reason;
   EXPECT_LT(rep.steps, 300);  // a few hundred iterations, as the library's solver
   for (int c = 0; c < 6; ++c) EXPECT_NEAR(rep.total[c], lib.loads.total.coefficients[c], 1e-6) << c;
+
+  // [solver] freeze_limiter_drop: the loop freezes the limiter at a drop of 1e-5 (it logs
+  // it) and goes on to 10 orders, to the same loads.
+  in.solver.freeze_limiter_drop = 1e-5;
+  in.solver.residual_drop = 1e-10;
+  in.solver.max_steps = 600;
+  in.update = steady_update(mesh, fs.gas);
+  std::filesystem::remove_all(in.out_dir);
+  char* text = nullptr;
+  std::size_t size = 0;
+  std::FILE* log = open_memstream(&text, &size);
+  const solver::SteadyReport frozen = solver::solve_steady(in, log);
+  std::fclose(log);
+  const std::string out(text, size);
+  std::free(text);
+  EXPECT_TRUE(frozen.converged) << frozen.reason;
+  EXPECT_NE(out.find("limiter frozen"), std::string::npos) << out;
+  for (int c = 0; c < 6; ++c) EXPECT_NEAR(frozen.total[c], lib.loads.total.coefficients[c], 1e-6) << c;
 }
 
 }  // namespace

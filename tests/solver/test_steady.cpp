@@ -41,6 +41,7 @@ limiter = "van_leer"
 time_integrator = "euler"
 cfl = 0.5
 max_steps = 300
+freeze_limiter_drop = 1e-5
 )");
   const FlowConfig flow = FlowConfig::from_section(f.section("flow"));
   EXPECT_EQ(flow.mach, 2.49);
@@ -52,6 +53,10 @@ max_steps = 300
   EXPECT_EQ(s.time_integrator, TimeScheme::euler);
   EXPECT_EQ(s.cfl, 0.5);
   EXPECT_EQ(s.max_steps, 300);
+  EXPECT_EQ(s.freeze_limiter_drop, 1e-5);
+  EXPECT_EQ(SolverConfig{}.freeze_limiter_drop, 0.0);  // off unless asked for
+  EXPECT_NE(s.canonical().find("freeze_limiter_drop"), std::string::npos);
+  EXPECT_EQ(SolverConfig{}.canonical().find("freeze_limiter_drop"), std::string::npos);  // old task hashes kept
   EXPECT_NE(s.canonical(), SolverConfig{}.canonical());
 }
 
@@ -73,6 +78,7 @@ TEST(SolverConfig, RejectsBadValuesNamingTheKey) {
   EXPECT_NE(lim.find("solver.limiter"), std::string::npos);
   EXPECT_NE(lim.find("van_leer"), std::string::npos);  // lists the valid choices
   EXPECT_NE(error("[solver]\ncfl = -1\n", "solver").find("solver.cfl"), std::string::npos);
+  EXPECT_NE(error("[solver]\nfreeze_limiter_drop = 1\n", "solver").find("solver.freeze_limiter_drop"), std::string::npos);
   EXPECT_NE(error("[solver]\ntime_integrator = \"rk4\"\n", "solver").find("ssp_rk3"), std::string::npos);
 }
 

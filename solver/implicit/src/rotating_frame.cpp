@@ -52,7 +52,8 @@ SteadyResult solve_rotating_frame(solver::Residual& residual, solver::State& u_b
                                   const std::function<void(const SteadyIteration&)>& on_iteration) {
   RotatingFrameResidual rot(residual, roll_rate_omega(p_star, residual.free_stream().mach), ref.cg_body);
   const PseudoRhs rhs = [&](const solver::State& v, solver::State& r) { rot.evaluate(v, r); };
-  return solve_steady(residual.mesh(), residual.free_stream(), rhs, u_body, rot.frame(), ref, settings, on_iteration);
+  return solve_steady(residual.mesh(), residual.free_stream(), rhs, u_body, rot.frame(), ref, settings, on_iteration,
+                      &residual);
 }
 
 }  // namespace dynstab::implicit

@@ -116,9 +116,19 @@ double coefficient_spread(const std::vector<solver::Coefficients>& window) {
 
 SteadyResult solve_steady(const solver::FvMesh& mesh, const solver::FreeStream& free_stream, const PseudoRhs& rhs,
                           solver::State& u, const solver::RigidFrame& frame, const solver::LoadReference& ref,
-                          const SteadySettings& s, const std::function<void(const SteadyIteration&)>& on_iteration) {
+                          const SteadySettings& s, const std::function<void(const SteadyIteration&)>& on_iteration,
+                          solver::Residual* limiter) {
   if (s.max_iterations < 1) throw InputError("implicit: steady max_iterations must be >= 1");
   if (s.loads_window < 2) throw InputError("implicit: steady loads_window must be >= 2");
+  if (s.freeze_limiter_drop > 0.0 && !limiter)
+    throw InputError("implicit: freeze_limiter_drop is set but no residual's limiter is given to freeze");
+  // The limiter is live again on every way out (a frozen residual must not reach a motion run).
+  struct Release {
+    solver::Residual* r;
+    ~Release() {
+      if (r) r->release_limiter();
+    }
+  } release{s.freeze_limiter_drop > 0.0 ? limiter : nullptr};
   const auto t0 = Clock::now();
   PseudoTimeIterator it(mesh, free_stream.gas, s.pseudo);
   SteadyResult res;
@@ -148,6 +158,10 @@ SteadyResult solve_steady(const solver::FvMesh& mesh, const solver::FreeStream& 
       res.converged = true;
       break;
     }
+    if (release.r && res.limiter_frozen_at == 0 && rec.residual_drop <= s.freeze_limiter_drop) {
+      release.r->freeze_limiter();  // from the next evaluation on
+      res.limiter_frozen_at = k;
+    }
   }
   res.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
   res.timings = it.timings();
@@ -158,7 +172,7 @@ SteadyResult solve_steady(solver::Residual& residual, solver::State& u, const so
                           const solver::LoadReference& ref, const SteadySettings& settings,
                           const std::function<void(const SteadyIteration&)>& on_iteration) {
   const PseudoRhs rhs = [&](const solver::State& v, solver::State& r) { residual.evaluate(v, frame, r); };
-  return solve_steady(residual.mesh(), residual.free_stream(), rhs, u, frame, ref, settings, on_iteration);
+  return solve_steady(residual.mesh(), residual.free_stream(), rhs, u, frame, ref, settings, on_iteration, &residual);
 }
 
 solver::SteadyUpdate steady_update(const solver::FvMesh& mesh, solver::Gas gas, PseudoTimeSettings settings) {

@@ -3,7 +3,7 @@
 //
 //   [flow]    mach (required, > 0), alpha_deg, phi_deg, pressure_pa, temperature_k, gamma
 //   [solver]  flux, limiter, steady_method, time_integrator, cfl, local_time_stepping, max_steps,
-//             residual_drop, load_tolerance, load_window, threads, output_interval,
+//             residual_drop, load_tolerance, load_window, freeze_limiter_drop, threads, output_interval,
 //             print_interval, restart
 // README "Case file" lists every key with its default and range.
 #pragma once
@@ -64,6 +64,9 @@ struct SolverConfig {
   double load_tolerance = 1e-4;       // ... and no coefficient moved by more than this over
                                       // the last load_window steps (0: off)
   std::int64_t load_window = 500;     // steps, ≥ 1 (implicit iterations: default 20)
+  double freeze_limiter_drop = 0.0;   // > 0: freeze the limiter once the density residual has
+                                      // fallen by this (Residual::freeze_limiter), to converge
+                                      // past its switching; 0: live limiter throughout
   int threads = 0;                    // OpenMP threads; 0: the pipeline's share / all cores
   std::int64_t output_interval = 1000;  // write solution.cgns and forces.csv every N steps
   std::int64_t print_interval = 100;    // progress line every N steps (implicit: 10)

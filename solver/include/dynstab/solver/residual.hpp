@@ -90,6 +90,19 @@ class Residual {
   /// Boundary face states of the last evaluate(): ρ, U (body axes), p [n_boundary_faces].
   Primitive boundary_state(index_t boundary_face) const;
 
+  /// Limiter freezing, for steady solves only: the minmod limiter's switching between its
+  /// branches leaves the residual a non-smooth function of u, and the steady iterations
+  /// end in a limit cycle (density residual stalls near 2e-7 relative on the Basic Finner,
+  /// docs/fast_paths.md). freeze_limiter() records, at the next evaluate(), the limiter
+  /// value ψ(r) of every interior face, side and variable (Eq. 2.11) and uses those values
+  /// in every later evaluate(), which makes the residual smooth (the face values linear in
+  /// the cell values) and equal, at the state it was frozen at, to the live one (to
+  /// round-off; 80 bytes per interior face while frozen).
+  /// release_limiter() returns to the live limiter. Motion runs must not be frozen.
+  void freeze_limiter();
+  void release_limiter();
+  bool limiter_frozen() const { return limiter_state_ != LimiterState::live; }
+
   const FvMesh& mesh() const { return mesh_; }
   const FreeStream& free_stream() const { return free_stream_; }
   const Scheme& scheme() const { return scheme_; }
@@ -127,6 +140,9 @@ class Residual {
   std::vector<double> flux_;      // [n_faces × n_flux]
   std::vector<float> wave_;       // [n_faces] λ|S| (for Δt only: single precision)
   std::vector<double> wave_sum_;  // [n_cells]
+  enum class LimiterState { live, recording, frozen };
+  LimiterState limiter_state_ = LimiterState::live;
+  std::vector<double> frozen_psi_;  // [n_interior_faces × 10] ψ owner side (5), neighbour side (5)
   ResidualTimings timings_;
 };
 

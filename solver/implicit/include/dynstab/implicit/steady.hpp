@@ -87,6 +87,10 @@ struct SteadySettings {
                                    // iteration's norm
   double loads_tolerance = 1.0e-6; // largest change of CA..Cn over the last loads_window
   int loads_window = 10;           // iterations
+  double freeze_limiter_drop = 0.0;  // > 0: freeze the limiter (solver::Residual::
+                                     // freeze_limiter) once the density residual has
+                                     // dropped by this much, to converge past the limit
+                                     // cycle of its switching; released on return
 };
 
 /// What on_iteration sees after each iteration (and its residual before the update).
@@ -105,6 +109,7 @@ struct SteadyResult {
   double first_residual = 0.0;  // L2 density norm of the first iteration
   double residual_drop = 1.0;
   double loads_change = 0.0;
+  int limiter_frozen_at = 0;  // iteration after which the limiter was frozen (0: never)
   solver::Loads loads;   // of the final state
   double wall_s = 0.0;
   PseudoTimeTimings timings;
@@ -118,10 +123,13 @@ SteadyResult solve_steady(solver::Residual& residual, solver::State& u, const so
 
 /// The same for any right-hand side with the residual's Jacobian structure (e.g. the
 /// rotating-frame residual); `frame` places the mesh for the Jacobian's grid fluxes.
+/// `limiter` (optional) is the residual whose limiter settings.freeze_limiter_drop freezes
+/// (an InputError if that is set without one).
 SteadyResult solve_steady(const solver::FvMesh& mesh, const solver::FreeStream& free_stream, const PseudoRhs& rhs,
                           solver::State& u, const solver::RigidFrame& frame, const solver::LoadReference& ref,
                           const SteadySettings& settings,
-                          const std::function<void(const SteadyIteration&)>& on_iteration = {});
+                          const std::function<void(const SteadyIteration&)>& on_iteration = {},
+                          solver::Residual* limiter = nullptr);
 
 /// The solver stage's steady loop (dynstab/solver/steady.hpp) with these iterations in
 /// place of its explicit step ([solver] steady_method = "implicit"): one pseudo-time

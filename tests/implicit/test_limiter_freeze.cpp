@@ -1,0 +1,126 @@
+// Limiter freezing (solver::Residual::freeze_limiter, implicit::SteadySettings::
+// freeze_limiter_drop): the minmod limiter's switching leaves the steady iterations on the
+// Basic Finner in a limit cycle (density residual near 2e-7 of its first value); with the
+// limiter values frozen once the residual has fallen by 1e-5 the residual is smooth and the
+// same iterations take it down 8 orders (issue 7, "density residual down 8 orders"), to the
+// same loads.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "dynstab/implicit/steady.hpp"
+#include "dynstab/mesher.hpp"
+#include "test_meshes.hpp"
+
+namespace dynstab::implicit {
+namespace {
+
+using solver::FreeStream;
+using solver::FvMesh;
+using solver::Residual;
+using solver::State;
+
+double max_abs_difference(const State& a, const State& b) {
+  double d = 0;
+  for (int v = 0; v < State::n_vars; ++v)
+    for (std::size_t i = 0; i < a.rho.size(); ++i) d = std::max(d, std::abs((*a.vars()[v])[i] - (*b.vars()[v])[i]));
+  return d;
+}
+double max_abs(const State& a) {
+  double d = 0;
+  for (int v = 0; v < State::n_vars; ++v)
+    for (double x : *a.vars()[v]) d = std::max(d, std::abs(x));
+  return d;
+}
+
+// Frozen at u, the residual equals the live one at u (to round-off: ψΔ/Δ·Δ); elsewhere it differs (the limiter no longer follows the state); released, it is the
+// live residual again, bit for bit.
+TEST(LimiterFreeze, EqualsTheLiveResidualWhereFrozenAndIsLiveAgainWhenReleased) {
+  const FvMesh mesh = solver::build_fv_mesh(testing::body_mesh({}));
+  const FreeStream fs{1.89, solver::Gas{1.4}};
+  const solver::RigidFrame frame = solver::RigidFrame::attitude(0.1, 0.0, Eigen::Vector3d(1.5, 0, 0));
+  solver::LoadReference ref;
+  ref.cg_body = frame.cg_body;
+  Residual residual(mesh, fs, solver::Scheme{});
+  State u = solver::uniform_state(mesh.n_cells, fs.inertial(), fs.gas);
+  SteadySettings s;
+  s.max_iterations = 40;  // a developing flow: shocks, limiter active
+  solve_steady(residual, u, frame, ref, s);
+
+  State live(mesh.n_cells), frozen(mesh.n_cells), again(mesh.n_cells);
+  residual.evaluate(u, frame, live);
+  ASSERT_FALSE(residual.limiter_frozen());
+  residual.freeze_limiter();
+  EXPECT_TRUE(residual.limiter_frozen());
+  residual.evaluate(u, frame, frozen);  // records ψ at u (with the live values)
+  EXPECT_EQ(max_abs_difference(frozen, live), 0.0);
+  residual.evaluate(u, frame, frozen);  // uses the recorded ψ
+  EXPECT_LT(max_abs_difference(frozen, live), 1e-9 * max_abs(live));
+
+  State v = u;  // another state: the live limiter would choose other values
+  for (std::size_t i = 0; i < v.rho.size(); ++i) v.rho[i] *= 1.0 + 0.05 * std::sin(37.0 * double(i));
+  Residual fresh(mesh, fs, solver::Scheme{});
+  State live_v(mesh.n_cells), frozen_v(mesh.n_cells);
+  fresh.evaluate(v, frame, live_v);
+  residual.evaluate(v, frame, frozen_v);
+  EXPECT_GT(max_abs_difference(frozen_v, live_v), 1e-3 * max_abs(live_v));
+
+  residual.release_limiter();
+  EXPECT_FALSE(residual.limiter_frozen());
+  residual.evaluate(v, frame, again);
+  EXPECT_EQ(max_abs_difference(again, live_v), 0.0);
+}
+
+// The level-0 Basic Finner at M 1.89, α 0 (docs/fast_paths.md "Limiter freezing"): frozen
+// at a drop of 1e-5 the density residual falls 8 orders within 800 iterations, and the
+// loads are those of the live limiter converged to 1e-6 / 1e-9, within 1e-6.
+TEST(LimiterFreeze, ConvergesTheBasicFinnerSteadyStateEightOrdersToTheSameLoads) {
+  mesher::MeshConfig mc;
+  mc.level = 0;
+  const FvMesh mesh = solver::build_fv_mesh(mesher::build_mesh(geometry::GeometryConfig{}, mc).mesh);
+  const FreeStream fs{1.89, solver::Gas{1.4}};
+  solver::LoadReference ref;
+  ref.cg_body = Eigen::Vector3d(5.5, 0, 0);
+  const solver::RigidFrame frame = solver::RigidFrame::attitude(0.0, 0.0, ref.cg_body);
+  Residual residual(mesh, fs, solver::Scheme{});
+  const State u0 = solver::uniform_state(mesh.n_cells, fs.inertial(), fs.gas);
+
+  State u_live = u0;
+  SteadySettings live;
+  live.residual_drop = 1e-6;
+  live.loads_tolerance = 1e-9;
+  const SteadyResult rl = solve_steady(residual, u_live, frame, ref, live);
+  ASSERT_TRUE(rl.converged);
+
+  State u_frozen = u0;
+  SteadySettings frozen = live;
+  frozen.residual_drop = 1e-8;
+  frozen.loads_tolerance = 1e-9;
+  frozen.max_iterations = 800;
+  frozen.freeze_limiter_drop = 1e-5;
+  const SteadyResult rf = solve_steady(residual, u_frozen, frame, ref, frozen);
+  std::printf("live: %d iterations to 1e-6; frozen after %d: %d iterations to %.2e\n", rl.iterations,
+              rf.limiter_frozen_at, rf.iterations, rf.residual_drop);
+  EXPECT_TRUE(rf.converged);
+  EXPECT_GT(rf.limiter_frozen_at, 0);
+  EXPECT_FALSE(residual.limiter_frozen());  // released on return
+  for (int c = 0; c < 6; ++c)
+    EXPECT_NEAR(rf.loads.total.coefficients[c], rl.loads.total.coefficients[c], 1e-6) << c;
+}
+
+// A freeze setting with no residual to freeze is an input error, not silently ignored.
+TEST(LimiterFreeze, NeedsAResidualToFreeze) {
+  const FvMesh mesh = solver::build_fv_mesh(testing::body_mesh({}));
+  const FreeStream fs{1.89, solver::Gas{1.4}};
+  Residual residual(mesh, fs, solver::Scheme{});
+  const solver::RigidFrame frame = solver::RigidFrame::attitude(0.0, 0.0, Eigen::Vector3d(1.5, 0, 0));
+  const PseudoRhs rhs = [&](const State& v, State& r) { residual.evaluate(v, frame, r); };
+  State u = solver::uniform_state(mesh.n_cells, fs.inertial(), fs.gas);
+  SteadySettings s;
+  s.freeze_limiter_drop = 1e-5;
+  EXPECT_THROW(solve_steady(mesh, fs, rhs, u, frame, solver::LoadReference{}, s), InputError);
+}
+
+}  // namespace
+}  // namespace dynstab::implicit
