@@ -364,6 +364,7 @@ int main(int argc, char** argv) {
       ts.instances = n;
       ts.iterations = sts;
       ts.iterations.residual_reference = sr.first_residual;
+      ts.iterations.freeze_limiter_drop = 0.0;  // not for coupled instances (one residual)
       std::vector<State> inst;
       const double c1 = cpu_seconds();
       const TimeSpectralResult r = solve_time_spectral(residual, inst, steady, period, pitch, ref, ts);

@@ -10,6 +10,7 @@
 #include <cstdio>
 
 #include "dynstab/implicit/steady.hpp"
+#include "dynstab/implicit/time_spectral.hpp"
 #include "dynstab/mesher.hpp"
 #include "test_meshes.hpp"
 
@@ -109,7 +110,8 @@ TEST(LimiterFreeze, ConvergesTheBasicFinnerSteadyStateEightOrdersToTheSameLoads)
     EXPECT_NEAR(rf.loads.total.coefficients[c], rl.loads.total.coefficients[c], 1e-6) << c;
 }
 
-// A freeze setting with no residual to freeze is an input error, not silently ignored.
+// A freeze setting with no residual to freeze, or with coupled instances, is an input
+// error, not silently ignored.
 TEST(LimiterFreeze, NeedsAResidualToFreeze) {
   const FvMesh mesh = solver::build_fv_mesh(testing::body_mesh({}));
   const FreeStream fs{1.89, solver::Gas{1.4}};
@@ -120,6 +122,13 @@ TEST(LimiterFreeze, NeedsAResidualToFreeze) {
   SteadySettings s;
   s.freeze_limiter_drop = 1e-5;
   EXPECT_THROW(solve_steady(mesh, fs, rhs, u, frame, solver::LoadReference{}, s), InputError);
+  // Time-spectral instances share one residual, so one limiter: not frozen, an error.
+  TimeSpectralSettings ts;
+  ts.instances = 3;
+  ts.iterations = s;
+  std::vector<State> instances;
+  const FrameAtTime at = [&](double) { return frame; };
+  EXPECT_THROW(solve_time_spectral(residual, instances, u, 10.0, at, solver::LoadReference{}, ts), InputError);
 }
 
 }  // namespace
