@@ -28,7 +28,7 @@ run() {  # run NAME ARGS..: NAME.log (raw) and NAME.csv (the final table)
   name=$1; shift
   { echo "# $(date -u +%FT%TZ) $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //')"
     echo "# OMP_WAIT_POLICY=passive nice -n 5 bench_implicit $*"; } | tee "$out/$name.log"
-  nice -n 5 "$bench" "$@" 2>&1 | tee -a "$out/$name.log"
+  nice -n 5 stdbuf -oL "$bench" "$@" 2>&1 | tee -a "$out/$name.log"
   awk -F'|' '/^\| /{ if ($2 ~ /---/) next; l=""; for (i = 2; i < NF; i++) { f = $i; gsub(/^ +| +$/, "", f);
                gsub(/"/, "\"\"", f); l = l (i > 2 ? "," : "") "\"" f "\"" } print l }' \
     "$out/$name.log" > "$out/$name.csv"
@@ -42,4 +42,7 @@ case $which in 1quick) run level1_quick $level1 --spp "" --instances 3 --steps-p
 case $which in 1roll) run level1_roll15 --level 1 --threads 1 --residual-drop 1e-5 --only roll --roll-deg 15 --steps-per-deg 0.5 ;; esac
 # shellcheck disable=SC2086
 case $which in 1dual) run level1_dual $level1 --only pitch --spp 100,25 --instances 3 ;; esac
-case $which in 2quick) run level2_quick --level 2 --threads 1 --explicit-max-steps 100 --residual-drop 1e-5 --spp "" --instances 3 --steps-per-deg "" ;; esac
+# Level 2 at alpha 0 has no converged steady state (the density residual rises again after
+# ~100 iterations, all of it in the wake core behind the base: docs/fast_paths.md), so every
+# iterative solve is capped at 300 iterations and the results are marked "not converged".
+case $which in 2quick) run level2_quick --level 2 --threads 1 --explicit-max-steps 100 --residual-drop 1e-5 --max-iterations 300 --spp "" --instances 3 --steps-per-deg "" --residual-map ;; esac

@@ -9,7 +9,7 @@
 //                  [--instances N,N,..] [--only steady|pitch|roll] [--threads T] [--verbose]
 //                  [--sweeps N] [--beta B] [--block N] [--cfl-max C] [--residual-drop R]
 //                  [--max-iterations N] [--inner-drop R] [--inner-cfl C] [--max-inner N]
-//                  [--limiter minmod|van_leer|van_albada|superbee|none] [--freeze-limiter DROP]
+//                  [--limiter minmod|van_leer|van_albada|superbee|none] [--freeze-limiter DROP] [--residual-map]
 //
 // The Basic Finner mesh of level L is built in memory by the mesher (dynstab::mesher).
 // Every method starts from the same implicit steady state at α = 0 (timed separately).
@@ -74,6 +74,7 @@ struct Options {
   std::vector<std::pair<double, double>> extra_inner;
   std::vector<double> extra_loads;
   solver::Scheme scheme_space;  // flux and limiter (solver defaults)
+  bool residual_map = false;  // print where the steady result's density residual is
   int explicit_steady = 0;  // > 0: also converge the steady start by explicit LTS, at most this many steps
 };
 
@@ -171,6 +172,7 @@ int main(int argc, char** argv) {
     } else if (a == "--extra-loads") o.extra_loads = parse_list(next());
     else if (a == "--explicit-steady") o.explicit_steady = std::atoi(next());
     else if (a == "--freeze-limiter") o.steady.freeze_limiter_drop = std::atof(next());
+    else if (a == "--residual-map") o.residual_map = true;
     else if (a == "--limiter") {
       const std::string s = next();
       bool found = false;
@@ -224,6 +226,26 @@ int main(int argc, char** argv) {
   std::printf("steady (implicit LU-SGS): %d iterations, %.1f s (CPU %.1f s), density residual drop %.2e, loads change %.2e%s; CA %.8f\n",
               sr.iterations, since(t0), cpu_seconds() - c0, sr.residual_drop, sr.loads_change, sr.converged ? "" : " (NOT converged)",
               sr.loads.total.coefficients[0]);
+  if (o.residual_map) {  // where the density residual of the result is: share of Σ r² by x band and radius
+    State d(mesh.n_cells);
+    residual.evaluate(steady, RigidFrame::attitude(0, 0, ref.cg_body), d);
+    const double xs[] = {-1e9, 0.0, 3.0, 6.0, 9.0, 10.0, 11.0, 13.0, 16.0, 1e9};
+    const double rs[] = {0.0, 0.6, 1.5, 4.0, 1e9};
+    double share[9][4] = {}, total = 0;
+    for (index_t c = 0; c < mesh.n_cells; ++c) {
+      const std::size_t i = static_cast<std::size_t>(c);
+      const double x = mesh.cx[i], r = std::hypot(mesh.cy[i], mesh.cz[i]), q = d.rho[i] * d.rho[i];
+      int a = 0, b = 0;
+      while (a < 8 && x >= xs[a + 1]) ++a;
+      while (b < 3 && r >= rs[b + 1]) ++b;
+      share[a][b] += q, total += q;
+    }
+    std::printf("  share of the squared density residual (%%), x band (D from the nose) by radius r:\n"
+                "      x band     | r<0.6 | 0.6-1.5 | 1.5-4 | >4\n");
+    for (int a = 0; a < 9; ++a)
+      std::printf("  [%6.0f,%6.0f) | %5.1f | %7.1f | %5.1f | %4.1f\n", xs[a] < -1e8 ? -99.0 : xs[a], xs[a + 1] > 1e8 ? 99.0 : xs[a + 1],
+                  100 * share[a][0] / total, 100 * share[a][1] / total, 100 * share[a][2] / total, 100 * share[a][3] / total);
+  }
   if (sr.limiter_frozen_at > 0) {
     State d(mesh.n_cells);
     residual.evaluate(steady, RigidFrame::attitude(0, 0, ref.cg_body), d);  // the live limiter again
