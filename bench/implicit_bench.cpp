@@ -10,6 +10,7 @@
 //                  [--sweeps N] [--beta B] [--block N] [--cfl-max C] [--residual-drop R]
 //                  [--max-iterations N] [--inner-drop R] [--inner-cfl C] [--max-inner N]
 //                  [--limiter minmod|van_leer|van_albada|superbee|none] [--freeze-limiter DROP] [--residual-map]
+//                  [--watch-own-loads]
 //
 // The Basic Finner mesh of level L is built in memory by the mesher (dynstab::mesher).
 // Every method starts from the same implicit steady state at α = 0 (timed separately).
@@ -75,6 +76,7 @@ struct Options {
   std::vector<double> extra_loads;
   solver::Scheme scheme_space;  // flux and limiter (solver defaults)
   bool residual_map = false;  // print where the steady result's density residual is
+  bool watch_own_loads = false;  // time-spectral/rotating frame: converged when CN, Cm / Cl alone are steady
   int explicit_steady = 0;  // > 0: also converge the steady start by explicit LTS, at most this many steps
 };
 
@@ -173,6 +175,7 @@ int main(int argc, char** argv) {
     else if (a == "--explicit-steady") o.explicit_steady = std::atoi(next());
     else if (a == "--freeze-limiter") o.steady.freeze_limiter_drop = std::atof(next());
     else if (a == "--residual-map") o.residual_map = true;
+    else if (a == "--watch-own-loads") o.watch_own_loads = true;
     else if (a == "--limiter") {
       const std::string s = next();
       bool found = false;
@@ -387,6 +390,10 @@ int main(int argc, char** argv) {
       ts.iterations = sts;
       ts.iterations.residual_reference = sr.first_residual;
       ts.iterations.freeze_limiter_drop = 0.0;  // not for coupled instances (one residual)
+      if (o.watch_own_loads) {  // the derivative's coefficients alone decide (level 2: the wake moves CA)
+        ts.iterations.loads_watched = {false, false, true, false, true, false};
+        ts.iterations.residual_drop = 1.0;
+      }
       std::vector<State> inst;
       const double c1 = cpu_seconds();
       const TimeSpectralResult r = solve_time_spectral(residual, inst, steady, period, pitch, ref, ts);
@@ -460,6 +467,10 @@ int main(int argc, char** argv) {
       State u = steady;
       SteadySettings rs = sts;
       rs.residual_reference = sr.first_residual;  // the same drop as the steady start
+      if (o.watch_own_loads) {  // Cl alone decides (level 2: the wake moves CA)
+        rs.loads_watched = {false, false, false, true, false, false};
+        rs.residual_drop = 1.0;
+      }
       const double c1 = cpu_seconds();
       const SteadyResult r = solve_rotating_frame(residual, u, o.p_star, ref, rs, progress);
       row.cpu = cpu_seconds() - c1;

@@ -1,8 +1,10 @@
 // Unit tests of the method choice: names round-trip, a wrong name is an error naming the
-// key and the valid choices, and each fast path is offered only where it is valid.
+// key and the valid choices, and each fast path is offered only where it is valid; and the
+// loads criterion's coefficient spread.
 #include <gtest/gtest.h>
 
 #include "dynstab/implicit/method.hpp"
+#include "dynstab/implicit/steady.hpp"
 
 namespace dynstab::implicit {
 namespace {
@@ -32,6 +34,14 @@ TEST(Method, RotatingFrameOnlyForRollAtZeroIncidenceAndTimeSpectralOnlyForHarmon
     EXPECT_TRUE(method_applies(default_method(k, 0.2), k, 0.2));
   }
   EXPECT_THROW(check_method(Method::time_spectral, MotionKind::constant_roll_rate, 0.0, "m"), InputError);
+}
+
+// The loads criterion's spread: max − min over the window of the watched coefficients.
+TEST(CoefficientSpread, IsTheLargestRangeOfTheWatchedCoefficients) {
+  const std::vector<solver::Coefficients> window{{0.5, 0, 1, -0.2, 3, 0}, {0.6, 0, 1, -0.2, 3.001, 0}};
+  EXPECT_NEAR(coefficient_spread(window), 0.1, 1e-15);  // CA moves most
+  EXPECT_NEAR(coefficient_spread(window, {false, false, false, false, true, false}), 0.001, 1e-12);
+  EXPECT_EQ(coefficient_spread(window, {false, false, false, true, false, false}), 0.0);  // Cl steady
 }
 
 }  // namespace

@@ -103,10 +103,11 @@ std::array<double, 5> PseudoTimeIterator::iterate(solver::State& u, const solver
   }
 }
 
-double coefficient_spread(const std::vector<solver::Coefficients>& window) {
+double coefficient_spread(const std::vector<solver::Coefficients>& window, const std::array<bool, 6>& watched) {
   double spread = 0.0;
   if (window.empty()) return spread;
   for (std::size_t k = 0; k < window.front().size(); ++k) {
+    if (!watched[k]) continue;
     double lo = window.front()[k], hi = lo;
     for (const auto& c : window) lo = std::min(lo, c[k]), hi = std::max(hi, c[k]);
     spread = std::max(spread, hi - lo);
@@ -149,7 +150,7 @@ SteadyResult solve_steady(const solver::FvMesh& mesh, const solver::FreeStream& 
     window.push_back(rec.coefficients);
     if (window.size() > static_cast<std::size_t>(s.loads_window)) window.erase(window.begin());
     const bool full = window.size() == static_cast<std::size_t>(s.loads_window);
-    rec.loads_change = full ? coefficient_spread(window) : std::numeric_limits<double>::infinity();
+    rec.loads_change = full ? coefficient_spread(window, s.loads_watched) : std::numeric_limits<double>::infinity();
     res.iterations = k;
     res.residual_drop = rec.residual_drop;
     res.loads_change = rec.loads_change;

@@ -98,7 +98,7 @@ TimeSpectralResult solve_time_spectral(solver::Residual& residual, std::vector<s
       w.push_back(res.coefficients[ii]);
       if (w.size() > static_cast<std::size_t>(s.loads_window)) w.erase(w.begin());
       rec.loads_change = w.size() == static_cast<std::size_t>(s.loads_window)
-                             ? std::max(rec.loads_change, coefficient_spread(w))
+                             ? std::max(rec.loads_change, coefficient_spread(w, s.loads_watched))
                              : std::numeric_limits<double>::infinity();
     }
     rec.coefficients = res.coefficients.front();

@@ -87,6 +87,10 @@ struct SteadySettings {
                                    // iteration's norm
   double loads_tolerance = 1.0e-6; // largest change of CA..Cn over the last loads_window
   int loads_window = 10;           // iterations
+  // The coefficients (CA, CY, CN, Cl, Cm, Cn) the loads criterion watches: all by default;
+  // a derivative may watch only its own (Cl for Clp: on level 2 at α 0 the base wake
+  // keeps CA moving by 1e-3 while Cl is steady to 1e-8, docs/fast_paths.md).
+  std::array<bool, 6> loads_watched{true, true, true, true, true, true};
   double freeze_limiter_drop = 0.0;  // > 0: freeze the limiter (solver::Residual::
                                      // freeze_limiter) once the density residual has
                                      // dropped by this much, to converge past the limit
@@ -136,7 +140,9 @@ SteadyResult solve_steady(const solver::FvMesh& mesh, const solver::FreeStream& 
 /// iteration per step of the loop, reusing the R(u) the loop has just evaluated.
 solver::SteadyUpdate steady_update(const solver::FvMesh& mesh, solver::Gas gas, PseudoTimeSettings settings = {});
 
-/// max − min of each coefficient over a window of coefficient sets, the largest of them.
-double coefficient_spread(const std::vector<solver::Coefficients>& window);
+/// max − min of each coefficient over a window of coefficient sets, the largest of them
+/// (of the coefficients `watched`, all by default).
+double coefficient_spread(const std::vector<solver::Coefficients>& window,
+                          const std::array<bool, 6>& watched = {true, true, true, true, true, true});
 
 }  // namespace dynstab::implicit
