@@ -89,7 +89,7 @@ struct SteadySettings {
   int loads_window = 10;           // iterations
   // The coefficients (CA, CY, CN, Cl, Cm, Cn) the loads criterion watches: all by default;
   // a derivative may watch only its own (Cl for Clp: on level 2 at α 0 the base wake
-  // keeps CA moving by 1e-3 while Cl is steady to 1e-8, docs/fast_paths.md).
+  // keeps CA moving by 1e-3 while Cl is steady to 1.5e-7, docs/fast_paths.md).
   std::array<bool, 6> loads_watched{true, true, true, true, true, true};
   double freeze_limiter_drop = 0.0;  // > 0: freeze the limiter (solver::Residual::
                                      // freeze_limiter) once the density residual has
