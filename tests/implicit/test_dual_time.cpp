@@ -22,14 +22,8 @@ using testing::deg;
 using testing::PitchCase;
 using testing::PitchRoll;
 using testing::derivatives;
+using testing::max_deviation;
 using testing::second_period_difference;
-
-double max_deviation(const State& u, const State& ref) {
-  double d = 0;
-  for (int v = 0; v < State::n_vars; ++v)
-    for (std::size_t i = 0; i < u.rho.size(); ++i) d = std::max(d, std::abs((*u.vars()[v])[i] - (*ref.vars()[v])[i]));
-  return d;
-}
 
 TEST(DualTime, KeepsAFreeStreamUniformOnAPitchingAndRollingDistortedMesh) {
   const FvMesh mesh = solver::build_fv_mesh(testing::warped_box(8, 1.0, 0.25, mesh::PatchKind::farfield, "farfield"));

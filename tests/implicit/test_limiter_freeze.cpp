@@ -21,13 +21,8 @@ using solver::FreeStream;
 using solver::FvMesh;
 using solver::Residual;
 using solver::State;
+using testing::max_deviation;
 
-double max_abs_difference(const State& a, const State& b) {
-  double d = 0;
-  for (int v = 0; v < State::n_vars; ++v)
-    for (std::size_t i = 0; i < a.rho.size(); ++i) d = std::max(d, std::abs((*a.vars()[v])[i] - (*b.vars()[v])[i]));
-  return d;
-}
 double max_abs(const State& a) {
   double d = 0;
   for (int v = 0; v < State::n_vars; ++v)
@@ -55,9 +50,9 @@ TEST(LimiterFreeze, EqualsTheLiveResidualWhereFrozenAndIsLiveAgainWhenReleased) 
   residual.freeze_limiter();
   EXPECT_TRUE(residual.limiter_frozen());
   residual.evaluate(u, frame, frozen);  // records ψ at u (with the live values)
-  EXPECT_EQ(max_abs_difference(frozen, live), 0.0);
+  EXPECT_EQ(max_deviation(frozen, live), 0.0);
   residual.evaluate(u, frame, frozen);  // uses the recorded ψ
-  EXPECT_LT(max_abs_difference(frozen, live), 1e-9 * max_abs(live));
+  EXPECT_LT(max_deviation(frozen, live), 1e-9 * max_abs(live));
 
   State v = u;  // another state: the live limiter would choose other values
   for (std::size_t i = 0; i < v.rho.size(); ++i) v.rho[i] *= 1.0 + 0.05 * std::sin(37.0 * double(i));
@@ -65,12 +60,12 @@ TEST(LimiterFreeze, EqualsTheLiveResidualWhereFrozenAndIsLiveAgainWhenReleased) 
   State live_v(mesh.n_cells), frozen_v(mesh.n_cells);
   fresh.evaluate(v, frame, live_v);
   residual.evaluate(v, frame, frozen_v);
-  EXPECT_GT(max_abs_difference(frozen_v, live_v), 1e-3 * max_abs(live_v));
+  EXPECT_GT(max_deviation(frozen_v, live_v), 1e-3 * max_abs(live_v));
 
   residual.release_limiter();
   EXPECT_FALSE(residual.limiter_frozen());
   residual.evaluate(v, frame, again);
-  EXPECT_EQ(max_abs_difference(again, live_v), 0.0);
+  EXPECT_EQ(max_deviation(again, live_v), 0.0);
 }
 
 // The level-0 Basic Finner at M 1.89, α 0 (docs/fast_paths.md "Limiter freezing"): frozen

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <functional>
@@ -12,6 +13,7 @@
 #include <vector>
 
 #include "dynstab/mesh.hpp"
+#include "dynstab/solver/state.hpp"
 
 namespace dynstab::implicit::testing {
 
@@ -191,6 +193,14 @@ inline mesh::UnstructuredMesh warped_box(int n, double h, double warp, PatchKind
   b.side_family = {family, family, family, family, family, family};
   b.side_kind = {kind, kind, kind, kind, kind, kind};
   return block_mesh(b);
+}
+
+/// Largest |u − ref| over every conservative variable and cell.
+inline double max_deviation(const solver::State& u, const solver::State& ref) {
+  double d = 0;
+  for (int v = 0; v < solver::State::n_vars; ++v)
+    for (std::size_t i = 0; i < u.rho.size(); ++i) d = std::max(d, std::abs((*u.vars()[v])[i] - (*ref.vars()[v])[i]));
+  return d;
 }
 
 }  // namespace dynstab::implicit::testing
