@@ -41,9 +41,18 @@ Task steady_task(const Case& c, const StageFolders& folders) {
       // LU-SGS pseudo-time iterations, library defaults (CFL ramp, two symmetric sweeps;
       // docs/fast_paths.md), one per step of the solver's loop.
       const implicit::PseudoTimeSettings pseudo;
-      in.update = implicit::steady_update(fv, flow.free_stream().gas, pseudo);
+      implicit::NewtonKrylovSwitch nk;
+      nk.settings.vectors = config.newton_krylov;
+      nk.drop = config.newton_krylov_drop;
+      nk.after = static_cast<long>(config.newton_krylov_after);
+      nk.freeze = !(config.freeze_limiter_drop > 0.0);  // else the loop freezes it at that drop
+      in.update = implicit::steady_update(fv, flow.free_stream().gas, pseudo, nk);
       in.update_name = "implicit LU-SGS (CFL " + format_number(pseudo.cfl_start) + " -> " +
-                       format_number(pseudo.cfl_max) + ")";
+                       format_number(pseudo.cfl_max) + ")" +
+                       (nk.settings.vectors > 0 ? ", Newton-Krylov (" + std::to_string(nk.settings.vectors) +
+                                                      " Krylov vectors) from a drop of " + format_number(nk.drop) +
+                                                      " or iteration " + std::to_string(nk.after)
+                                                : std::string());
     }
     const solver::SteadyReport r = solver::solve_steady(in, stdout);
     std::printf("steady: %s (%s)\n", (ctx.task.dir / solver::solution_file).c_str(), r.reason.c_str());

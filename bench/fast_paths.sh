@@ -1,6 +1,6 @@
 #!/bin/sh
 # Reproduces docs/fast_paths.md's benchmark tables (issue 7 "Performance"):
-#   bench/fast_paths.sh BUILD_DIR [0|1|1quick|1roll|1dual|2quick|2own|all]
+#   bench/fast_paths.sh BUILD_DIR [0|1|1quick|1roll|1dual|2quick|2own|2dual|all]
 # Level 0: every method in full (explicit included).
 # Level 1: the fast paths in full, the explicit runs cut after EXPLICIT_STEPS (200) steps:
 # their wall/CPU time to the end of the motion is extrapolated from the time per step (the
@@ -17,7 +17,7 @@
 # One thread, passive OpenMP waits, nice 5 (the machine is shared); logs and CSV tables to
 # docs/fast_paths/.
 set -eu
-build=${1:?usage: bench/fast_paths.sh BUILD_DIR [0|1|1quick|1roll|1dual|2quick|2own|all]}
+build=${1:?usage: bench/fast_paths.sh BUILD_DIR [0|1|1quick|1roll|1dual|2quick|2own|2dual|all]}
 which=${2:-all}
 root=$(cd "$(dirname "$0")/.." && pwd)
 bench="$build/bench/bench_implicit"
@@ -48,4 +48,7 @@ case $which in 1dual) run level1_dual $level1 --only pitch --spp 100,25 --instan
 # "2own": the same with time-spectral and the rotating frame converged on their own
 # coefficients (CN, Cm / Cl steady to 1e-6 over 10 iterations, residual criterion off).
 case $which in 2own) run level2_own --level 2 --threads 1 --explicit-max-steps 100 --residual-drop 1e-5 --max-iterations 300 --spp "" --instances 3 --steps-per-deg "" --watch-own-loads ;; esac
+# "2dual": level 2, dual-time pitch (25 steps per period) and CRRM (0.5 step/deg, 45 deg), the
+# same capped steady start and extrapolated explicit runs.
+case $which in 2dual) run level2_dual --level 2 --threads 1 --explicit-max-steps 100 --residual-drop 1e-5 --max-iterations 300 --spp 25 --instances "" --steps-per-deg 0.5 ;; esac
 case $which in 2quick) run level2_quick --level 2 --threads 1 --explicit-max-steps 100 --residual-drop 1e-5 --max-iterations 300 --spp "" --instances 3 --steps-per-deg "" --residual-map ;; esac

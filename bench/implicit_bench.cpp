@@ -10,6 +10,8 @@
 //                  [--sweeps N] [--beta B] [--block N] [--cfl-max C] [--residual-drop R]
 //                  [--max-iterations N] [--inner-drop R] [--inner-cfl C] [--max-inner N]
 //                  [--limiter minmod|van_leer|van_albada|superbee|none] [--freeze-limiter DROP] [--residual-map]
+//                  [--freeze-at-iteration N] [--newton-krylov VECTORS] [--newton-krylov-after N]
+//                  [--newton-krylov-drop R] [--krylov-forcing F]
 //                  [--watch-own-loads]
 //
 // The Basic Finner mesh of level L is built in memory by the mesher (dynstab::mesher).
@@ -78,6 +80,7 @@ struct Options {
   bool residual_map = false;  // print where the steady result's density residual is
   bool watch_own_loads = false;  // time-spectral/rotating frame: converged when CN, Cm / Cl alone are steady
   int explicit_steady = 0;  // > 0: also converge the steady start by explicit LTS, at most this many steps
+  int freeze_at_iteration = 0;  // > 0: freeze the limiter after this steady iteration (diagnosis)
 };
 
 // Harmonic pitch about the CG: α = αA sin ωt, R = R_y(α), ω_body = α̇ e_y.
@@ -174,6 +177,11 @@ int main(int argc, char** argv) {
     } else if (a == "--extra-loads") o.extra_loads = parse_list(next());
     else if (a == "--explicit-steady") o.explicit_steady = std::atoi(next());
     else if (a == "--freeze-limiter") o.steady.freeze_limiter_drop = std::atof(next());
+    else if (a == "--freeze-at-iteration") o.freeze_at_iteration = std::atoi(next());
+    else if (a == "--newton-krylov") o.steady.newton_krylov.vectors = std::atoi(next());
+    else if (a == "--newton-krylov-after") o.steady.newton_krylov_after = std::atoi(next());
+    else if (a == "--newton-krylov-drop") o.steady.newton_krylov_drop = std::atof(next());
+    else if (a == "--krylov-forcing") o.steady.newton_krylov.forcing = std::atof(next());
     else if (a == "--residual-map") o.residual_map = true;
     else if (a == "--watch-own-loads") o.watch_own_loads = true;
     else if (a == "--limiter") {
@@ -217,9 +225,12 @@ int main(int argc, char** argv) {
   t0 = Clock::now();
   const double c0 = cpu_seconds();
   const auto progress = [&](const SteadyIteration& it) {
-    if (o.verbose && it.iteration % 25 == 0)
-      std::printf("    %5d cfl %8.3g drop %9.3e dC %9.3e CA %.8f Cl %.8f\n", it.iteration, it.cfl, it.residual_drop,
-                  it.loads_change, it.coefficients[0], it.coefficients[3]);
+    if (it.iteration == o.freeze_at_iteration) residual.freeze_limiter();  // from the next evaluation on
+    if (o.verbose && (it.iteration % 25 == 0 || it.krylov.iterations > 0))
+      std::printf("    %5d cfl %8.3g drop %9.3e dC %9.3e CA %.8f Cl %.8f%s\n", it.iteration, it.cfl, it.residual_drop,
+                  it.loads_change, it.coefficients[0], it.coefficients[3],
+                  it.krylov.iterations > 0 ? (" gmres " + std::to_string(it.krylov.iterations) + " " +
+                                              std::to_string(it.krylov.relative_residual)).c_str() : "");
   };
   const SteadyResult sr = solve_steady(residual, steady, RigidFrame::attitude(0, 0, ref.cg_body), ref, ss, progress);
   const auto& tm = sr.timings;
@@ -248,7 +259,33 @@ int main(int argc, char** argv) {
     for (int a = 0; a < 9; ++a)
       std::printf("  [%6.0f,%6.0f) | %5.1f | %7.1f | %5.1f | %4.1f\n", xs[a] < -1e8 ? -99.0 : xs[a], xs[a + 1] > 1e8 ? 99.0 : xs[a + 1],
                   100 * share[a][0] / total, 100 * share[a][1] / total, 100 * share[a][2] / total, 100 * share[a][3] / total);
+    // The wake core (r < 0.6 D) from the base to the outlet: residual share and the lowest
+    // Mach number of each x band, to see whether a subsonic core reaches the outlet.
+    const double wx[] = {10.0, 10.5, 11.0, 12.0, 13.0, 14.0, 16.0, 20.0, 30.0, 50.0, 70.0, 1e9};
+    constexpr int nw = static_cast<int>(std::size(wx)) - 1;
+    double wshare[nw] = {}, wmach[nw], wu[nw];
+    for (int a = 0; a < nw; ++a) wmach[a] = 1e9, wu[a] = 1e9;
+    for (index_t c = 0; c < mesh.n_cells; ++c) {
+      const std::size_t i = static_cast<std::size_t>(c);
+      const double x = mesh.cx[i], r = std::hypot(mesh.cy[i], mesh.cz[i]);
+      if (r >= 0.6 || x < wx[0]) continue;
+      int a = 0;
+      while (a < nw - 1 && x >= wx[a + 1]) ++a;
+      const solver::Primitive q = steady.primitive(c, fs.gas);
+      const double speed = std::sqrt(q.u * q.u + q.v * q.v + q.w * q.w);
+      wshare[a] += d.rho[i] * d.rho[i];
+      wmach[a] = std::min(wmach[a], speed / std::sqrt(fs.gas.gamma * q.p / q.rho));
+      wu[a] = std::min(wu[a], q.u);
+    }
+    std::printf("  wake core r < 0.6 D: x band | residual share %% | lowest Mach | lowest u/U∞\n");
+    for (int a = 0; a < nw; ++a)
+      std::printf("  [%5.1f,%5.1f) | %5.1f | %6.3f | %7.3f\n", wx[a], wx[a + 1] > 1e8 ? 99.0 : wx[a + 1], 100 * wshare[a] / total,
+                  wmach[a], wu[a] / std::sqrt(fs.inertial().u * fs.inertial().u + fs.inertial().v * fs.inertial().v + fs.inertial().w * fs.inertial().w));
   }
+  if (o.freeze_at_iteration > 0) residual.release_limiter();
+  if (sr.newton_krylov_from > 0)
+    std::printf("  Newton-Krylov from iteration %d: %ld Jacobian products (%.1f per iteration)\n", sr.newton_krylov_from,
+                sr.krylov_iterations, double(sr.krylov_iterations) / std::max(1, sr.iterations - sr.newton_krylov_from + 1));
   if (sr.limiter_frozen_at > 0) {
     State d(mesh.n_cells);
     residual.evaluate(steady, RigidFrame::attitude(0, 0, ref.cg_body), d);  // the live limiter again

@@ -3,6 +3,7 @@
 add_library(dynstab_implicit
   src/lusgs.cpp
   src/steady.cpp
+  src/krylov.cpp
   src/dual_time.cpp
   src/rotating_frame.cpp
   src/time_spectral.cpp)

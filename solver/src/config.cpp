@@ -52,6 +52,11 @@ SolverConfig SolverConfig::from_section(Section s) {
   c.load_tolerance = s.number("load_tolerance", 1e-4, Bounds::non_negative());
   c.load_window = s.integer("load_window", implicit ? 20 : 500, Bounds::at_least(1));
   c.freeze_limiter_drop = s.number("freeze_limiter_drop", 0.0, Bounds{0.0, 1.0, false, true});  // [0, 1)
+  c.newton_krylov = static_cast<int>(s.integer("newton_krylov", 0, Bounds::closed(0, 200)));
+  c.newton_krylov_drop = s.number("newton_krylov_drop", 1e-3, Bounds::open(0.0, 1.0));
+  c.newton_krylov_after = s.integer("newton_krylov_after", 100, Bounds::at_least(1));
+  if (c.newton_krylov > 0 && !implicit)
+    s.fail("newton_krylov", "Newton-Krylov iterations need steady_method = \"implicit\"");
   c.threads = static_cast<int>(s.integer("threads", 0, Bounds::closed(0, 4096)));
   c.output_interval = s.integer("output_interval", 1000, Bounds::at_least(1));
   c.print_interval = s.integer("print_interval", implicit ? 10 : 100, Bounds::at_least(1));
@@ -77,6 +82,9 @@ std::string SolverConfig::canonical() const {
          " max_steps=" + std::to_string(max_steps) + " residual_drop=" + num(residual_drop) +
          " load_tolerance=" + num(load_tolerance) + " load_window=" + std::to_string(load_window) +
          (freeze_limiter_drop > 0.0 ? " freeze_limiter_drop=" + num(freeze_limiter_drop) : std::string()) +
+         (newton_krylov > 0 ? " newton_krylov=" + std::to_string(newton_krylov) + " newton_krylov_drop=" +
+                                  num(newton_krylov_drop) + " newton_krylov_after=" + std::to_string(newton_krylov_after)
+                            : std::string()) +
          " restart=" + (restart ? "true" : "false");
 }
 

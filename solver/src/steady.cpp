@@ -177,10 +177,7 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
       std::fflush(log);
     }
     if (last) break;
-    if (cfg.freeze_limiter_drop > 0.0 && !residual.limiter_frozen() && rep.residual_ratio <= cfg.freeze_limiter_drop) {
-      residual.freeze_limiter();  // from the next evaluation on (docs/fast_paths.md, "Limiter freezing")
-      if (log) std::fprintf(log, "  step %7ld  limiter frozen (density residual %.3e <= freeze_limiter_drop)\n", info.step, rep.residual_ratio);
-    }
+    const bool freeze = cfg.freeze_limiter_drop > 0.0 && !residual.limiter_frozen() && rep.residual_ratio <= cfg.freeze_limiter_drop;
 
     // 4. Time step.
     StepSize dt;
@@ -202,6 +199,10 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
       throw CheckError("solve: step " + std::to_string(info.step + 1) + ": " + e.what() + "; the last good state (step " +
                        std::to_string(info.step) + ") is saved in " + sol_path.string() +
                        " (set [solver] restart = true to continue from it, e.g. with a smaller cfl)");
+    }
+    if (freeze) {  // after the step: the next evaluation, at the new state, records ψ
+      residual.freeze_limiter();  // (docs/fast_paths.md, "Limiter freezing")
+      if (log) std::fprintf(log, "  step %7ld  limiter frozen (density residual %.3e <= freeze_limiter_drop)\n", info.step, rep.residual_ratio);
     }
     ++steps_run;
     ++info.step;

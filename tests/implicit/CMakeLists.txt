@@ -7,6 +7,10 @@ if(TARGET dynstab::mesher)
     SOURCES test_limiter_freeze.cpp
     LIBS dynstab::implicit dynstab::mesher)
   target_include_directories(test_limiter_freeze PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  dynstab_add_test(test_newton_krylov LABELS verification
+    SOURCES test_newton_krylov.cpp
+    LIBS dynstab::implicit dynstab::mesher)
+  target_include_directories(test_newton_krylov PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 endif()
 target_include_directories(test_implicit_verification PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 dynstab_add_test(test_implicit_unit LABELS unit

@@ -120,6 +120,20 @@ TEST(ImplicitSteady, DrivesTheSolverStagesSteadyLoopToTheSameLoads) {
   EXPECT_TRUE(frozen.converged) << frozen.reason;
   EXPECT_NE(out.find("limiter frozen"), std::string::npos) << out;
   for (int c = 0; c < 6; ++c) EXPECT_NEAR(frozen.total[c], lib.loads.total.coefficients[c], 1e-6) << c;
+
+  // [solver] newton_krylov: the same loop switches to Newton–Krylov at a drop of 1e-3 (the
+  // loop still freezes the limiter at 1e-5) and reaches 10 orders in fewer iterations, to
+  // the same loads.
+  NewtonKrylovSwitch nk;
+  nk.settings.vectors = 10;
+  nk.freeze = false;
+  in.update = steady_update(mesh, fs.gas, {}, nk);
+  std::filesystem::remove_all(in.out_dir);
+  const solver::SteadyReport newton = solver::solve_steady(in, nullptr);
+  std::printf("stage loop to 1e-10: LU-SGS %ld iterations, Newton-Krylov %ld\n", frozen.steps, newton.steps);
+  EXPECT_TRUE(newton.converged) << newton.reason;
+  EXPECT_LT(newton.steps, frozen.steps);
+  for (int c = 0; c < 6; ++c) EXPECT_NEAR(newton.total[c], lib.loads.total.coefficients[c], 1e-6) << c;
 }
 
 }  // namespace

@@ -58,6 +58,18 @@ freeze_limiter_drop = 1e-5
   EXPECT_NE(s.canonical().find("freeze_limiter_drop"), std::string::npos);
   EXPECT_EQ(SolverConfig{}.canonical().find("freeze_limiter_drop"), std::string::npos);  // old task hashes kept
   EXPECT_NE(s.canonical(), SolverConfig{}.canonical());
+  EXPECT_EQ(s.newton_krylov, 0);  // off unless asked for, and not in the canonical text then
+  EXPECT_EQ(s.canonical().find("newton_krylov"), std::string::npos);
+}
+
+TEST(SolverConfig, ReadsTheNewtonKrylovKeys) {
+  const CaseFile f = CaseFile::parse("[solver]\nnewton_krylov = 30\nnewton_krylov_drop = 1e-2\nnewton_krylov_after = 80\n");
+  const SolverConfig s = SolverConfig::from_section(f.section("solver"));
+  EXPECT_EQ(s.newton_krylov, 30);
+  EXPECT_EQ(s.newton_krylov_drop, 1e-2);
+  EXPECT_EQ(s.newton_krylov_after, 80);
+  EXPECT_NE(s.canonical().find("newton_krylov=30 newton_krylov_drop=0.01 newton_krylov_after=80"), std::string::npos)
+      << s.canonical();
 }
 
 TEST(SolverConfig, RejectsBadValuesNamingTheKey) {
@@ -80,6 +92,10 @@ TEST(SolverConfig, RejectsBadValuesNamingTheKey) {
   EXPECT_NE(error("[solver]\ncfl = -1\n", "solver").find("solver.cfl"), std::string::npos);
   EXPECT_NE(error("[solver]\nfreeze_limiter_drop = 1\n", "solver").find("solver.freeze_limiter_drop"), std::string::npos);
   EXPECT_NE(error("[solver]\ntime_integrator = \"rk4\"\n", "solver").find("ssp_rk3"), std::string::npos);
+  EXPECT_NE(error("[solver]\nnewton_krylov = -1\n", "solver").find("solver.newton_krylov"), std::string::npos);
+  EXPECT_NE(error("[solver]\nnewton_krylov_drop = 0\n", "solver").find("solver.newton_krylov_drop"), std::string::npos);
+  EXPECT_NE(error("[solver]\nsteady_method = \"explicit\"\nnewton_krylov = 10\n", "solver").find("steady_method"),
+            std::string::npos);  // Newton–Krylov needs the implicit iterations
 }
 
 TEST(Attitude, PitchesTheNoseUpAndRollsAboutTheForwardAxis) {

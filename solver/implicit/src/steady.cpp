@@ -54,7 +54,10 @@ std::array<double, 5> PseudoTimeIterator::iterate(solver::State& u, const solver
     // 3. Local pseudo-time steps and the LU-SGS solve.
     const double cfl = cfl_;
     solver::parallel_for(n, [&](index_t c) { inv_dtau_[sz(c)] = ws[sz(c)] / (2.0 * cfl * mesh_.volume[sz(c)]); });
-    lusgs_.solve(r_, inv_dtau_, a, du_);
+    if (gmres_)
+      newton_krylov_solve(u, rhs, a);
+    else
+      lusgs_.solve(r_, inv_dtau_, a, du_);
     toc(timings_.solve);
     // 4. Local under-relaxation θ_c, then the new state, written only if every cell is valid.
     const double bad = solver::parallel_min(n, [&](index_t c) {
@@ -103,6 +106,59 @@ std::array<double, 5> PseudoTimeIterator::iterate(solver::State& u, const solver
   }
 }
 
+void check(const NewtonKrylovSettings& nk) {
+  if (nk.vectors < 0 || !(nk.forcing > 0.0 && nk.forcing < 1.0))
+    throw InputError("implicit: Newton-Krylov needs vectors >= 0 and 0 < forcing < 1, got " +
+                     std::to_string(nk.vectors) + ", " + std::to_string(nk.forcing));
+}
+
+void PseudoTimeIterator::set_newton_krylov(NewtonKrylovSettings nk) {
+  check(nk);
+  nk_ = nk;
+  if (nk.vectors == 0) {
+    gmres_.reset();
+    u_eps_ = {};
+    r_eps_ = {};
+    return;
+  }
+  if (!gmres_ || gmres_->vectors() != nk.vectors) gmres_ = std::make_unique<Gmres>(mesh_.n_cells, nk.vectors);
+  u_eps_.resize(mesh_.n_cells);
+  r_eps_.resize(mesh_.n_cells);
+}
+
+// Step 3 by GMRES on (1/Δτ − ∂r/∂u) ΔU = r(u): r(u) is in r_, the LU-SGS operator is
+// linearised at u, inv_dtau_ set; ΔU to du_.
+void PseudoTimeIterator::newton_krylov_solve(const solver::State& u, const PseudoRhs& rhs, double a) {
+  const index_t n = mesh_.n_cells;
+  const double entries = 5.0 * std::max<index_t>(n, 1);
+  const double u_rms = std::sqrt(dot(u, u) / entries);
+  const auto u_vars = u.vars();
+  const auto r_vars = r_.vars();
+  const StateOperator jacobian_system = [&](const solver::State& z, solver::State& y) {
+    const double z_rms = std::sqrt(dot(z, z) / entries);
+    if (!(z_rms > 0.0)) {
+      for (auto* v : y.vars()) std::fill(v->begin(), v->end(), 0.0);
+      return;
+    }
+    const double eps = 1e-7 * (1.0 + u_rms) / z_rms;
+    const auto z_vars = z.vars();
+    auto ue = u_eps_.vars();
+    solver::parallel_for(n, [&](index_t c) {
+      for (std::size_t k = 0; k < 5; ++k) (*ue[k])[sz(c)] = (*u_vars[k])[sz(c)] + eps * (*z_vars[k])[sz(c)];
+    });
+    rhs(u_eps_, r_eps_);
+    const auto re = r_eps_.vars();
+    auto y_vars = y.vars();
+    solver::parallel_for(n, [&](index_t c) {
+      const double d = inv_dtau_[sz(c)];
+      for (std::size_t k = 0; k < 5; ++k)
+        (*y_vars[k])[sz(c)] = d * (*z_vars[k])[sz(c)] - ((*re[k])[sz(c)] - (*r_vars[k])[sz(c)]) / eps;
+    });
+  };
+  const StateOperator lusgs = [&](const solver::State& v, solver::State& z) { lusgs_.solve(v, inv_dtau_, a, z); };
+  last_krylov_ = gmres_->solve(jacobian_system, lusgs, r_, du_, nk_.forcing);
+}
+
 double coefficient_spread(const std::vector<solver::Coefficients>& window, const std::array<bool, 6>& watched) {
   double spread = 0.0;
   if (window.empty()) return spread;
@@ -123,13 +179,17 @@ SteadyResult solve_steady(const solver::FvMesh& mesh, const solver::FreeStream& 
   if (s.loads_window < 2) throw InputError("implicit: steady loads_window must be >= 2");
   if (s.freeze_limiter_drop > 0.0 && !limiter)
     throw InputError("implicit: freeze_limiter_drop is set but no residual's limiter is given to freeze");
+  check(s.newton_krylov);
+  const bool newton_krylov = s.newton_krylov.vectors > 0;
+  if (newton_krylov && !limiter)
+    throw InputError("implicit: Newton-Krylov is set but no residual's limiter is given to freeze");
   // The limiter is live again on every way out (a frozen residual must not reach a motion run).
   struct Release {
     solver::Residual* r;
     ~Release() {
       if (r) r->release_limiter();
     }
-  } release{s.freeze_limiter_drop > 0.0 ? limiter : nullptr};
+  } release{s.freeze_limiter_drop > 0.0 || newton_krylov ? limiter : nullptr};
   const auto t0 = Clock::now();
   PseudoTimeIterator it(mesh, free_stream.gas, s.pseudo);
   SteadyResult res;
@@ -140,6 +200,10 @@ SteadyResult solve_steady(const solver::FvMesh& mesh, const solver::FreeStream& 
     rec.iteration = k;
     rec.cfl = it.cfl();
     rec.residual = it.iterate(u, frame, rhs, 0.0);
+    if (it.newton_krylov()) {
+      rec.krylov = it.last_krylov();
+      res.krylov_iterations += rec.krylov.iterations;
+    }
     if (k == 1) {
       res.first_residual = rec.residual[0];
       r0 = s.residual_reference > 0.0 ? s.residual_reference : rec.residual[0];
@@ -163,6 +227,15 @@ SteadyResult solve_steady(const solver::FvMesh& mesh, const solver::FreeStream& 
       release.r->freeze_limiter();  // from the next evaluation on
       res.limiter_frozen_at = k;
     }
+    if (newton_krylov && res.newton_krylov_from == 0 &&
+        (rec.residual_drop <= s.newton_krylov_drop || k >= s.newton_krylov_after)) {
+      if (res.limiter_frozen_at == 0 && !(s.freeze_limiter_drop > 0.0)) {
+        release.r->freeze_limiter();
+        res.limiter_frozen_at = k;
+      }
+      it.set_newton_krylov(s.newton_krylov);
+      res.newton_krylov_from = k + 1;
+    }
   }
   res.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
   res.timings = it.timings();
@@ -176,10 +249,19 @@ SteadyResult solve_steady(solver::Residual& residual, solver::State& u, const so
   return solve_steady(residual.mesh(), residual.free_stream(), rhs, u, frame, ref, settings, on_iteration, &residual);
 }
 
-solver::SteadyUpdate steady_update(const solver::FvMesh& mesh, solver::Gas gas, PseudoTimeSettings settings) {
+solver::SteadyUpdate steady_update(const solver::FvMesh& mesh, solver::Gas gas, PseudoTimeSettings settings,
+                                   NewtonKrylovSwitch nk) {
   auto pseudo = std::make_shared<PseudoTimeIterator>(mesh, gas, settings);
-  return [pseudo](solver::Residual& residual, const solver::RigidFrame& frame, solver::State& u,
-                  const solver::State& dudt) {
+  check(nk.settings);
+  struct Progress {
+    long calls = 0;
+    double first = 0.0;
+  };
+  auto progress = std::make_shared<Progress>();
+  return [pseudo, nk, progress](solver::Residual& residual, const solver::RigidFrame& frame, solver::State& u,
+                                const solver::State& dudt) {
+    const double norm = solver::residual_norms(dudt)[0];
+    if (progress->calls++ == 0) progress->first = norm;
     bool fresh = true;  // the first evaluation is at u itself: dudt; retries re-evaluate
     const PseudoRhs rhs = [&](const solver::State& v, solver::State& r) {
       if (fresh) {
@@ -190,6 +272,11 @@ solver::SteadyUpdate steady_update(const solver::FvMesh& mesh, solver::Gas gas, 
       }
     };
     pseudo->iterate(u, frame, rhs, 0.0);
+    if (nk.settings.vectors > 0 && !pseudo->newton_krylov() &&
+        (norm <= nk.drop * progress->first || progress->calls >= nk.after)) {
+      if (nk.freeze) residual.freeze_limiter();
+      pseudo->set_newton_krylov(nk.settings);
+    }
   };
 }
 

@@ -43,6 +43,8 @@ TimeSpectralResult solve_time_spectral(solver::Residual& residual, std::vector<s
   if (!(ts.preconditioning >= 0.0)) throw InputError("implicit: time-spectral preconditioning must be >= 0");
   if (s.freeze_limiter_drop > 0.0)  // the instances share one residual, hence one limiter
     throw InputError("implicit: time-spectral iterations cannot freeze the limiter (freeze_limiter_drop)");
+  if (s.newton_krylov.vectors > 0)  // its iterations are LU-SGS on coupled instances
+    throw InputError("implicit: time-spectral iterations have no Newton-Krylov variant (newton_krylov)");
   const solver::FvMesh& mesh = residual.mesh();
   if (instances.empty()) instances.assign(static_cast<std::size_t>(n), start);
   if (static_cast<int>(instances.size()) != n)

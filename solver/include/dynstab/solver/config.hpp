@@ -3,8 +3,8 @@
 //
 //   [flow]    mach (required, > 0), alpha_deg, phi_deg, pressure_pa, temperature_k, gamma
 //   [solver]  flux, limiter, steady_method, time_integrator, cfl, local_time_stepping, max_steps,
-//             residual_drop, load_tolerance, load_window, freeze_limiter_drop, threads, output_interval,
-//             print_interval, restart
+//             residual_drop, load_tolerance, load_window, freeze_limiter_drop, newton_krylov,
+//             newton_krylov_drop, newton_krylov_after, threads, output_interval, print_interval, restart
 // README "Case file" lists every key with its default and range.
 #pragma once
 
@@ -67,6 +67,11 @@ struct SolverConfig {
   double freeze_limiter_drop = 0.0;   // > 0: freeze the limiter once the density residual has
                                       // fallen by this (Residual::freeze_limiter), to converge
                                       // past its switching; 0: live limiter throughout
+  int newton_krylov = 0;              // implicit only: > 0 switches the iterations to Newton–
+                                      // Krylov with this many Krylov vectors (GMRES, LU-SGS
+                                      // preconditioned; dynstab/implicit/krylov.hpp) ...
+  double newton_krylov_drop = 1e-3;   // ... once the density residual has fallen by this ...
+  std::int64_t newton_krylov_after = 100;  // ... or after this many iterations
   int threads = 0;                    // OpenMP threads; 0: the pipeline's share / all cores
   std::int64_t output_interval = 1000;  // write solution.cgns and forces.csv every N steps
   std::int64_t print_interval = 100;    // progress line every N steps (implicit: 10)

@@ -19,8 +19,10 @@
 
 #include <array>
 #include <functional>
+#include <memory>
 #include <vector>
 
+#include "dynstab/implicit/krylov.hpp"
 #include "dynstab/implicit/lusgs.hpp"
 #include "dynstab/solver/loads.hpp"
 #include "dynstab/solver/residual.hpp"
@@ -35,6 +37,17 @@ struct PseudoTimeSettings {
   double max_change = 0.25;   // largest relative change of ρ and p per cell and iteration
   LuSgsSettings lusgs;
 };
+
+/// Newton–Krylov variant of step 3: ΔU from right-preconditioned GMRES (krylov.hpp) on
+///   (1/Δτ − ∂r/∂u) ΔU = r(u),   (∂r/∂u) z ≈ [r(u + εz) − r(u)]/ε,   P⁻¹ = the LU-SGS solve,
+/// ε = 1e-7 (1 + rms u)/rms z. The finite differences need a differentiable r: the
+/// solver's residual with its limiter frozen (solver::Residual::freeze_limiter).
+struct NewtonKrylovSettings {
+  int vectors = 0;        // Krylov vectors (products with the Jacobian) per iteration; 0: off
+  double forcing = 0.1;   // GMRES stops at this relative linear residual
+};
+/// Throws InputError unless vectors ≥ 0 and 0 < forcing < 1.
+void check(const NewtonKrylovSettings& nk);
 
 /// Seconds spent in each step of the iterations, summed over calls.
 struct PseudoTimeTimings {
@@ -60,13 +73,23 @@ class PseudoTimeIterator {
 
   double cfl() const { return cfl_; }
   void set_cfl(double cfl) { cfl_ = cfl; }
+  /// From the next iteration on, step 3 by Newton–Krylov (vectors > 0) or LU-SGS alone (0).
+  void set_newton_krylov(NewtonKrylovSettings nk);
+  bool newton_krylov() const { return gmres_ != nullptr; }
+  /// The GMRES solve of the last Newton–Krylov iteration.
+  const KrylovResult& last_krylov() const { return last_krylov_; }
   const solver::State& residual() const { return r_; }
   const PseudoTimeSettings& settings() const { return settings_; }
   const PseudoTimeTimings& timings() const { return timings_; }
   LuSgs& smoother() { return lusgs_; }
-  std::size_t memory_bytes() const { return lusgs_.memory_bytes() + r_.memory_bytes() + du_.memory_bytes(); }
+  std::size_t memory_bytes() const {
+    return lusgs_.memory_bytes() + r_.memory_bytes() + du_.memory_bytes() +
+           (gmres_ ? gmres_->memory_bytes() + u_eps_.memory_bytes() + r_eps_.memory_bytes() : 0);
+  }
 
  private:
+  void newton_krylov_solve(const solver::State& u, const PseudoRhs& rhs, double a);
+
   const solver::FvMesh& mesh_;
   solver::Gas gas_;
   PseudoTimeSettings settings_;
@@ -76,6 +99,10 @@ class PseudoTimeIterator {
   std::vector<double> inv_dtau_;  // [n_cells]
   std::vector<double> theta_;     // [n_cells] under-relaxation factor of the update
   PseudoTimeTimings timings_;
+  NewtonKrylovSettings nk_;
+  std::unique_ptr<Gmres> gmres_;  // set: Newton–Krylov
+  solver::State u_eps_, r_eps_;   // u + εz and r(u + εz)
+  KrylovResult last_krylov_;
 };
 
 struct SteadySettings {
@@ -95,6 +122,14 @@ struct SteadySettings {
                                      // freeze_limiter) once the density residual has
                                      // dropped by this much, to converge past the limit
                                      // cycle of its switching; released on return
+  // Newton–Krylov (newton_krylov.vectors > 0): the iterations switch to it once the density
+  // residual has dropped by newton_krylov_drop or after newton_krylov_after iterations,
+  // whichever comes first, freezing the limiter then (the finite-difference Jacobian needs
+  // a differentiable residual). For steady states the LU-SGS iteration alone cannot reach:
+  // on level 2 at α 0 a mode of the base wake grows in pseudo time (docs/fast_paths.md).
+  NewtonKrylovSettings newton_krylov;
+  double newton_krylov_drop = 1.0e-3;
+  int newton_krylov_after = 100;
 };
 
 /// What on_iteration sees after each iteration (and its residual before the update).
@@ -105,6 +140,7 @@ struct SteadyIteration {
   double residual_drop = 1.0;         // density norm / first density norm
   double loads_change = 0.0;          // max - min of any coefficient over the window
   solver::Coefficients coefficients{};  // after the update
+  KrylovResult krylov;                // the GMRES solve (iterations 0: an LU-SGS iteration)
 };
 
 struct SteadyResult {
@@ -114,6 +150,8 @@ struct SteadyResult {
   double residual_drop = 1.0;
   double loads_change = 0.0;
   int limiter_frozen_at = 0;  // iteration after which the limiter was frozen (0: never)
+  int newton_krylov_from = 0;  // first Newton–Krylov iteration (0: none)
+  long krylov_iterations = 0;  // products with the Jacobian, summed
   solver::Loads loads;   // of the final state
   double wall_s = 0.0;
   PseudoTimeTimings timings;
@@ -127,18 +165,31 @@ SteadyResult solve_steady(solver::Residual& residual, solver::State& u, const so
 
 /// The same for any right-hand side with the residual's Jacobian structure (e.g. the
 /// rotating-frame residual); `frame` places the mesh for the Jacobian's grid fluxes.
-/// `limiter` (optional) is the residual whose limiter settings.freeze_limiter_drop freezes
-/// (an InputError if that is set without one).
+/// `limiter` (optional) is the residual whose limiter settings.freeze_limiter_drop or the
+/// Newton–Krylov switch freezes (an InputError if either is set without one).
 SteadyResult solve_steady(const solver::FvMesh& mesh, const solver::FreeStream& free_stream, const PseudoRhs& rhs,
                           solver::State& u, const solver::RigidFrame& frame, const solver::LoadReference& ref,
                           const SteadySettings& settings,
                           const std::function<void(const SteadyIteration&)>& on_iteration = {},
                           solver::Residual* limiter = nullptr);
 
+/// When the solver stage's iterations switch to Newton–Krylov (SteadySettings' rule): once
+/// the density residual of the loop has dropped by `drop` from its first value or after
+/// `after` iterations; `freeze`: freeze the residual's limiter then.
+struct NewtonKrylovSwitch {
+  NewtonKrylovSettings settings;  // vectors 0: never
+  double drop = 1.0e-3;
+  long after = 100;
+  bool freeze = true;
+};
+
 /// The solver stage's steady loop (dynstab/solver/steady.hpp) with these iterations in
 /// place of its explicit step ([solver] steady_method = "implicit"): one pseudo-time
-/// iteration per step of the loop, reusing the R(u) the loop has just evaluated.
-solver::SteadyUpdate steady_update(const solver::FvMesh& mesh, solver::Gas gas, PseudoTimeSettings settings = {});
+/// iteration per step of the loop, reusing the R(u) the loop has just evaluated; Newton–
+/// Krylov iterations from the switch on (the switch takes effect at the next step, whose
+/// evaluation at the new state records a frozen limiter).
+solver::SteadyUpdate steady_update(const solver::FvMesh& mesh, solver::Gas gas, PseudoTimeSettings settings = {},
+                                   NewtonKrylovSwitch newton_krylov = {});
 
 /// max − min of each coefficient over a window of coefficient sets, the largest of them
 /// (of the coefficients `watched`, all by default).
