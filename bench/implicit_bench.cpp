@@ -11,7 +11,7 @@
 //                  [--max-iterations N] [--inner-drop R] [--inner-cfl C] [--max-inner N]
 //                  [--limiter minmod|van_leer|van_albada|superbee|none] [--freeze-limiter DROP] [--residual-map]
 //                  [--freeze-at-iteration N] [--newton-krylov VECTORS] [--newton-krylov-after N]
-//                  [--newton-krylov-drop R] [--krylov-forcing F]
+//                  [--newton-krylov-drop R] [--krylov-forcing F] [--explicit-from-time-spectral PERIODS]
 //                  [--watch-own-loads]
 //
 // The Basic Finner mesh of level L is built in memory by the mesher (dynstab::mesher).
@@ -20,7 +20,11 @@
 // or to divide the roll time; with --explicit-max-steps it stops early and its wall time
 // to the end of the motion is extrapolated from the time per step (marked "extrapolated").
 // Derivatives come from the last period (pitch: Fourier, paper Eq. 3.9) and the last
-// rolling moment (Clp = C̄l/p*, Eq. 3.17).
+// rolling moment (Clp = C̄l/p*, Eq. 3.17). --explicit-from-time-spectral P replaces the
+// explicit pitch run from the steady state by one over P periods from the first
+// time-spectral solution's instance at t = 0 (it checks that solution against the explicit
+// scheme without the start-up transient: one period from the steady state is 3.5 % off on
+// level 0).
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -80,6 +84,7 @@ struct Options {
   bool residual_map = false;  // print where the steady result's density residual is
   bool watch_own_loads = false;  // time-spectral/rotating frame: converged when CN, Cm / Cl alone are steady
   int explicit_steady = 0;  // > 0: also converge the steady start by explicit LTS, at most this many steps
+  int explicit_from_time_spectral = 0;  // > 0: the explicit pitch run over this many periods from the time-spectral solution
   int freeze_at_iteration = 0;  // > 0: freeze the limiter after this steady iteration (diagnosis)
 };
 
@@ -179,6 +184,7 @@ int main(int argc, char** argv) {
     else if (a == "--freeze-limiter") o.steady.freeze_limiter_drop = std::atof(next());
     else if (a == "--freeze-at-iteration") o.freeze_at_iteration = std::atoi(next());
     else if (a == "--newton-krylov") o.steady.newton_krylov.vectors = std::atoi(next());
+    else if (a == "--explicit-from-time-spectral") o.explicit_from_time_spectral = std::atoi(next());
     else if (a == "--newton-krylov-after") o.steady.newton_krylov_after = std::atoi(next());
     else if (a == "--newton-krylov-drop") o.steady.newton_krylov_drop = std::atof(next());
     else if (a == "--krylov-forcing") o.steady.newton_krylov.forcing = std::atof(next());
@@ -234,7 +240,7 @@ int main(int argc, char** argv) {
   };
   const SteadyResult sr = solve_steady(residual, steady, RigidFrame::attitude(0, 0, ref.cg_body), ref, ss, progress);
   const auto& tm = sr.timings;
-  std::printf("  per iteration: residual %.1f ms, linearise %.1f ms, LU-SGS %.1f ms, update %.1f ms\n",
+  std::printf("  per iteration: residual %.1f ms, linearise %.1f ms, LU-SGS (Newton-Krylov: GMRES) %.1f ms, update %.1f ms\n",
               1e3 * tm.rhs / tm.iterations, 1e3 * tm.linearise / tm.iterations, 1e3 * tm.solve / tm.iterations,
               1e3 * tm.update / tm.iterations);
   std::printf("steady (implicit LU-SGS): %d iterations, %.1f s (CPU %.1f s), density residual drop %.2e, loads change %.2e%s; CA %.8f\n",
@@ -325,8 +331,8 @@ int main(int argc, char** argv) {
 
   std::vector<Row> rows;
   auto explicit_run = [&](const std::function<RigidFrame(double)>& frame, double dt, long n_steps, int sample_every,
-                          int coefficient, std::vector<double>& samples, Row& row) {
-    State u = steady, dudt(mesh.n_cells);
+                          int coefficient, std::vector<double>& samples, Row& row, const State* start = nullptr) {
+    State u = start ? *start : steady, dudt(mesh.n_cells);
     solver::TimeIntegrator integrator(o.scheme);
     const solver::RhsFunction rhs = [&](const State& v, double t, State& d) { residual.evaluate(v, frame(t), d); };
     samples = {solver::integrate_loads(mesh, u, fs, ref).total.coefficients[static_cast<std::size_t>(coefficient)]};
@@ -378,8 +384,10 @@ int main(int argc, char** argv) {
       const auto d = pitch_derivatives(first_harmonic(last_period(cm, spp)), amp, o.k);
       row.value = d.cm_q_plus_cm_alpha_dot, row.value2 = d.cm_alpha;
     };
-    {  // explicit
-      Row row{"explicit " + std::string(solver::time_scheme_name(o.scheme)), "", 0, 0, false, NAN, NAN, ""};
+    // The explicit run over `periods` from `start` (the steady state by default).
+    const std::size_t pitch_first = rows.size();  // the explicit row goes first: the table's reference
+    auto explicit_pitch = [&](int periods, const State* start, const std::string& label) {
+      Row row{"explicit " + std::string(solver::time_scheme_name(o.scheme)) + label, "", 0, 0, false, NAN, NAN, ""};
       State dudt(mesh.n_cells);
       residual.evaluate(steady, pitch(0.0), dudt);  // t = 0: largest pitch rate
       const double dt_cfl = residual.time_step(o.cfl);
@@ -388,11 +396,14 @@ int main(int argc, char** argv) {
       const double dt = period / spp / per_sample;
       row.setting = "CFL " + std::to_string(o.cfl).substr(0, 4) + ", dt " + std::to_string(dt);
       std::vector<double> cm;
-      if (explicit_run(pitch, dt, per_sample * spp * n_periods, static_cast<int>(per_sample), 4, cm, row)) derive(cm, spp, row);
-      rows.push_back(row);
-      std::printf("  explicit: %.1f s%s\n", row.seconds, row.extrapolated ? " (extrapolated)" : "");
+      if (explicit_run(pitch, dt, per_sample * spp * periods, static_cast<int>(per_sample), 4, cm, row, start))
+        derive(cm, spp, row);
+      rows.insert(rows.begin() + static_cast<std::ptrdiff_t>(pitch_first), row);
+      std::printf("  explicit%s: %.1f s%s\n", label.c_str(), row.seconds, row.extrapolated ? " (extrapolated)" : "");
       std::fflush(stdout);
-    }
+    };
+    if (o.explicit_from_time_spectral == 0) explicit_pitch(n_periods, nullptr, "");
+    State ts_start;  // instance 0 (t = 0) of the first time-spectral solution
     for (const DualTimeSettings& dts : duals)
     for (const double spp_d : o.spp) {
       const int spp = static_cast<int>(spp_d);
@@ -435,6 +446,7 @@ int main(int argc, char** argv) {
       const double c1 = cpu_seconds();
       const TimeSpectralResult r = solve_time_spectral(residual, inst, steady, period, pitch, ref, ts);
       row.cpu = cpu_seconds() - c1;
+      if (ts_start.size() == 0) ts_start = inst.front();
       std::vector<double> cm;
       for (const auto& c : r.coefficients) cm.push_back(c[4]);
       const auto d = pitch_derivatives(first_harmonic(cm), amp, o.k);
@@ -445,6 +457,11 @@ int main(int argc, char** argv) {
       std::printf("  time-spectral %d: %.1f s\n", n, row.seconds);
       std::fflush(stdout);
     }
+    // The explicit check of the periodic solution: the explicit scheme over
+    // explicit_from_time_spectral periods started on the time-spectral instance at t = 0
+    // (a periodic solution of the same equations returns to it; no start-up transient).
+    if (o.explicit_from_time_spectral > 0 && ts_start.size() > 0)
+      explicit_pitch(o.explicit_from_time_spectral, &ts_start, " (from time-spectral)");
   }
 
   // 3. Constant roll rate at α = 0: φ = pt, p = 2p*M (Eqs. 3.14–3.15), through roll_deg.
