@@ -1,4 +1,5 @@
 // Steady solve task: mesh.cgns -> solution.cgns, forces.csv at the [flow] attitude.
+#include <algorithm>
 #include <cstdio>
 
 #include "dynstab/implicit/steady.hpp"
@@ -40,7 +41,10 @@ Task steady_task(const Case& c, const StageFolders& folders) {
     if (config.steady_method == solver::SteadyMethod::implicit) {
       // LU-SGS pseudo-time iterations, library defaults (CFL ramp, two symmetric sweeps;
       // docs/fast_paths.md), one per step of the solver's loop.
-      const implicit::PseudoTimeSettings pseudo;
+      implicit::PseudoTimeSettings pseudo;
+      pseudo.lusgs.block_cells = config.lusgs_block_cells > 0
+                                     ? static_cast<solver::index_t>(std::min<std::int64_t>(config.lusgs_block_cells, fv.n_cells))
+                                     : std::max<solver::index_t>(fv.n_cells, 1);
       implicit::NewtonKrylovSwitch nk;
       nk.settings.vectors = config.newton_krylov;
       nk.drop = config.newton_krylov_drop;

@@ -68,6 +68,11 @@ TEST(SolverConfig, ReadsTheNewtonKrylovKeys) {
   EXPECT_EQ(s.newton_krylov, 30);
   EXPECT_EQ(s.newton_krylov_drop, 1e-2);
   EXPECT_EQ(s.newton_krylov_after, 80);
+  EXPECT_EQ(s.lusgs_block_cells, 16384);  // the default, not in the canonical text
+  EXPECT_EQ(s.canonical().find("lusgs_block_cells"), std::string::npos);
+  const SolverConfig one = SolverConfig::from_section(CaseFile::parse("[solver]\nlusgs_block_cells = 0\n").section("solver"));
+  EXPECT_EQ(one.lusgs_block_cells, 0);
+  EXPECT_NE(one.canonical().find("lusgs_block_cells=0"), std::string::npos);
   EXPECT_NE(s.canonical().find("newton_krylov=30 newton_krylov_drop=0.01 newton_krylov_after=80"), std::string::npos)
       << s.canonical();
 }
@@ -94,6 +99,7 @@ TEST(SolverConfig, RejectsBadValuesNamingTheKey) {
   EXPECT_NE(error("[solver]\ntime_integrator = \"rk4\"\n", "solver").find("ssp_rk3"), std::string::npos);
   EXPECT_NE(error("[solver]\nnewton_krylov = -1\n", "solver").find("solver.newton_krylov"), std::string::npos);
   EXPECT_NE(error("[solver]\nnewton_krylov_drop = 0\n", "solver").find("solver.newton_krylov_drop"), std::string::npos);
+  EXPECT_NE(error("[solver]\nlusgs_block_cells = -1\n", "solver").find("solver.lusgs_block_cells"), std::string::npos);
   EXPECT_NE(error("[solver]\nsteady_method = \"explicit\"\nnewton_krylov = 10\n", "solver").find("steady_method"),
             std::string::npos);  // Newton–Krylov needs the implicit iterations
 }

@@ -4,7 +4,8 @@
 //   [flow]    mach (required, > 0), alpha_deg, phi_deg, pressure_pa, temperature_k, gamma
 //   [solver]  flux, limiter, steady_method, time_integrator, cfl, local_time_stepping, max_steps,
 //             residual_drop, load_tolerance, load_window, freeze_limiter_drop, newton_krylov,
-//             newton_krylov_drop, newton_krylov_after, threads, output_interval, print_interval, restart
+//             newton_krylov_drop, newton_krylov_after, lusgs_block_cells, threads, output_interval,
+//             print_interval, restart
 // README "Case file" lists every key with its default and range.
 #pragma once
 
@@ -72,6 +73,10 @@ struct SolverConfig {
                                       // preconditioned; dynstab/implicit/krylov.hpp) ...
   double newton_krylov_drop = 1e-3;   // ... once the density residual has fallen by this ...
   std::int64_t newton_krylov_after = 100;  // ... or after this many iterations
+  std::int64_t lusgs_block_cells = 16384;  // implicit: cells per LU-SGS block (blocks are swept
+                                      // concurrently, coupled through the previous half-sweep);
+                                      // 0: one block (a sequential sweep: level 2 at α 0 needs
+                                      // it, docs/fast_paths.md "LU-SGS blocks")
   int threads = 0;                    // OpenMP threads; 0: the pipeline's share / all cores
   std::int64_t output_interval = 1000;  // write solution.cgns and forces.csv every N steps
   std::int64_t print_interval = 100;    // progress line every N steps (implicit: 10)

@@ -9,10 +9,9 @@
 // O(1) in the solver's units, ρ∞ = 1, c∞ = 1).
 //
 // Used by PseudoTimeIterator (steady.hpp) with A = 1/Δτ − ∂r/∂u by finite differences of
-// the right-hand side and P⁻¹ = the LU-SGS solve: a Newton–Krylov step that also converges
-// to steady states that the defect-correction iteration cannot reach because a mode of
-// the frozen-limiter scheme grows in pseudo time (the level-2 base wake,
-// docs/fast_paths.md).
+// the right-hand side and P⁻¹ = the LU-SGS solve: a Newton–Krylov step, faster to the same
+// steady state, which also converges where the LU-SGS iteration amplifies a mode (the
+// blocked sweep on the level-2 base wake, docs/fast_paths.md "LU-SGS blocks").
 #pragma once
 
 #include <functional>

@@ -125,8 +125,9 @@ struct SteadySettings {
   // Newton–Krylov (newton_krylov.vectors > 0): the iterations switch to it once the density
   // residual has dropped by newton_krylov_drop or after newton_krylov_after iterations,
   // whichever comes first, freezing the limiter then (the finite-difference Jacobian needs
-  // a differentiable residual). For steady states the LU-SGS iteration alone cannot reach:
-  // on level 2 at α 0 a mode of the base wake grows in pseudo time (docs/fast_paths.md).
+  // a differentiable residual). Faster to the same state, and it converges where the LU-SGS
+  // iteration amplifies a mode (the blocked sweep on the level-2 base wake at α 0,
+  // docs/fast_paths.md "LU-SGS blocks").
   NewtonKrylovSettings newton_krylov;
   double newton_krylov_drop = 1.0e-3;
   int newton_krylov_after = 100;
