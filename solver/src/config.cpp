@@ -55,7 +55,7 @@ SolverConfig SolverConfig::from_section(Section s) {
   c.newton_krylov = static_cast<int>(s.integer("newton_krylov", 0, Bounds::closed(0, 200)));
   c.newton_krylov_drop = s.number("newton_krylov_drop", 1e-3, Bounds::open(0.0, 1.0));
   c.newton_krylov_after = s.integer("newton_krylov_after", 100, Bounds::at_least(1));
-  c.lusgs_block_cells = s.integer("lusgs_block_cells", 16384, Bounds::at_least(0));
+  c.lusgs_block_cells = s.integer("lusgs_block_cells", default_lusgs_block_cells, Bounds::at_least(0));
   if (c.newton_krylov > 0 && !implicit)
     s.fail("newton_krylov", "Newton-Krylov iterations need steady_method = \"implicit\"");
   c.threads = static_cast<int>(s.integer("threads", 0, Bounds::closed(0, 4096)));
@@ -86,7 +86,7 @@ std::string SolverConfig::canonical() const {
          (newton_krylov > 0 ? " newton_krylov=" + std::to_string(newton_krylov) + " newton_krylov_drop=" +
                                   num(newton_krylov_drop) + " newton_krylov_after=" + std::to_string(newton_krylov_after)
                             : std::string()) +
-         (lusgs_block_cells != 16384 ? " lusgs_block_cells=" + std::to_string(lusgs_block_cells) : std::string()) +
+         (lusgs_block_cells != default_lusgs_block_cells ? " lusgs_block_cells=" + std::to_string(lusgs_block_cells) : std::string()) +
          " restart=" + (restart ? "true" : "false");
 }
 

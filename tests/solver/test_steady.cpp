@@ -68,7 +68,7 @@ TEST(SolverConfig, ReadsTheNewtonKrylovKeys) {
   EXPECT_EQ(s.newton_krylov, 30);
   EXPECT_EQ(s.newton_krylov_drop, 1e-2);
   EXPECT_EQ(s.newton_krylov_after, 80);
-  EXPECT_EQ(s.lusgs_block_cells, 16384);  // the default, not in the canonical text
+  EXPECT_EQ(s.lusgs_block_cells, 262144);  // the default, not in the canonical text
   EXPECT_EQ(s.canonical().find("lusgs_block_cells"), std::string::npos);
   const SolverConfig one = SolverConfig::from_section(CaseFile::parse("[solver]\nlusgs_block_cells = 0\n").section("solver"));
   EXPECT_EQ(one.lusgs_block_cells, 0);

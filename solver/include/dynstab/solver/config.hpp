@@ -49,6 +49,12 @@ enum class SteadyMethod { implicit, explicit_time };
 std::string_view steady_method_name(SteadyMethod method);
 
 /// [solver]: scheme, time integration, convergence and output of the steady solution.
+/// Cells per LU-SGS block by default (dynstab/implicit/lusgs.hpp). 16 384 until the
+/// level-2 wake showed that so many blocks (71 there) make the sweep amplify a mode of the
+/// base wake; 262 144 (5 blocks on level 2) converges it like one block
+/// (docs/fast_paths.md "LU-SGS blocks").
+inline constexpr std::int64_t default_lusgs_block_cells = 262144;
+
 struct SolverConfig {
   Scheme scheme;                                 // flux = "knp" | "kt"; limiter = "minmod" | ...
   // "implicit" | "explicit". The case file's default is implicit; this struct's is explicit,
@@ -73,7 +79,7 @@ struct SolverConfig {
                                       // preconditioned; dynstab/implicit/krylov.hpp) ...
   double newton_krylov_drop = 1e-3;   // ... once the density residual has fallen by this ...
   std::int64_t newton_krylov_after = 100;  // ... or after this many iterations
-  std::int64_t lusgs_block_cells = 16384;  // implicit: cells per LU-SGS block (blocks are swept
+  std::int64_t lusgs_block_cells = default_lusgs_block_cells;  // implicit: cells per LU-SGS block (swept
                                       // concurrently, coupled through the previous half-sweep);
                                       // 0: one block (a sequential sweep: level 2 at α 0 needs
                                       // it, docs/fast_paths.md "LU-SGS blocks")

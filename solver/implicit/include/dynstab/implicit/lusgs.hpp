@@ -30,6 +30,7 @@
 #include <span>
 #include <vector>
 
+#include "dynstab/solver/config.hpp"
 #include "dynstab/solver/fv_mesh.hpp"
 #include "dynstab/solver/gas.hpp"
 #include "dynstab/solver/rigid_frame.hpp"
@@ -42,8 +43,9 @@ using solver::index_t;
 struct LuSgsSettings {
   int sweeps = 2;              // symmetric (forward + backward) sweeps per solve, ≥ 1
   double dissipation = 1.0;    // β ≥ 1 of the split (diagonal dominance needs β ≥ 1)
-  index_t block_cells = 16384; // cells per block (blocks run concurrently; fixed size, so
-                               // results are independent of the thread count)
+  // Cells per block (blocks run concurrently; fixed size, so results are independent of
+  // the thread count; the solver config's default, see there).
+  index_t block_cells = static_cast<index_t>(solver::default_lusgs_block_cells);
 };
 
 class LuSgs {
