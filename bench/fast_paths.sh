@@ -42,9 +42,10 @@ case $which in 1quick) run level1_quick $level1 --spp "" --instances 3 --steps-p
 case $which in 1roll) run level1_roll15 --level 1 --threads 1 --residual-drop 1e-5 --only roll --roll-deg 15 --steps-per-deg 0.5 ;; esac
 # shellcheck disable=SC2086
 case $which in 1dual) run level1_dual $level1 --only pitch --spp 100,25 --instances 3 ;; esac
-# Level 2 at alpha 0 has no converged steady state (the density residual rises again after
-# ~100 iterations, all of it in the wake core behind the base: docs/fast_paths.md), so every
-# iterative solve is capped at 300 iterations and the results are marked "not converged".
+# Level 2 at alpha 0: with the old LU-SGS blocks (16384 cells) the density residual rose again
+# after ~100 iterations in the base wake; the blocks of 262144 cells (the default now,
+# docs/fast_paths.md "LU-SGS blocks") converge it slowly. Every iterative solve is capped at
+# 300 iterations and a capped result is marked "not converged".
 # "2own": the same with time-spectral and the rotating frame converged on their own
 # coefficients (CN, Cm / Cl steady to 1e-6 over 10 iterations, residual criterion off).
 case $which in 2own) run level2_own --level 2 --threads 1 --explicit-max-steps 100 --residual-drop 1e-5 --max-iterations 300 --spp "" --instances 3 --steps-per-deg "" --watch-own-loads ;; esac
