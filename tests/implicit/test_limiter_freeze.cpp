@@ -10,8 +10,7 @@
 #include <cstdio>
 
 #include "dynstab/implicit/steady.hpp"
-#include "dynstab/implicit/time_spectral.hpp"
-#include "dynstab/mesher.hpp"
+#include "steady_cases.hpp"
 #include "test_meshes.hpp"
 
 namespace dynstab::implicit {
@@ -72,25 +71,16 @@ TEST(LimiterFreeze, EqualsTheLiveResidualWhereFrozenAndIsLiveAgainWhenReleased) 
 // at a drop of 1e-5 the density residual falls 8 orders within 800 iterations, and the
 // loads are those of the live limiter converged to 1e-6 / 1e-9, within 1e-6.
 TEST(LimiterFreeze, ConvergesTheBasicFinnerSteadyStateEightOrdersToTheSameLoads) {
-  mesher::MeshConfig mc;
-  mc.level = 0;
-  const FvMesh mesh = solver::build_fv_mesh(mesher::build_mesh(geometry::GeometryConfig{}, mc).mesh);
-  const FreeStream fs{1.89, solver::Gas{1.4}};
-  solver::LoadReference ref;
-  ref.cg_body = Eigen::Vector3d(5.5, 0, 0);
-  const solver::RigidFrame frame = solver::RigidFrame::attitude(0.0, 0.0, ref.cg_body);
-  Residual residual(mesh, fs, solver::Scheme{});
-  const State u0 = solver::uniform_state(mesh.n_cells, fs.inertial(), fs.gas);
-
-  State u_live = u0;
-  SteadySettings live;
-  live.residual_drop = 1e-6;
-  live.loads_tolerance = 1e-9;
-  const SteadyResult rl = solve_steady(residual, u_live, frame, ref, live);
+  testing::BasicFinnerLevel0 bf;
+  const SteadyResult rl = bf.live_reference();
   ASSERT_TRUE(rl.converged);
+  Residual& residual = bf.residual;
+  const State& u0 = bf.u0;
+  const auto& frame = bf.frame;
+  const auto& ref = bf.ref;
 
   State u_frozen = u0;
-  SteadySettings frozen = live;
+  SteadySettings frozen;
   frozen.residual_drop = 1e-8;
   frozen.loads_tolerance = 1e-9;
   frozen.max_iterations = 800;
@@ -118,12 +108,7 @@ TEST(LimiterFreeze, NeedsAResidualToFreeze) {
   s.freeze_limiter_drop = 1e-5;
   EXPECT_THROW(solve_steady(mesh, fs, rhs, u, frame, solver::LoadReference{}, s), InputError);
   // Time-spectral instances share one residual, so one limiter: not frozen, an error.
-  TimeSpectralSettings ts;
-  ts.instances = 3;
-  ts.iterations = s;
-  std::vector<State> instances;
-  const FrameAtTime at = [&](double) { return frame; };
-  EXPECT_THROW(solve_time_spectral(residual, instances, u, 10.0, at, solver::LoadReference{}, ts), InputError);
+  testing::expect_time_spectral_refuses(residual, u, frame, s);
 }
 
 }  // namespace

@@ -10,8 +10,7 @@
 
 #include "dynstab/implicit/krylov.hpp"
 #include "dynstab/implicit/steady.hpp"
-#include "dynstab/implicit/time_spectral.hpp"
-#include "dynstab/mesher.hpp"
+#include "steady_cases.hpp"
 #include "test_meshes.hpp"
 
 namespace dynstab::implicit {
@@ -109,24 +108,12 @@ TEST(Gmres, StopsAtTheToleranceAndReportsTheTrueResidual) {
 // 75; LU-SGS with the same freezing needs ~600, LimiterFreeze.*), to the loads of the
 // LU-SGS iterations converged with the live limiter (1e-6 / 1e-9), within 1e-6.
 TEST(NewtonKrylov, ConvergesTheBasicFinnerSteadyStateEightOrdersToTheSameLoads) {
-  mesher::MeshConfig mc;
-  mc.level = 0;
-  const FvMesh mesh = solver::build_fv_mesh(mesher::build_mesh(geometry::GeometryConfig{}, mc).mesh);
-  const FreeStream fs{1.89, solver::Gas{1.4}};
-  solver::LoadReference ref;
-  ref.cg_body = Eigen::Vector3d(5.5, 0, 0);
-  const solver::RigidFrame frame = solver::RigidFrame::attitude(0.0, 0.0, ref.cg_body);
-  Residual residual(mesh, fs, solver::Scheme{});
-  const State u0 = solver::uniform_state(mesh.n_cells, fs.inertial(), fs.gas);
-
-  State u_live = u0;
-  SteadySettings live;
-  live.residual_drop = 1e-6;
-  live.loads_tolerance = 1e-9;
-  const SteadyResult rl = solve_steady(residual, u_live, frame, ref, live);
+  testing::BasicFinnerLevel0 bf;
+  const SteadyResult rl = bf.live_reference();
   ASSERT_TRUE(rl.converged);
+  Residual& residual = bf.residual;
 
-  State u_nk = u0;
+  State u_nk = bf.u0;
   SteadySettings nk;
   nk.residual_drop = 1e-8;
   nk.loads_tolerance = 1e-9;
@@ -134,7 +121,7 @@ TEST(NewtonKrylov, ConvergesTheBasicFinnerSteadyStateEightOrdersToTheSameLoads) 
   nk.freeze_limiter_drop = 1e-5;
   nk.newton_krylov.vectors = 20;
   nk.newton_krylov_drop = 1e-3;
-  const SteadyResult rn = solve_steady(residual, u_nk, frame, ref, nk);
+  const SteadyResult rn = solve_steady(residual, u_nk, bf.frame, bf.ref, nk);
   std::printf("LU-SGS (live): %d iterations to 1e-6; Newton-Krylov from %d, frozen after %d: %d iterations to %.2e, "
               "%ld Jacobian products\n",
               rl.iterations, rn.newton_krylov_from, rn.limiter_frozen_at, rn.iterations, rn.residual_drop,
@@ -160,12 +147,7 @@ TEST(NewtonKrylov, RefusesWhatItCannotRun) {
   SteadySettings s;
   s.newton_krylov.vectors = 10;
   EXPECT_THROW(solve_steady(mesh, fs, rhs, u, frame, solver::LoadReference{}, s), InputError);
-  TimeSpectralSettings ts;
-  ts.instances = 3;
-  ts.iterations = s;
-  std::vector<State> instances;
-  const FrameAtTime at = [&](double) { return frame; };
-  EXPECT_THROW(solve_time_spectral(residual, instances, u, 10.0, at, solver::LoadReference{}, ts), InputError);
+  testing::expect_time_spectral_refuses(residual, u, frame, s);
   PseudoTimeIterator it(mesh, fs.gas);
   EXPECT_THROW(it.set_newton_krylov({.vectors = 10, .forcing = 1.0}), InputError);
   EXPECT_THROW(it.set_newton_krylov({.vectors = -1, .forcing = 0.1}), InputError);
