@@ -280,13 +280,13 @@ int main(int argc, char** argv) {
       const solver::Primitive q = steady.primitive(c, fs.gas);
       const double speed = std::sqrt(q.u * q.u + q.v * q.v + q.w * q.w);
       wshare[a] += d.rho[i] * d.rho[i];
-      wmach[a] = std::min(wmach[a], speed / std::sqrt(fs.gas.gamma * q.p / q.rho));
+      wmach[a] = std::min(wmach[a], speed / fs.gas.sound_speed(q.rho, q.p));
       wu[a] = std::min(wu[a], q.u);
     }
     std::printf("  wake core r < 0.6 D: x band | residual share %% | lowest Mach | lowest u/U∞\n");
     for (int a = 0; a < nw; ++a)
       std::printf("  [%5.1f,%5.1f) | %5.1f | %6.3f | %7.3f\n", wx[a], wx[a + 1] > 1e8 ? 99.0 : wx[a + 1], 100 * wshare[a] / total,
-                  wmach[a], wu[a] / std::sqrt(fs.inertial().u * fs.inertial().u + fs.inertial().v * fs.inertial().v + fs.inertial().w * fs.inertial().w));
+                  wmach[a], wu[a] / fs.velocity_inertial().norm());
   }
   if (o.freeze_at_iteration > 0) residual.release_limiter();
   if (sr.newton_krylov_from > 0)

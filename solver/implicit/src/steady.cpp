@@ -253,15 +253,9 @@ solver::SteadyUpdate steady_update(const solver::FvMesh& mesh, solver::Gas gas, 
                                    NewtonKrylovSwitch nk) {
   auto pseudo = std::make_shared<PseudoTimeIterator>(mesh, gas, settings);
   check(nk.settings);
-  struct Progress {
-    long calls = 0;
-    double first = 0.0;
-  };
-  auto progress = std::make_shared<Progress>();
-  return [pseudo, nk, progress](solver::Residual& residual, const solver::RigidFrame& frame, solver::State& u,
+  auto first = std::make_shared<double>(0.0);  // the loop's first density residual
+  return [pseudo, nk, first](solver::Residual& residual, const solver::RigidFrame& frame, solver::State& u,
                                 const solver::State& dudt) {
-    const double norm = solver::residual_norms(dudt)[0];
-    if (progress->calls++ == 0) progress->first = norm;
     bool fresh = true;  // the first evaluation is at u itself: dudt; retries re-evaluate
     const PseudoRhs rhs = [&](const solver::State& v, solver::State& r) {
       if (fresh) {
@@ -271,9 +265,11 @@ solver::SteadyUpdate steady_update(const solver::FvMesh& mesh, solver::Gas gas, 
         residual.evaluate(v, frame, r);
       }
     };
-    pseudo->iterate(u, frame, rhs, 0.0);
+    const double norm = pseudo->iterate(u, frame, rhs, 0.0)[0];  // L2 of dudt: the loop's residual
+    const long iterations = pseudo->timings().iterations;
+    if (iterations == 1) *first = norm;
     if (nk.settings.vectors > 0 && !pseudo->newton_krylov() &&
-        (norm <= nk.drop * progress->first || progress->calls >= nk.after)) {
+        (norm <= nk.drop * *first || iterations >= nk.after)) {
       if (nk.freeze) residual.freeze_limiter();
       pseudo->set_newton_krylov(nk.settings);
     }
