@@ -1,7 +1,7 @@
 // Shared set-ups of the steady-solver tests (limiter freezing, Newton–Krylov): the level-0
 // Basic Finner at M 1.89, α 0, CG 5.5 D with its reference steady state (LU-SGS with the
-// live limiter to a density drop of 1e-6 and loads steady to 1e-9), and the check that
-// time-spectral refuses iteration settings its coupled instances cannot take.
+// live limiter to a density drop of 1e-6 and loads steady to 1e-9), the loads comparison,
+// and the check that settings needing a freezable limiter are refused where there is none.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -12,6 +12,7 @@
 #include "dynstab/implicit/steady.hpp"
 #include "dynstab/implicit/time_spectral.hpp"
 #include "dynstab/mesher.hpp"
+#include "test_meshes.hpp"
 
 namespace dynstab::implicit::testing {
 
@@ -57,12 +58,25 @@ struct BasicFinnerLevel0 {
   }
 };
 
-/// Time-spectral with `iterations` as its pseudo-time settings throws InputError.
-inline void expect_time_spectral_refuses(solver::Residual& residual, const solver::State& u,
-                                         const solver::RigidFrame& frame, const SteadySettings& iterations) {
+/// All six total coefficients of a and b within tol.
+inline void expect_same_loads(const solver::Loads& a, const solver::Loads& b, double tol) {
+  for (std::size_t c = 0; c < 6; ++c) EXPECT_NEAR(a.total.coefficients[c], b.total.coefficients[c], tol) << c;
+}
+
+/// On the small finned test body: the generic steady solver without a residual to freeze,
+/// and time-spectral (its instances share one residual), both throw InputError for
+/// `settings`, which need a freezable limiter.
+inline void expect_refused_without_a_residual_and_by_time_spectral(const SteadySettings& settings) {
+  const solver::FvMesh mesh = solver::build_fv_mesh(body_mesh({}));
+  const solver::FreeStream fs{1.89, solver::Gas{1.4}};
+  solver::Residual residual(mesh, fs, solver::Scheme{});
+  const solver::RigidFrame frame = solver::RigidFrame::attitude(0.0, 0.0, Eigen::Vector3d(1.5, 0, 0));
+  const PseudoRhs rhs = [&](const solver::State& v, solver::State& r) { residual.evaluate(v, frame, r); };
+  solver::State u = solver::uniform_state(mesh.n_cells, fs.inertial(), fs.gas);
+  EXPECT_THROW(solve_steady(mesh, fs, rhs, u, frame, solver::LoadReference{}, settings), InputError);
   TimeSpectralSettings ts;
   ts.instances = 3;
-  ts.iterations = iterations;
+  ts.iterations = settings;
   std::vector<solver::State> instances;
   const FrameAtTime at = [&](double) { return frame; };
   EXPECT_THROW(solve_time_spectral(residual, instances, u, 10.0, at, solver::LoadReference{}, ts), InputError);

@@ -91,24 +91,15 @@ TEST(LimiterFreeze, ConvergesTheBasicFinnerSteadyStateEightOrdersToTheSameLoads)
   EXPECT_TRUE(rf.converged);
   EXPECT_GT(rf.limiter_frozen_at, 0);
   EXPECT_FALSE(residual.limiter_frozen());  // released on return
-  for (int c = 0; c < 6; ++c)
-    EXPECT_NEAR(rf.loads.total.coefficients[c], rl.loads.total.coefficients[c], 1e-6) << c;
+  testing::expect_same_loads(rf.loads, rl.loads, 1e-6);
 }
 
 // A freeze setting with no residual to freeze, or with coupled instances, is an input
 // error, not silently ignored.
 TEST(LimiterFreeze, NeedsAResidualToFreeze) {
-  const FvMesh mesh = solver::build_fv_mesh(testing::body_mesh({}));
-  const FreeStream fs{1.89, solver::Gas{1.4}};
-  Residual residual(mesh, fs, solver::Scheme{});
-  const solver::RigidFrame frame = solver::RigidFrame::attitude(0.0, 0.0, Eigen::Vector3d(1.5, 0, 0));
-  const PseudoRhs rhs = [&](const State& v, State& r) { residual.evaluate(v, frame, r); };
-  State u = solver::uniform_state(mesh.n_cells, fs.inertial(), fs.gas);
   SteadySettings s;
   s.freeze_limiter_drop = 1e-5;
-  EXPECT_THROW(solve_steady(mesh, fs, rhs, u, frame, solver::LoadReference{}, s), InputError);
-  // Time-spectral instances share one residual, so one limiter: not frozen, an error.
-  testing::expect_time_spectral_refuses(residual, u, frame, s);
+  testing::expect_refused_without_a_residual_and_by_time_spectral(s);
 }
 
 }  // namespace

@@ -131,24 +131,17 @@ TEST(NewtonKrylov, ConvergesTheBasicFinnerSteadyStateEightOrdersToTheSameLoads) 
   EXPECT_GT(rn.limiter_frozen_at, rn.newton_krylov_from);  // Newton–Krylov ran on the live limiter first
   EXPECT_GT(rn.krylov_iterations, 0);
   EXPECT_FALSE(residual.limiter_frozen());  // released on return
-  for (int c = 0; c < 6; ++c)
-    EXPECT_NEAR(rn.loads.total.coefficients[c], rl.loads.total.coefficients[c], 1e-6) << c;
+  testing::expect_same_loads(rn.loads, rl.loads, 1e-6);
 }
 
 // Newton–Krylov without a residual whose limiter it can freeze, with time-spectral's
 // coupled instances, or with a forcing outside (0, 1) is an input error.
 TEST(NewtonKrylov, RefusesWhatItCannotRun) {
-  const FvMesh mesh = solver::build_fv_mesh(testing::body_mesh({}));
-  const FreeStream fs{1.89, solver::Gas{1.4}};
-  Residual residual(mesh, fs, solver::Scheme{});
-  const solver::RigidFrame frame = solver::RigidFrame::attitude(0.0, 0.0, Eigen::Vector3d(1.5, 0, 0));
-  const PseudoRhs rhs = [&](const State& v, State& r) { residual.evaluate(v, frame, r); };
-  State u = solver::uniform_state(mesh.n_cells, fs.inertial(), fs.gas);
   SteadySettings s;
   s.newton_krylov.vectors = 10;
-  EXPECT_THROW(solve_steady(mesh, fs, rhs, u, frame, solver::LoadReference{}, s), InputError);
-  testing::expect_time_spectral_refuses(residual, u, frame, s);
-  PseudoTimeIterator it(mesh, fs.gas);
+  testing::expect_refused_without_a_residual_and_by_time_spectral(s);
+  const FvMesh mesh = solver::build_fv_mesh(testing::body_mesh({}));
+  PseudoTimeIterator it(mesh, solver::Gas{1.4});
   EXPECT_THROW(it.set_newton_krylov({.vectors = 10, .forcing = 1.0}), InputError);
   EXPECT_THROW(it.set_newton_krylov({.vectors = -1, .forcing = 0.1}), InputError);
   it.set_newton_krylov({.vectors = 10, .forcing = 0.1});
