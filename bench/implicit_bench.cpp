@@ -11,7 +11,8 @@
 //                  [--max-iterations N] [--inner-drop R] [--inner-cfl C] [--max-inner N]
 //                  [--limiter minmod|van_leer|van_albada|superbee|none] [--freeze-limiter DROP] [--residual-map]
 //                  [--freeze-at-iteration N] [--newton-krylov VECTORS] [--newton-krylov-after N]
-//                  [--newton-krylov-drop R] [--krylov-forcing F] [--explicit-from-time-spectral PERIODS]
+//                  [--newton-krylov-drop R] [--krylov-forcing F] [--krylov-perturbation E]
+//                  [--explicit-from-time-spectral PERIODS]
 //                  [--watch-own-loads]
 //
 // The Basic Finner mesh of level L is built in memory by the mesher (dynstab::mesher).
@@ -188,6 +189,7 @@ int main(int argc, char** argv) {
     else if (a == "--newton-krylov-after") o.steady.newton_krylov_after = std::atoi(next());
     else if (a == "--newton-krylov-drop") o.steady.newton_krylov_drop = std::atof(next());
     else if (a == "--krylov-forcing") o.steady.newton_krylov.forcing = std::atof(next());
+    else if (a == "--krylov-perturbation") o.steady.newton_krylov.perturbation = std::atof(next());
     else if (a == "--residual-map") o.residual_map = true;
     else if (a == "--watch-own-loads") o.watch_own_loads = true;
     else if (a == "--limiter") {

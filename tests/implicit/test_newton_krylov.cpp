@@ -135,7 +135,8 @@ TEST(NewtonKrylov, ConvergesTheBasicFinnerSteadyStateEightOrdersToTheSameLoads) 
 }
 
 // Newton–Krylov without a residual whose limiter it can freeze, with time-spectral's
-// coupled instances, or with a forcing outside (0, 1) is an input error.
+// coupled instances, or with a forcing outside (0, 1) or a finite-difference step outside
+// (0, 1e-3] is an input error.
 TEST(NewtonKrylov, RefusesWhatItCannotRun) {
   SteadySettings s;
   s.newton_krylov.vectors = 10;
@@ -144,6 +145,8 @@ TEST(NewtonKrylov, RefusesWhatItCannotRun) {
   PseudoTimeIterator it(mesh, solver::Gas{1.4});
   EXPECT_THROW(it.set_newton_krylov({.vectors = 10, .forcing = 1.0}), InputError);
   EXPECT_THROW(it.set_newton_krylov({.vectors = -1, .forcing = 0.1}), InputError);
+  EXPECT_THROW(it.set_newton_krylov({.vectors = 10, .forcing = 0.1, .perturbation = 0.0}), InputError);
+  EXPECT_THROW(it.set_newton_krylov({.vectors = 10, .forcing = 0.1, .perturbation = 1e-2}), InputError);
   it.set_newton_krylov({.vectors = 10, .forcing = 0.1});
   EXPECT_TRUE(it.newton_krylov());
   it.set_newton_krylov({});

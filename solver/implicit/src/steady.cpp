@@ -107,9 +107,11 @@ std::array<double, 5> PseudoTimeIterator::iterate(solver::State& u, const solver
 }
 
 void check(const NewtonKrylovSettings& nk) {
-  if (nk.vectors < 0 || !(nk.forcing > 0.0 && nk.forcing < 1.0))
-    throw InputError("implicit: Newton-Krylov needs vectors >= 0 and 0 < forcing < 1, got " +
-                     std::to_string(nk.vectors) + ", " + std::to_string(nk.forcing));
+  if (nk.vectors < 0 || !(nk.forcing > 0.0 && nk.forcing < 1.0) ||
+      !(nk.perturbation > 0.0 && nk.perturbation <= 1e-3))
+    throw InputError("implicit: Newton-Krylov needs vectors >= 0, 0 < forcing < 1 and 0 < perturbation <= 1e-3, got " +
+                     std::to_string(nk.vectors) + ", " + std::to_string(nk.forcing) + ", " +
+                     std::to_string(nk.perturbation));
 }
 
 void PseudoTimeIterator::set_newton_krylov(NewtonKrylovSettings nk) {
@@ -140,7 +142,7 @@ void PseudoTimeIterator::newton_krylov_solve(const solver::State& u, const Pseud
       for (auto* v : y.vars()) std::fill(v->begin(), v->end(), 0.0);
       return;
     }
-    const double eps = 1e-7 * (1.0 + u_rms) / z_rms;
+    const double eps = nk_.perturbation * (1.0 + u_rms) / z_rms;
     const auto z_vars = z.vars();
     auto ue = u_eps_.vars();
     solver::parallel_for(n, [&](index_t c) {

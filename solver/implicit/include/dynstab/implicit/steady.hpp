@@ -45,8 +45,10 @@ struct PseudoTimeSettings {
 struct NewtonKrylovSettings {
   int vectors = 0;        // Krylov vectors (products with the Jacobian) per iteration; 0: off
   double forcing = 0.1;   // GMRES stops at this relative linear residual
+  // Finite-difference step of the Jacobian products: ε·z has rms perturbation·(1 + rms u).
+  double perturbation = 1e-7;
 };
-/// Throws InputError unless vectors ≥ 0 and 0 < forcing < 1.
+/// Throws InputError unless vectors ≥ 0, 0 < forcing < 1 and 0 < perturbation ≤ 1e-3.
 void check(const NewtonKrylovSettings& nk);
 
 /// Seconds spent in each step of the iterations, summed over calls.
