@@ -13,7 +13,7 @@
 //                  [--freeze-at-iteration N] [--newton-krylov VECTORS] [--newton-krylov-after N]
 //                  [--newton-krylov-drop R] [--krylov-forcing F] [--krylov-perturbation E]
 //                  [--explicit-from-time-spectral PERIODS]
-//                  [--watch-own-loads]
+//                  [--watch-own-loads] [--sweep-alignment]
 //
 // The Basic Finner mesh of level L is built in memory by the mesher (dynstab::mesher).
 // Every method starts from the same implicit steady state at α = 0 (timed separately).
@@ -83,6 +83,7 @@ struct Options {
   std::vector<double> extra_loads;
   solver::Scheme scheme_space;  // flux and limiter (solver defaults)
   bool residual_map = false;  // print where the steady result's density residual is
+  bool sweep_alignment = false;  // print how the cell order follows the free stream, then stop
   bool watch_own_loads = false;  // time-spectral/rotating frame: converged when CN, Cm / Cl alone are steady
   int explicit_steady = 0;  // > 0: also converge the steady start by explicit LTS, at most this many steps
   int explicit_from_time_spectral = 0;  // > 0: the explicit pitch run over this many periods from the time-spectral solution
@@ -191,6 +192,7 @@ int main(int argc, char** argv) {
     else if (a == "--krylov-forcing") o.steady.newton_krylov.forcing = std::atof(next());
     else if (a == "--krylov-perturbation") o.steady.newton_krylov.perturbation = std::atof(next());
     else if (a == "--residual-map") o.residual_map = true;
+    else if (a == "--sweep-alignment") o.sweep_alignment = true;
     else if (a == "--watch-own-loads") o.watch_own_loads = true;
     else if (a == "--limiter") {
       const std::string s = next();
@@ -228,6 +230,35 @@ int main(int argc, char** argv) {
   std::printf("Basic Finner level %d: %d cells, mesh %.1f s; M %.2f, CG %.2f D, %d threads, explicit %s at CFL %.2f\n",
               o.level, mesh.n_cells, mesh_s, o.mach, o.cg, solver::max_threads(),
               std::string(solver::time_scheme_name(o.scheme)).c_str(), o.cfl);
+  if (o.sweep_alignment) {
+    // Share of the streamwise interior faces (|n_x| > 0.7) whose upstream cell comes first in
+    // the cell order: the forward Gauss-Seidel half-sweep carries a supersonic disturbance
+    // across those in one pass, the others only in the backward one.
+    const double xs[] = {-1e9, 0.0, 3.0, 6.0, 9.0, 10.0, 11.0, 13.0, 16.0, 20.0, 30.0, 50.0, 70.0, 1e9};
+    const double rs[] = {0.0, 0.6, 1.5, 4.0, 1e9};
+    long aligned[13][4] = {}, faces[13][4] = {};
+    for (index_t f = 0; f < mesh.n_interior_faces; ++f) {
+      const std::size_t i = static_cast<std::size_t>(f);
+      const double a = std::sqrt(mesh.sx[i] * mesh.sx[i] + mesh.sy[i] * mesh.sy[i] + mesh.sz[i] * mesh.sz[i]);
+      if (!(std::abs(mesh.sx[i]) > 0.7 * a)) continue;
+      const std::size_t p = static_cast<std::size_t>(mesh.owner[i]), n = static_cast<std::size_t>(mesh.neighbour[i]);
+      const std::size_t first = std::min(p, n), second = std::max(p, n);
+      const double x = 0.5 * (mesh.cx[p] + mesh.cx[n]), r = std::hypot(0.5 * (mesh.cy[p] + mesh.cy[n]), 0.5 * (mesh.cz[p] + mesh.cz[n]));
+      int xb = 0, rb = 0;
+      while (x >= xs[xb + 1]) ++xb;
+      while (r >= rs[rb + 1]) ++rb;
+      ++faces[xb][rb];
+      if (mesh.cx[first] < mesh.cx[second]) ++aligned[xb][rb];
+    }
+    std::printf("  streamwise faces whose upstream cell comes first (%%, faces), x band by radius r:\n");
+    for (int xb = 0; xb < 13; ++xb) {
+      std::printf("  [%6.0f, %6.0f)", xs[xb], xs[xb + 1]);
+      for (int rb = 0; rb < 4; ++rb)
+        std::printf(" | %5.1f %8ld", faces[xb][rb] ? 100.0 * double(aligned[xb][rb]) / double(faces[xb][rb]) : 0.0, faces[xb][rb]);
+      std::printf("\n");
+    }
+    return 0;
+  }
   State steady = solver::uniform_state(mesh.n_cells, fs.inertial(), fs.gas);
   const SteadySettings& ss = o.steady;
   t0 = Clock::now();
