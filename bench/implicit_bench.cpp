@@ -257,6 +257,37 @@ int main(int argc, char** argv) {
         std::printf(" | %5.1f %8ld", faces[xb][rb] ? 100.0 * double(aligned[xb][rb]) / double(faces[xb][rb]) : 0.0, faces[xb][rb]);
       std::printf("\n");
     }
+    // Cell aspect: lateral over frontal face area (Σ|S|(1 − |n_x|) / Σ|S_x|), ≈ Δx/Δr for a
+    // wake cell, mean per band: how much more the cell couples across the stream than along it.
+    std::vector<double> lateral(static_cast<std::size_t>(mesh.n_cells), 0.0), frontal(lateral);
+    for (index_t f = 0; f < mesh.n_faces; ++f) {
+      const std::size_t i = static_cast<std::size_t>(f);
+      const double a = std::sqrt(mesh.sx[i] * mesh.sx[i] + mesh.sy[i] * mesh.sy[i] + mesh.sz[i] * mesh.sz[i]);
+      const double ax = std::abs(mesh.sx[i]), lat = a - ax;
+      for (const index_t c : {mesh.owner[i], f < mesh.n_interior_faces ? mesh.neighbour[i] : index_t(-1)}) {
+        if (c < 0) continue;
+        lateral[static_cast<std::size_t>(c)] += lat;
+        frontal[static_cast<std::size_t>(c)] += ax;
+      }
+    }
+    double aspect[13][4] = {};
+    long cells[13][4] = {};
+    for (index_t c = 0; c < mesh.n_cells; ++c) {
+      const std::size_t i = static_cast<std::size_t>(c);
+      const double x = mesh.cx[i], r = std::hypot(mesh.cy[i], mesh.cz[i]);
+      int xb = 0, rb = 0;
+      while (x >= xs[xb + 1]) ++xb;
+      while (r >= rs[rb + 1]) ++rb;
+      aspect[xb][rb] += lateral[i] / std::max(frontal[i], 1e-300);
+      ++cells[xb][rb];
+    }
+    std::printf("  mean lateral / frontal face area of the cells (cells), x band by radius r:\n");
+    for (int xb = 0; xb < 13; ++xb) {
+      std::printf("  [%6.0f, %6.0f)", xs[xb], xs[xb + 1]);
+      for (int rb = 0; rb < 4; ++rb)
+        std::printf(" | %7.1f %8ld", cells[xb][rb] ? aspect[xb][rb] / double(cells[xb][rb]) : 0.0, cells[xb][rb]);
+      std::printf("\n");
+    }
     return 0;
   }
   State steady = solver::uniform_state(mesh.n_cells, fs.inertial(), fs.gas);
