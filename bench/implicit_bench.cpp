@@ -351,9 +351,11 @@ int main(int argc, char** argv) {
       wu[a] = std::min(wu[a], q.u);
     }
     std::printf("  wake core r < 0.6 D: x band | residual share %% | lowest Mach | lowest u/U∞\n");
-    for (int a = 0; a < nw; ++a)
+    for (int a = 0; a < nw; ++a) {
+      if (wmach[a] == 1e9) continue;  // no cell in the band (a shorter domain)
       std::printf("  [%5.1f,%5.1f) | %5.1f | %6.3f | %7.3f\n", wx[a], wx[a + 1] > 1e8 ? 99.0 : wx[a + 1], 100 * wshare[a] / total,
                   wmach[a], wu[a] / fs.velocity_inertial().norm());
+    }
   }
   if (o.freeze_at_iteration > 0) residual.release_limiter();
   if (sr.newton_krylov_from > 0)
