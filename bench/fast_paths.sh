@@ -1,6 +1,6 @@
 #!/bin/sh
 # Reproduces docs/fast_paths.md's benchmark tables (issue 7 "Performance"):
-#   bench/fast_paths.sh BUILD_DIR [0|1|1quick|1roll|1dual|2quick|2own|2dual|all]
+#   bench/fast_paths.sh BUILD_DIR [0|1|1quick|1roll|1dual|1dual25|2quick|2own|2dual|all]
 # Level 0: every method in full (explicit included).
 # Level 1: the fast paths in full, the explicit runs cut after EXPLICIT_STEPS (200) steps:
 # their wall/CPU time to the end of the motion is extrapolated from the time per step (the
@@ -12,12 +12,13 @@
 # "1roll": level-1 roll through 15 deg with the explicit run in full (its Clp at 15 deg equals
 # the 45 deg value to 5 digits on level 0, and the bench prints the roll angle after which the
 # explicit Cl stays within 0.5 % of its final value). "1dual": level-1 dual-time pitch (100 and
-# 25 steps per period) next to time-spectral N = 3. "2quick": level 2, the explicit runs cut
+# 25 steps per period) next to time-spectral N = 3; "1dual25" the 25 steps/period run alone.
+# "2quick": level 2, the explicit runs cut
 # after 100 steps, time-spectral N = 3 and the rotating frame.
 # One thread, passive OpenMP waits, nice 5 (the machine is shared); logs and CSV tables to
 # docs/fast_paths/.
 set -eu
-build=${1:?usage: bench/fast_paths.sh BUILD_DIR [0|1|1quick|1roll|1dual|2quick|2own|2dual|all]}
+build=${1:?usage: bench/fast_paths.sh BUILD_DIR [0|1|1quick|1roll|1dual|1dual25|2quick|2own|2dual|all]}
 which=${2:-all}
 root=$(cd "$(dirname "$0")/.." && pwd)
 bench="$build/bench/bench_implicit"
@@ -42,6 +43,8 @@ case $which in 1quick) run level1_quick $level1 --spp "" --instances 3 --steps-p
 case $which in 1roll) run level1_roll15 --level 1 --threads 1 --residual-drop 1e-5 --only roll --roll-deg 15 --steps-per-deg 0.5 ;; esac
 # shellcheck disable=SC2086
 case $which in 1dual) run level1_dual $level1 --only pitch --spp 100,25 --instances 3 ;; esac
+# shellcheck disable=SC2086
+case $which in 1dual25) run level1_dual25 $level1 --only pitch --spp 25 --instances "" ;; esac
 # Level 2 at alpha 0: with the old LU-SGS blocks (16384 cells) the density residual rose again
 # after ~100 iterations in the base wake; the blocks of 262144 cells (the default now,
 # docs/fast_paths.md "LU-SGS blocks") converge it slowly. Every iterative solve is capped at
