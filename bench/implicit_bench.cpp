@@ -34,6 +34,7 @@
 #include <functional>
 #include <numbers>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "dynstab/implicit/dual_time.hpp"
@@ -239,17 +240,20 @@ int main(int argc, char** argv) {
     // across those in one pass, the others only in the backward one.
     const double xs[] = {-1e9, 0.0, 3.0, 6.0, 9.0, 10.0, 11.0, 13.0, 16.0, 20.0, 30.0, 50.0, 70.0, 1e9};
     const double rs[] = {0.0, 0.6, 1.5, 4.0, 1e9};
-    long aligned[13][4] = {}, faces[13][4] = {};
-    for (index_t f = 0; f < mesh.n_interior_faces; ++f) {
-      const std::size_t i = static_cast<std::size_t>(f);
-      const double a = std::sqrt(mesh.sx[i] * mesh.sx[i] + mesh.sy[i] * mesh.sy[i] + mesh.sz[i] * mesh.sz[i]);
-      if (!(std::abs(mesh.sx[i]) > 0.7 * a)) continue;
-      const std::size_t p = static_cast<std::size_t>(mesh.owner[i]), n = static_cast<std::size_t>(mesh.neighbour[i]);
-      const std::size_t first = std::min(p, n), second = std::max(p, n);
-      const double x = 0.5 * (mesh.cx[p] + mesh.cx[n]), r = std::hypot(0.5 * (mesh.cy[p] + mesh.cy[n]), 0.5 * (mesh.cz[p] + mesh.cz[n]));
+    const auto band = [&](double x, double r) {  // (x band, r band) of a point
       int xb = 0, rb = 0;
       while (x >= xs[xb + 1]) ++xb;
       while (r >= rs[rb + 1]) ++rb;
+      return std::pair{xb, rb};
+    };
+    const auto area = [&](std::size_t f) { return std::hypot(mesh.sx[f], mesh.sy[f], mesh.sz[f]); };
+    long aligned[13][4] = {}, faces[13][4] = {};
+    for (index_t f = 0; f < mesh.n_interior_faces; ++f) {
+      const std::size_t i = static_cast<std::size_t>(f);
+      if (!(std::abs(mesh.sx[i]) > 0.7 * area(i))) continue;
+      const std::size_t p = static_cast<std::size_t>(mesh.owner[i]), n = static_cast<std::size_t>(mesh.neighbour[i]);
+      const std::size_t first = std::min(p, n), second = std::max(p, n);
+      const auto [xb, rb] = band(0.5 * (mesh.cx[p] + mesh.cx[n]), std::hypot(0.5 * (mesh.cy[p] + mesh.cy[n]), 0.5 * (mesh.cz[p] + mesh.cz[n])));
       ++faces[xb][rb];
       if (mesh.cx[first] < mesh.cx[second]) ++aligned[xb][rb];
     }
@@ -265,8 +269,7 @@ int main(int argc, char** argv) {
     std::vector<double> lateral(static_cast<std::size_t>(mesh.n_cells), 0.0), frontal(lateral);
     for (index_t f = 0; f < mesh.n_faces; ++f) {
       const std::size_t i = static_cast<std::size_t>(f);
-      const double a = std::sqrt(mesh.sx[i] * mesh.sx[i] + mesh.sy[i] * mesh.sy[i] + mesh.sz[i] * mesh.sz[i]);
-      const double ax = std::abs(mesh.sx[i]), lat = a - ax;
+      const double ax = std::abs(mesh.sx[i]), lat = area(i) - ax;
       for (const index_t c : {mesh.owner[i], f < mesh.n_interior_faces ? mesh.neighbour[i] : index_t(-1)}) {
         if (c < 0) continue;
         lateral[static_cast<std::size_t>(c)] += lat;
@@ -277,10 +280,7 @@ int main(int argc, char** argv) {
     long cells[13][4] = {};
     for (index_t c = 0; c < mesh.n_cells; ++c) {
       const std::size_t i = static_cast<std::size_t>(c);
-      const double x = mesh.cx[i], r = std::hypot(mesh.cy[i], mesh.cz[i]);
-      int xb = 0, rb = 0;
-      while (x >= xs[xb + 1]) ++xb;
-      while (r >= rs[rb + 1]) ++rb;
+      const auto [xb, rb] = band(mesh.cx[i], std::hypot(mesh.cy[i], mesh.cz[i]));
       aspect[xb][rb] += lateral[i] / std::max(frontal[i], 1e-300);
       ++cells[xb][rb];
     }
