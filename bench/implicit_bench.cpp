@@ -137,6 +137,71 @@ std::vector<double> last_period(const std::vector<double>& cm, int spp) {
   return {cm.end() - spp - 1, cm.end() - 1};  // samples t = (P−1)T .. PT − T/spp
 }
 
+// Index k of the band [edges[k], edges[k+1]) that holds v (the last band also takes what
+// lies beyond its upper edge); edges ascending.
+template <std::size_t N>
+int band_of(double v, const double (&edges)[N]) {
+  int k = 0;
+  while (k < static_cast<int>(N) - 2 && v >= edges[k + 1]) ++k;
+  return k;
+}
+
+// --sweep-alignment: how the cell order follows the free stream, and the cells' aspect, by
+// x band and radius (docs/fast_paths.md, the level-2 Newton–Krylov stall).
+void print_sweep_alignment(const solver::FvMesh& mesh) {
+  // Share of the streamwise interior faces (|n_x| > 0.7) whose upstream cell comes first in
+  // the cell order: the forward Gauss-Seidel half-sweep carries a supersonic disturbance
+  // across those in one pass, the others only in the backward one.
+  const double xs[] = {-1e9, 0.0, 3.0, 6.0, 9.0, 10.0, 11.0, 13.0, 16.0, 20.0, 30.0, 50.0, 70.0, 1e9};
+  const double rs[] = {0.0, 0.6, 1.5, 4.0, 1e9};
+  const auto band = [&](double x, double r) { return std::pair{band_of(x, xs), band_of(r, rs)}; };
+  const auto area = [&](std::size_t f) { return std::hypot(mesh.sx[f], mesh.sy[f], mesh.sz[f]); };
+  long aligned[13][4] = {}, faces[13][4] = {};
+  for (index_t f = 0; f < mesh.n_interior_faces; ++f) {
+    const std::size_t i = static_cast<std::size_t>(f);
+    if (!(std::abs(mesh.sx[i]) > 0.7 * area(i))) continue;
+    const std::size_t p = static_cast<std::size_t>(mesh.owner[i]), n = static_cast<std::size_t>(mesh.neighbour[i]);
+    const std::size_t first = std::min(p, n), second = std::max(p, n);
+    const auto [xb, rb] = band(0.5 * (mesh.cx[p] + mesh.cx[n]), std::hypot(0.5 * (mesh.cy[p] + mesh.cy[n]), 0.5 * (mesh.cz[p] + mesh.cz[n])));
+    ++faces[xb][rb];
+    if (mesh.cx[first] < mesh.cx[second]) ++aligned[xb][rb];
+  }
+  std::printf("  streamwise faces whose upstream cell comes first (%%, faces), x band by radius r:\n");
+  for (int xb = 0; xb < 13; ++xb) {
+    std::printf("  [%6.0f, %6.0f)", xs[xb], xs[xb + 1]);
+    for (int rb = 0; rb < 4; ++rb)
+      std::printf(" | %5.1f %8ld", faces[xb][rb] ? 100.0 * double(aligned[xb][rb]) / double(faces[xb][rb]) : 0.0, faces[xb][rb]);
+    std::printf("\n");
+  }
+  // Cell aspect: lateral over frontal face area (Σ|S|(1 − |n_x|) / Σ|S_x|), ≈ Δx/Δr for a
+  // wake cell, mean per band: how much more the cell couples across the stream than along it.
+  std::vector<double> lateral(static_cast<std::size_t>(mesh.n_cells), 0.0), frontal(lateral);
+  for (index_t f = 0; f < mesh.n_faces; ++f) {
+    const std::size_t i = static_cast<std::size_t>(f);
+    const double ax = std::abs(mesh.sx[i]), lat = area(i) - ax;
+    for (const index_t c : {mesh.owner[i], f < mesh.n_interior_faces ? mesh.neighbour[i] : index_t(-1)}) {
+      if (c < 0) continue;
+      lateral[static_cast<std::size_t>(c)] += lat;
+      frontal[static_cast<std::size_t>(c)] += ax;
+    }
+  }
+  double aspect[13][4] = {};
+  long cells[13][4] = {};
+  for (index_t c = 0; c < mesh.n_cells; ++c) {
+    const std::size_t i = static_cast<std::size_t>(c);
+    const auto [xb, rb] = band(mesh.cx[i], std::hypot(mesh.cy[i], mesh.cz[i]));
+    aspect[xb][rb] += lateral[i] / std::max(frontal[i], 1e-300);
+    ++cells[xb][rb];
+  }
+  std::printf("  mean lateral / frontal face area of the cells (cells), x band by radius r:\n");
+  for (int xb = 0; xb < 13; ++xb) {
+    std::printf("  [%6.0f, %6.0f)", xs[xb], xs[xb + 1]);
+    for (int rb = 0; rb < 4; ++rb)
+      std::printf(" | %7.1f %8ld", cells[xb][rb] ? aspect[xb][rb] / double(cells[xb][rb]) : 0.0, cells[xb][rb]);
+    std::printf("\n");
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -235,62 +300,7 @@ int main(int argc, char** argv) {
               o.level, mesh.n_cells, mesh_s, o.mach, o.cg, solver::max_threads(),
               std::string(solver::time_scheme_name(o.scheme)).c_str(), o.cfl);
   if (o.sweep_alignment) {
-    // Share of the streamwise interior faces (|n_x| > 0.7) whose upstream cell comes first in
-    // the cell order: the forward Gauss-Seidel half-sweep carries a supersonic disturbance
-    // across those in one pass, the others only in the backward one.
-    const double xs[] = {-1e9, 0.0, 3.0, 6.0, 9.0, 10.0, 11.0, 13.0, 16.0, 20.0, 30.0, 50.0, 70.0, 1e9};
-    const double rs[] = {0.0, 0.6, 1.5, 4.0, 1e9};
-    const auto band = [&](double x, double r) {  // (x band, r band) of a point
-      int xb = 0, rb = 0;
-      while (x >= xs[xb + 1]) ++xb;
-      while (r >= rs[rb + 1]) ++rb;
-      return std::pair{xb, rb};
-    };
-    const auto area = [&](std::size_t f) { return std::hypot(mesh.sx[f], mesh.sy[f], mesh.sz[f]); };
-    long aligned[13][4] = {}, faces[13][4] = {};
-    for (index_t f = 0; f < mesh.n_interior_faces; ++f) {
-      const std::size_t i = static_cast<std::size_t>(f);
-      if (!(std::abs(mesh.sx[i]) > 0.7 * area(i))) continue;
-      const std::size_t p = static_cast<std::size_t>(mesh.owner[i]), n = static_cast<std::size_t>(mesh.neighbour[i]);
-      const std::size_t first = std::min(p, n), second = std::max(p, n);
-      const auto [xb, rb] = band(0.5 * (mesh.cx[p] + mesh.cx[n]), std::hypot(0.5 * (mesh.cy[p] + mesh.cy[n]), 0.5 * (mesh.cz[p] + mesh.cz[n])));
-      ++faces[xb][rb];
-      if (mesh.cx[first] < mesh.cx[second]) ++aligned[xb][rb];
-    }
-    std::printf("  streamwise faces whose upstream cell comes first (%%, faces), x band by radius r:\n");
-    for (int xb = 0; xb < 13; ++xb) {
-      std::printf("  [%6.0f, %6.0f)", xs[xb], xs[xb + 1]);
-      for (int rb = 0; rb < 4; ++rb)
-        std::printf(" | %5.1f %8ld", faces[xb][rb] ? 100.0 * double(aligned[xb][rb]) / double(faces[xb][rb]) : 0.0, faces[xb][rb]);
-      std::printf("\n");
-    }
-    // Cell aspect: lateral over frontal face area (Σ|S|(1 − |n_x|) / Σ|S_x|), ≈ Δx/Δr for a
-    // wake cell, mean per band: how much more the cell couples across the stream than along it.
-    std::vector<double> lateral(static_cast<std::size_t>(mesh.n_cells), 0.0), frontal(lateral);
-    for (index_t f = 0; f < mesh.n_faces; ++f) {
-      const std::size_t i = static_cast<std::size_t>(f);
-      const double ax = std::abs(mesh.sx[i]), lat = area(i) - ax;
-      for (const index_t c : {mesh.owner[i], f < mesh.n_interior_faces ? mesh.neighbour[i] : index_t(-1)}) {
-        if (c < 0) continue;
-        lateral[static_cast<std::size_t>(c)] += lat;
-        frontal[static_cast<std::size_t>(c)] += ax;
-      }
-    }
-    double aspect[13][4] = {};
-    long cells[13][4] = {};
-    for (index_t c = 0; c < mesh.n_cells; ++c) {
-      const std::size_t i = static_cast<std::size_t>(c);
-      const auto [xb, rb] = band(mesh.cx[i], std::hypot(mesh.cy[i], mesh.cz[i]));
-      aspect[xb][rb] += lateral[i] / std::max(frontal[i], 1e-300);
-      ++cells[xb][rb];
-    }
-    std::printf("  mean lateral / frontal face area of the cells (cells), x band by radius r:\n");
-    for (int xb = 0; xb < 13; ++xb) {
-      std::printf("  [%6.0f, %6.0f)", xs[xb], xs[xb + 1]);
-      for (int rb = 0; rb < 4; ++rb)
-        std::printf(" | %7.1f %8ld", cells[xb][rb] ? aspect[xb][rb] / double(cells[xb][rb]) : 0.0, cells[xb][rb]);
-      std::printf("\n");
-    }
+    print_sweep_alignment(mesh);
     return 0;
   }
   State steady = solver::uniform_state(mesh.n_cells, fs.inertial(), fs.gas);
@@ -322,10 +332,7 @@ int main(int argc, char** argv) {
     for (index_t c = 0; c < mesh.n_cells; ++c) {
       const std::size_t i = static_cast<std::size_t>(c);
       const double x = mesh.cx[i], r = std::hypot(mesh.cy[i], mesh.cz[i]), q = d.rho[i] * d.rho[i];
-      int a = 0, b = 0;
-      while (a < 8 && x >= xs[a + 1]) ++a;
-      while (b < 3 && r >= rs[b + 1]) ++b;
-      share[a][b] += q, total += q;
+      share[band_of(x, xs)][band_of(r, rs)] += q, total += q;
     }
     std::printf("  share of the squared density residual (%%), x band (D from the nose) by radius r:\n"
                 "      x band     | r<0.6 | 0.6-1.5 | 1.5-4 | >4\n");
@@ -342,8 +349,7 @@ int main(int argc, char** argv) {
       const std::size_t i = static_cast<std::size_t>(c);
       const double x = mesh.cx[i], r = std::hypot(mesh.cy[i], mesh.cz[i]);
       if (r >= 0.6 || x < wx[0]) continue;
-      int a = 0;
-      while (a < nw - 1 && x >= wx[a + 1]) ++a;
+      const int a = band_of(x, wx);
       const solver::Primitive q = steady.primitive(c, fs.gas);
       const double speed = std::sqrt(q.u * q.u + q.v * q.v + q.w * q.w);
       wshare[a] += d.rho[i] * d.rho[i];
