@@ -13,7 +13,7 @@
 //                  [--freeze-at-iteration N] [--newton-krylov VECTORS] [--newton-krylov-after N]
 //                  [--newton-krylov-drop R] [--krylov-forcing F] [--krylov-perturbation E]
 //                  [--explicit-from-time-spectral PERIODS]
-//                  [--watch-own-loads] [--sweep-alignment] [--downstream-length L]
+//                  [--watch-own-loads] [--sweep-alignment] [--downstream-length L] [--wake-max-spacing S]
 //
 // The Basic Finner mesh of level L is built in memory by the mesher (dynstab::mesher).
 // Every method starts from the same implicit steady state at α = 0 (timed separately).
@@ -85,6 +85,7 @@ struct Options {
   solver::Scheme scheme_space;  // flux and limiter (solver defaults)
   bool residual_map = false;  // print where the steady result's density residual is
   double downstream_length = 0.0;  // mesher's nose-to-outlet length, D (0: its default)
+  double wake_max_spacing = -1.0;  // mesher's largest wake spacing, D (< 0: its default)
   bool sweep_alignment = false;  // print how the cell order follows the free stream, then stop
   bool watch_own_loads = false;  // time-spectral/rotating frame: converged when CN, Cm / Cl alone are steady
   int explicit_steady = 0;  // > 0: also converge the steady start by explicit LTS, at most this many steps
@@ -217,6 +218,7 @@ int main(int argc, char** argv) {
     const std::string a = argv[i];
     if (a == "--level") o.level = std::atoi(next());
     else if (a == "--downstream-length") o.downstream_length = std::atof(next());
+    else if (a == "--wake-max-spacing") o.wake_max_spacing = std::atof(next());
     else if (a == "--mach") o.mach = std::atof(next());
     else if (a == "--k") o.k = std::atof(next());
     else if (a == "--amplitude-deg") o.amplitude_deg = std::atof(next());
@@ -290,6 +292,7 @@ int main(int argc, char** argv) {
   mesher::MeshConfig mc;
   mc.level = o.level;
   if (o.downstream_length > 0.0) mc.downstream_length = o.downstream_length;
+  if (o.wake_max_spacing >= 0.0) mc.wake_max_spacing = o.wake_max_spacing;
   const solver::FvMesh mesh = solver::build_fv_mesh(mesher::build_mesh(geo, mc).mesh);
   const double mesh_s = since(t0);
   const solver::FreeStream fs{o.mach, solver::Gas{1.4}};

@@ -34,6 +34,7 @@ MeshConfig MeshConfig::from_section(Section s) {
   c.fin_surface_spacing = s.number("fin_surface_spacing", c.fin_surface_spacing, Bounds::positive());
   c.base_spacing = s.number("base_spacing", c.base_spacing, Bounds::positive());
   c.body_max_spacing = s.number("body_max_spacing", c.body_max_spacing, Bounds::positive());
+  c.wake_max_spacing = s.number("wake_max_spacing", c.wake_max_spacing, Bounds::non_negative());
   c.azimuthal_cells = static_cast<int>(s.integer("azimuthal_cells", c.azimuthal_cells, Bounds::closed(8, 4096)));
   c.fin_thickness_cells = static_cast<int>(s.integer("fin_thickness_cells", c.fin_thickness_cells, Bounds::closed(1, 64)));
   c.polymesh = s.boolean("polymesh", c.polymesh);
@@ -66,6 +67,9 @@ void MeshConfig::validate(const std::string& where, const geometry::GeometryConf
   if (!(body_max_spacing >= std::max({junction_spacing, fin_le_spacing, fin_te_spacing, base_spacing})))
     fail(where, "body_max_spacing", body_max_spacing,
          "a largest body spacing >= junction_spacing, fin_le_spacing, fin_te_spacing and base_spacing");
+  if (!(wake_max_spacing == 0.0 || wake_max_spacing >= max_growth * base_spacing) || !std::isfinite(wake_max_spacing))
+    fail(where, "wake_max_spacing", wake_max_spacing,
+         "0 (no cap) or a largest wake spacing >= max_growth x base_spacing = " + num(max_growth * base_spacing) + " D");
   if (azimuthal_cells < 8) fail(where, "azimuthal_cells", azimuthal_cells, "an integer >= 8");
   if (fin_thickness_cells < 1) fail(where, "fin_thickness_cells", fin_thickness_cells, "an integer >= 1");
   if (g.fin_count > 0 && !(g.fin_le_radius > 0))
@@ -100,6 +104,7 @@ std::string MeshConfig::canonical() const {
   put("fin_surface_spacing", fin_surface_spacing);
   put("base_spacing", base_spacing);
   put("body_max_spacing", body_max_spacing);
+  if (wake_max_spacing > 0) put("wake_max_spacing", wake_max_spacing);  // absent when off: older hashes hold
   put("azimuthal_cells", azimuthal_cells);
   put("fin_thickness_cells", fin_thickness_cells);
   s += std::string("polymesh=") + (polymesh ? "true" : "false") + "\n";

@@ -132,7 +132,25 @@ Design make_design(const geometry::Shape& shape, const MeshConfig& c) {
          "base_spacing", c.body_max_spacing, d.cylinder, d.u_cylinder);
     edge("far field above the body", d.r_far - d.r_body, r0, "wall_spacing", 0.0, "", 0.0, d.outer, d.u_outer);
   }
-  edge("wake (base to outlet)", d.x_out - d.x_base, base_station, "base_spacing", 0.0, "", 0.0, d.wake, d.u_wake);
+  // The wake grows from the base spacing at max_growth; with mesh.wake_max_spacing it grows
+  // to that spacing and stays uniform to the outlet. Without the cap its last cells are
+  // ~Δx/Δr ≈ 1 000 times longer than the base's radial spacing they keep (docs/fast_paths.md,
+  // "Newton–Krylov on levels 0, 1 and 2"): well posed, but slow for the implicit solvers.
+  d.x_wake_cap = d.x_out;
+  if (c.wake_max_spacing > 0) {
+    double grown = 0.0;  // length of the geometric growth from the base spacing to the cap
+    for (double s = base_station; s < c.wake_max_spacing; s *= gmax) grown += s;
+    grown *= 1.25;  // room for the two-sided distribution within max_growth
+    if (d.x_base + grown + 2.0 * c.wake_max_spacing < d.x_out) d.x_wake_cap = d.x_base + grown;
+  }
+  if (d.x_wake_cap < d.x_out) {
+    edge("wake (base to where it reaches wake_max_spacing)", d.x_wake_cap - d.x_base, base_station, "base_spacing",
+         c.wake_max_spacing, "wake_max_spacing", 0.0, d.wake, d.u_wake);
+    edge("far wake (uniform to the outlet)", d.x_out - d.x_wake_cap, 0.0, "", 0.0, "", c.wake_max_spacing, d.far_wake,
+         d.u_far_wake);
+  } else {
+    edge("wake (base to outlet)", d.x_out - d.x_base, base_station, "base_spacing", 0.0, "", 0.0, d.wake, d.u_wake);
+  }
   edge("base (axis to base corner)", d.r_body, 0.0, "", r0, "wall_spacing", 0.0, d.core, d.u_core);
 
   // Azimuthal counts.
@@ -199,7 +217,8 @@ MeridionalGrid build_meridional(const geometry::Shape& shape, const Design& d, i
   } else {
     rs = stations(d.outer, f * d.u_outer, d.r_body, d.r_far);
   }
-  const std::vector<double> xw = stations(d.wake, f * d.u_wake, d.x_base, d.x_out);
+  std::vector<double> xw = stations(d.wake, f * d.u_wake, d.x_base, d.x_wake_cap);
+  if (d.u_far_wake > 0) xw = join(xw, stations(d.far_wake, f * d.u_far_wake, d.x_wake_cap, d.x_out));
   const std::vector<double> rc = stations(d.core, f * d.u_core, 0.0, d.r_body);
 
   // Largest neighbour ratio along every grid line family, across block joins too.

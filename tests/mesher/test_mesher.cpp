@@ -4,12 +4,14 @@
 // nested levels, rejected parameters.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
 #include <numbers>
 #include <set>
 #include <tuple>
+#include <vector>
 
 #include "dynstab/case_file.hpp"
 #include "dynstab/geometry.hpp"
@@ -266,6 +268,55 @@ TEST(Mesher, LinesGrowByAtMostMaxGrowthFromTheDesignLevelOn) {
   EXPECT_LE(b2.max_line_growth, c.max_growth * (1 + 1e-9));
 }
 
+// mesh.wake_max_spacing: the wake grows from the base spacing to the cap and stays uniform to
+// the outlet (the cap is at the design level; level L's cells are (design_level + 1)/(L + 1)
+// times longer); nothing ahead of the base moves and the outlet stays where it was.
+TEST(Mesher, TheWakeCapBoundsTheWakeCellsAndLeavesTheMeshAheadOfTheBaseAlone) {
+  const MeshBuild& free = plus_level0();
+  MeshConfig c;
+  c.level = 0;
+  c.wake_max_spacing = 1.0;
+  const MeshBuild capped = build_mesh(GeometryConfig{}, c);
+  const double x_base = GeometryConfig{}.length;
+  auto axis_stations_behind_base = [&](const MeshBuild& b) {
+    std::set<long long> keys;
+    for (std::size_t i = 0; i < b.mesh.x.size(); ++i)
+      if (b.mesh.y[i] == 0.0 && b.mesh.z[i] == 0.0 && b.mesh.x[i] >= x_base - 1e-9) keys.insert(std::llround(b.mesh.x[i] * 1e9));
+    std::vector<double> xs;
+    for (long long k : keys) xs.push_back(static_cast<double>(k) * 1e-9);
+    return xs;
+  };
+  const std::vector<double> xf = axis_stations_behind_base(free), xc = axis_stations_behind_base(capped);
+  ASSERT_GE(xf.size(), 3u);
+  ASSERT_GT(xc.size(), xf.size());
+  EXPECT_NEAR(xc.front(), x_base, 1e-9);
+  EXPECT_NEAR(xc.back(), xf.back(), 1e-9);  // the outlet
+  auto largest_step = [](const std::vector<double>& xs) {
+    double big = 0.0;
+    for (std::size_t i = 1; i < xs.size(); ++i) big = std::max(big, xs[i] - xs[i - 1]);
+    return big;
+  };
+  const double scale = double(design_level + 1) / double(c.level + 1);
+  EXPECT_LE(largest_step(xc), scale * c.wake_max_spacing * (1 + 1e-9));
+  EXPECT_GT(largest_step(xf), 2.0 * scale * c.wake_max_spacing);  // the cap is active here
+  const double first_ratio = (xc[1] - xc[0]) / (xf[1] - xf[0]);  // both start at the base spacing
+  EXPECT_GT(first_ratio, 1.0 / (c.max_growth * c.max_growth));
+  EXPECT_LT(first_ratio, c.max_growth * c.max_growth);
+  // Ahead of the base the nodes are the same.
+  auto nodes_ahead = [&](const MeshBuild& b) {
+    std::set<std::tuple<long long, long long, long long>> keys;
+    for (std::size_t i = 0; i < b.mesh.x.size(); ++i)
+      if (b.mesh.x[i] < x_base - 1e-9)
+        keys.insert({std::llround(b.mesh.x[i] * 1e9), std::llround(b.mesh.y[i] * 1e9), std::llround(b.mesh.z[i] * 1e9)});
+    return keys;
+  };
+  EXPECT_TRUE(nodes_ahead(capped) == nodes_ahead(free));
+  // Off by default, and then absent from the canonical text (older mesh hashes hold).
+  EXPECT_EQ(MeshConfig{}.wake_max_spacing, 0.0);
+  EXPECT_EQ(MeshConfig{}.canonical().find("wake_max_spacing"), std::string::npos);
+  EXPECT_NE(c.canonical().find("wake_max_spacing=1"), std::string::npos);
+}
+
 TEST(Mesher, AnInvalidCellIsReportedWithItsBlockAndIndex) {
   MeshBuild b = mesh_at(0);
   // Invert cell 100 by swapping its two quads (bottom and top faces).
@@ -303,6 +354,7 @@ TEST(Mesher, ParametersThatCannotMakeAMeshAreRejectedByName) {
       {"[mesh]\nnose_tip_spacing = 5.0\n", "mesh.nose_tip_spacing"},
       {"[mesh]\nlevel = 9\n", "mesh.level"},
       {"[mesh]\nmax_growth = 1.0\n", "mesh.max_growth"},
+      {"[mesh]\nwake_max_spacing = 0.01\n", "mesh.wake_max_spacing"},
       {"[mesh]\nspacing = 0.1\n", "mesh.spacing"},
       {"[geometry]\nfin_le_radius = 0.0\n", "geometry.fin_le_radius"},
   };

@@ -58,6 +58,7 @@ struct MeshConfig {
   double fin_surface_spacing = 0.02;  // first cell normal to the fin faces (azimuthal)
   double base_spacing = 0.02;         // along x behind the base
   double body_max_spacing = 0.35;     // largest cell along the body
+  double wake_max_spacing = 0.0;      // largest cell along x in the wake (0: no cap, growth to the outlet)
   int azimuthal_cells = 144;          // at least this many cells around the axis
   int fin_thickness_cells = 3;        // cells across each fin's gap
   bool polymesh = false;              // also write constant/polyMesh
