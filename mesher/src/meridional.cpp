@@ -132,24 +132,31 @@ Design make_design(const geometry::Shape& shape, const MeshConfig& c) {
          "base_spacing", c.body_max_spacing, d.cylinder, d.u_cylinder);
     edge("far field above the body", d.r_far - d.r_body, r0, "wall_spacing", 0.0, "", 0.0, d.outer, d.u_outer);
   }
-  // The wake grows from the base spacing at max_growth; with mesh.wake_max_spacing it grows
-  // to that spacing and stays uniform to the outlet. Without the cap its last cells are
-  // ~Δx/Δr ≈ 1 000 times longer than the base's radial spacing they keep (docs/fast_paths.md,
-  // "Newton–Krylov on levels 0, 1 and 2"): well posed, but slow for the implicit solvers.
+  // The wake grows from the base spacing at max_growth to the outlet. With
+  // mesh.wake_max_spacing its stations are kept up to the last level-0 station whose design
+  // cell is within the cap (so the near wake is the uncapped one at every level, and levels
+  // stay nested), then uniform to the outlet at a spacing ≤ the cap and ≤ max_growth times
+  // the last kept cell. Uncapped, the last cells are ~1 000 times longer than the base's
+  // radial spacing they keep (docs/fast_paths.md, "Newton–Krylov on levels 0, 1 and 2"):
+  // well posed, but slow for the implicit solvers.
+  edge("wake (base to outlet)", d.x_out - d.x_base, base_station, "base_spacing", 0.0, "", 0.0, d.wake, d.u_wake);
+  d.u_near_wake = d.u_wake;
   d.x_wake_cap = d.x_out;
   if (c.wake_max_spacing > 0) {
-    double grown = 0.0;  // length of the geometric growth from the base spacing to the cap
-    for (double s = base_station; s < c.wake_max_spacing; s *= gmax) grown += s;
-    grown *= 1.25;  // room for the two-sided distribution within max_growth
-    if (d.x_base + grown + 2.0 * c.wake_max_spacing < d.x_out) d.x_wake_cap = d.x_base + grown;
-  }
-  if (d.x_wake_cap < d.x_out) {
-    edge("wake (base to where it reaches wake_max_spacing)", d.x_wake_cap - d.x_base, base_station, "base_spacing",
-         c.wake_max_spacing, "wake_max_spacing", 0.0, d.wake, d.u_wake);
-    edge("far wake (uniform to the outlet)", d.x_out - d.x_wake_cap, 0.0, "", 0.0, "", c.wake_max_spacing, d.far_wake,
-         d.u_far_wake);
-  } else {
-    edge("wake (base to outlet)", d.x_out - d.x_base, base_station, "base_spacing", 0.0, "", 0.0, d.wake, d.u_wake);
+    const std::vector<double> p = d.wake.sample(F * d.u_wake);
+    auto cell = [&](int k) { return p[static_cast<std::size_t>(k) + 1] - p[static_cast<std::size_t>(k)]; };
+    int m = 0;  // level-0 cells kept: their last design cell within the cap
+    while (m < d.u_wake && cell(F * (m + 1) - 1) <= c.wake_max_spacing) ++m;
+    if (m < 1)
+      throw InputError("mesh.wake_max_spacing = " + num(c.wake_max_spacing) + " D is smaller than the first wake cells behind the base (" +
+                       num(cell(F - 1)) + " D); expected a larger cap or 0 (no cap)");
+    if (m < d.u_wake) {
+      d.u_near_wake = m;
+      d.x_wake_cap = d.x_base + p[static_cast<std::size_t>(F * m)];
+      const double target = std::min(c.wake_max_spacing, gmax * cell(F * m - 1));
+      d.u_far_wake = static_cast<int>(std::ceil((d.x_out - d.x_wake_cap) / (F * target) - 1e-9));
+      d.far_wake = make_uniform(d.x_out - d.x_wake_cap);
+    }
   }
   edge("base (axis to base corner)", d.r_body, 0.0, "", r0, "wall_spacing", 0.0, d.core, d.u_core);
 
@@ -217,8 +224,12 @@ MeridionalGrid build_meridional(const geometry::Shape& shape, const Design& d, i
   } else {
     rs = stations(d.outer, f * d.u_outer, d.r_body, d.r_far);
   }
-  std::vector<double> xw = stations(d.wake, f * d.u_wake, d.x_base, d.x_wake_cap);
-  if (d.u_far_wake > 0) xw = join(xw, stations(d.far_wake, f * d.u_far_wake, d.x_wake_cap, d.x_out));
+  std::vector<double> xw = stations(d.wake, f * d.u_wake, d.x_base, d.x_out);
+  if (d.u_far_wake > 0) {  // the uncapped stations to the cap, then uniform (make_design)
+    xw.resize(static_cast<std::size_t>(f * d.u_near_wake) + 1);
+    xw.back() = d.x_wake_cap;
+    xw = join(xw, stations(d.far_wake, f * d.u_far_wake, d.x_wake_cap, d.x_out));
+  }
   const std::vector<double> rc = stations(d.core, f * d.u_core, 0.0, d.r_body);
 
   // Largest neighbour ratio along every grid line family, across block joins too.

@@ -21,12 +21,15 @@ struct Design {
   bool fins = false;
   // stations (D)
   double x_tip = 0, x_junction = 0, x_front = 0, x_te = 0, x_base = 0, x_out = 0;
-  double x_wake_cap = 0;  // where the wake's growth reaches mesh.wake_max_spacing (= x_out: no cap)
+  // mesh.wake_max_spacing: the first u_near_wake level-0 cells of `wake` reach x_wake_cap,
+  // far_wake (u_far_wake cells, uniform) goes on to the outlet; no cap: u_near_wake = u_wake,
+  // x_wake_cap = x_out, u_far_wake = 0.
+  double x_wake_cap = 0;
   double r_body = 0.5, r_tip = 0, r_far = 0;
   double nose_wall_length = 0, farfield_length = 0;
   // edges
   Distribution nose_wall, nose_farfield, cylinder, fin, aft, wake, far_wake, span, outer, core;
-  int u_nose = 0, u_cylinder = 0, u_fin = 0, u_aft = 0, u_wake = 0, u_far_wake = 0, u_span = 0, u_outer = 0, u_core = 0;
+  int u_nose = 0, u_cylinder = 0, u_fin = 0, u_aft = 0, u_wake = 0, u_near_wake = 0, u_far_wake = 0, u_span = 0, u_outer = 0, u_core = 0;
   // azimuthal (level-0 counts)
   int u_gap = 0;     // cells across a fin gap
   int u_sector = 0;  // cells between two fins (fins) or around the axis (no fins)

@@ -268,9 +268,10 @@ TEST(Mesher, LinesGrowByAtMostMaxGrowthFromTheDesignLevelOn) {
   EXPECT_LE(b2.max_line_growth, c.max_growth * (1 + 1e-9));
 }
 
-// mesh.wake_max_spacing: the wake grows from the base spacing to the cap and stays uniform to
-// the outlet (the cap is at the design level; level L's cells are (design_level + 1)/(L + 1)
-// times longer); nothing ahead of the base moves and the outlet stays where it was.
+// mesh.wake_max_spacing: the wake keeps its stations from the base until its cells reach the
+// cap and is uniform from there to the outlet (the cap is at the design level; level L's
+// cells are (design_level + 1)/(L + 1) times longer); nothing ahead of that moves and the
+// outlet stays where it was.
 TEST(Mesher, TheWakeCapBoundsTheWakeCellsAndLeavesTheMeshAheadOfTheBaseAlone) {
   const MeshBuild& free = plus_level0();
   MeshConfig c;
@@ -299,9 +300,13 @@ TEST(Mesher, TheWakeCapBoundsTheWakeCellsAndLeavesTheMeshAheadOfTheBaseAlone) {
   const double scale = double(design_level + 1) / double(c.level + 1);
   EXPECT_LE(largest_step(xc), scale * c.wake_max_spacing * (1 + 1e-9));
   EXPECT_GT(largest_step(xf), 2.0 * scale * c.wake_max_spacing);  // the cap is active here
-  const double first_ratio = (xc[1] - xc[0]) / (xf[1] - xf[0]);  // both start at the base spacing
-  EXPECT_GT(first_ratio, 1.0 / (c.max_growth * c.max_growth));
-  EXPECT_LT(first_ratio, c.max_growth * c.max_growth);
+  // The near wake is the uncapped one, the rest uniform.
+  std::size_t same = 0;
+  while (same < xf.size() && std::abs(xc[same] - xf[same]) < 1e-9) ++same;
+  ASSERT_GE(same, 3u);
+  ASSERT_LT(same, xc.size() - 2);
+  const double h = xc[same] - xc[same - 1];
+  for (std::size_t i = same; i < xc.size(); ++i) EXPECT_NEAR(xc[i] - xc[i - 1], h, 1e-9 * h) << i;
   // Ahead of the base the nodes are the same.
   auto nodes_ahead = [&](const MeshBuild& b) {
     std::set<std::tuple<long long, long long, long long>> keys;
