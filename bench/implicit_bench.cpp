@@ -422,6 +422,9 @@ int main(int argc, char** argv) {
       integrator.step(u, k * dt, solver::StepSize{dt, {}}, dudt, rhs);
       if ((k + 1) % sample_every == 0)
         samples.push_back(solver::integrate_loads(mesh, u, fs, ref).total.coefficients[static_cast<std::size_t>(coefficient)]);
+      if (o.verbose && (k + 1) % 1000 == 0)  // a long run's progress, and its history if it is cut short
+        std::printf("    explicit step %ld of %ld, t %.4f, coefficient %.8f, %.0f CPU s\n", k + 1, run, (k + 1) * dt,
+                    samples.back(), cpu_seconds() - c1);
     }
     row.seconds = since(t1) * double(n_steps) / double(run);
     row.cpu = (cpu_seconds() - c1) * double(n_steps) / double(run);
