@@ -418,11 +418,20 @@ int main(int argc, char** argv) {
     const auto t1 = Clock::now();
     const double c1 = cpu_seconds();
     for (long k = 0; k < run; ++k) {
-      rhs(u, k * dt, dudt);
-      integrator.step(u, k * dt, solver::StepSize{dt, {}}, dudt, rhs);
+      try {
+        rhs(u, k * dt, dudt);
+        integrator.step(u, k * dt, solver::StepSize{dt, {}}, dudt, rhs);
+      } catch (const solver::BadStateError& e) {  // where and when, for the log
+        index_t c = 0;
+        while (c < mesh.n_cells && mesh.cell_from_mesh[static_cast<std::size_t>(c)] != e.cell) ++c;
+        const std::size_t i = static_cast<std::size_t>(std::min(c, mesh.n_cells - 1));
+        std::printf("  explicit run failed at step %ld of %ld (t %.5f): %s; cell at x %.4f, r %.4f D\n", k + 1, run,
+                    (k + 1) * dt, e.what(), mesh.cx[i], std::hypot(mesh.cy[i], mesh.cz[i]));
+        throw;
+      }
       if ((k + 1) % sample_every == 0)
         samples.push_back(solver::integrate_loads(mesh, u, fs, ref).total.coefficients[static_cast<std::size_t>(coefficient)]);
-      if (o.verbose && (k + 1) % 1000 == 0)  // a long run's progress, and its history if it is cut short
+      if (o.verbose && (k + 1) % (k < 1000 ? 100 : 1000) == 0)  // a long run's progress, and its history if it is cut short
         std::printf("    explicit step %ld of %ld, t %.4f, coefficient %.8f, %.0f CPU s\n", k + 1, run, (k + 1) * dt,
                     samples.back(), cpu_seconds() - c1);
     }
