@@ -122,7 +122,7 @@ PipelineResult Pipeline::execute(int jobs, int threads, const std::set<std::stri
           std::unique_lock<std::mutex> ex(exclusive_mu, std::defer_lock);
           if (t.exclusive) ex.lock();
           fs::create_directories(t.dir);
-          t.action(TaskContext{t, threads_per_task});
+          t.action(TaskContext{t, threads_per_task, decisions[i].inputs_hash});
           for (const auto& o : t.outputs)
             if (!fs::exists(t.dir / o)) throw CheckError("stage did not write " + o);
           Manifest m;

@@ -25,6 +25,7 @@ struct Task;
 struct TaskContext {
   const Task& task;
   int threads = 1;  // OpenMP threads this task may use
+  std::string inputs_hash;  // of its parameters and upstream results (a checkpoint's tag)
 };
 
 struct Task {

@@ -112,6 +112,10 @@ Task motion_task(const Case& c, const StageFolders& folders, const motion::Motio
     out.solution_cgns = ctx.task.dir / solver::solution_file;
     out.mesh = &um;
     out.dimensional = flow.dimensional(diameter_m);
+    // Restart after an interruption: a rerun of this very task (same inputs hash) continues.
+    out.checkpoint = ctx.task.dir / motion_checkpoint_file;
+    out.checkpoint_tag = ctx.inputs_hash;
+    s.checkpoint_interval_s = 60.0 * config.checkpoint_minutes;
 
     const std::string method = std::string(implicit::method_name(config.method));
     const std::string type = std::string(motion::motion_type_name(config.type()));
@@ -139,13 +143,14 @@ Task motion_task(const Case& c, const StageFolders& folders, const motion::Motio
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       return done > 0.0 ? wall / done * (total - done) : 0.0;
     };
+    long first_step = 0;  // > 0 after a resume: the rate counts this process's steps
     const auto on_step = [&](const motion::StepRecord& r) {
       if (n_steps == 0 || r.step % every != 0 || r.step == 0) return;
       const auto& k = r.loads->total.coefficients;
       std::printf("  step %7ld  t %9.4f  alpha %7.3f  phi %8.3f  CN %9.5f  Cm %9.5f  Cl %10.6f", r.step, r.time,
                   r.attitude->alpha * rad_to_deg, r.attitude->phi * rad_to_deg, k[2], k[4], k[3]);
       if (r.inner_iterations > 0) std::printf("  inner %2d", r.inner_iterations);
-      std::printf("  (%.0f s left)\n", left(double(r.step), double(n_steps)));
+      std::printf("  (%.0f s left)\n", left(double(r.step - first_step), double(n_steps - first_step)));
       std::fflush(stdout);
     };
     const auto on_iteration = [&](const motion::IterationRecord& r) {
@@ -158,7 +163,17 @@ Task motion_task(const Case& c, const StageFolders& folders, const motion::Motio
                   left(double(r.iteration), double(r.max_iterations)));
       std::fflush(stdout);
     };
-    const motion::RunStats stats = motion::run_motion(motion, residual, u, ref, s, out, on_step, on_iteration);
+    bool first_record = true;
+    const auto on_step_told = [&](const motion::StepRecord& r) {
+      if (first_record && r.step > 0) {  // a fresh run records step 0 first, a resumed one the step after its checkpoint
+        first_step = r.step - 1;
+        std::printf("motion %s: resumed from its checkpoint at step %ld\n", name.c_str(), first_step);
+      }
+      first_record = false;
+      on_step(r);
+    };
+    const motion::RunStats stats = motion::run_motion(motion, residual, u, ref, s, out, on_step_told, on_iteration);
+    if (!stats.resume_note.empty()) std::printf("motion %s: %s\n", name.c_str(), stats.resume_note.c_str());
     if (config.method == implicit::Method::explicit_time || config.method == implicit::Method::dual_time) {
       std::printf("motion %s: %s (%s, %ld steps, %.1f s, %.3f us per cell and step, largest Courant number %.3f",
                   name.c_str(), out.forces_csv.c_str(), method.c_str(), stats.steps, stats.wall_s,

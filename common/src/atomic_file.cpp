@@ -46,13 +46,22 @@ void write_file_atomic(const fs::path& path, std::string_view content) {
   out.commit();
 }
 
-AtomicOutput::AtomicOutput(fs::path target) : target_(std::move(target)) {
+AtomicOutput::AtomicOutput(fs::path target, Temporary kind)
+    : target_(std::move(target)), keep_temp_(kind == Temporary::resumable) {
   ensure_parent(target_);
-  temp_ = make_temp_name(target_);
+  temp_ = keep_temp_ ? resumable_temp_path(target_) : make_temp_name(target_);
+}
+
+fs::path AtomicOutput::resumable_temp_path(const fs::path& target) {
+  std::string name = ".";  // appended piecewise: GCC 12 warns falsely on "." + std::string
+  name += target.stem().string();
+  name += ".partial";
+  name += target.extension().string();
+  return target.parent_path() / name;
 }
 
 AtomicOutput::~AtomicOutput() {
-  if (!committed_) {
+  if (!committed_ && !keep_temp_) {
     std::error_code ec;
     fs::remove(temp_, ec);
   }

@@ -4,6 +4,7 @@ add_library(dynstab_motion
   src/motion.cpp
   src/solution_series.cpp
   src/run_recorder.cpp
+  src/checkpoint.cpp
   src/motion_run.cpp
   src/fast_runs.cpp)
 add_library(dynstab::motion ALIAS dynstab_motion)

@@ -11,7 +11,7 @@ dynstab_add_test(test_motion_series LABELS unit
   LIBS dynstab::motion dynstab_motion_test_meshes)
 
 dynstab_add_test(test_motion_run LABELS verification
-  SOURCES test_motion_run.cpp one_thread.cpp
+  SOURCES test_motion_run.cpp test_motion_resume.cpp one_thread.cpp
   LIBS dynstab::motion dynstab_motion_test_meshes)
 
 # Moving-mesh overhead per step vs a fixed mesh (not a test; docs/motion.md has figures).

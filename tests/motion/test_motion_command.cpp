@@ -186,4 +186,64 @@ frames = 2
   EXPECT_LT(r.rows()[0].total[3], 0.0);  // a roll at p* > 0 is damped: Cl < 0
 }
 
+namespace resume_test {
+
+std::string file_text(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+}  // namespace resume_test
+
+// Restart after an interruption: an explicit motion run killed (SIGKILL: nothing of the
+// process runs after it) once it has saved a checkpoint continues from that checkpoint when
+// the same command runs again, and writes the forces.csv of the run that was never killed.
+TEST(MotionCommand, AKilledMotionRunContinuesFromItsCheckpointWhenRunAgain) {
+  const fs::path dir = fs::path(DYNSTAB_BINARY_DIR) / "tests_out" / "motion" / "MotionCommandResume";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string exe = std::string(DYNSTAB_BINARY_DIR) + "/app/dynstab";
+  const fs::path case_file = dir / "finner.toml";
+  std::ofstream(case_file) << R"([case]
+name = "finner_resume"
+[mesh]
+level = 0
+[flow]
+mach = 1.89
+[solver]
+max_steps = 20
+threads = 1
+[motion.pitch]
+type = "harmonic_pitch"
+method = "explicit"
+amplitude_deg = 1.0
+reduced_frequency = 2.0
+periods = 0.25
+frames = 3
+checkpoint_minutes = 1e-9
+)";
+  int status = 0;
+  const fs::path whole = dir / "whole", killed = dir / "killed";
+  const std::string log = run(exe + " solve " + case_file.string() + " --out " + whole.string(), status);
+  ASSERT_EQ(status, 0) << log;
+  const std::string steps_line = log.substr(log.find("motion pitch: harmonic"));
+  // The same command, killed once its history has 40 rows past a checkpoint.
+  const fs::path folder = killed / "motion_pitch";
+  const std::string partial = (folder / (std::string(dynstab::loads::history_file) + ".partial")).string();
+  const std::string kill_it = "(" + exe + " solve " + case_file.string() + " --out " + killed.string() +
+                              " >/dev/null 2>&1 & pid=$!; for i in $(seq 600); do "
+                              "[ -f " + (folder / "checkpoint.bin").string() + " ] && [ $(wc -l < " + partial +
+                              ") -gt 40 ] && break; sleep 0.05; done; kill -9 $pid; wait $pid; true)";
+  run(kill_it, status);
+  ASSERT_TRUE(fs::exists(folder / "checkpoint.bin")) << "the run ended before it could be killed:\n" << steps_line;
+  ASSERT_FALSE(fs::exists(folder / dynstab::loads::history_file));
+  const std::string again = run(exe + " solve " + case_file.string() + " --out " + killed.string(), status);
+  ASSERT_EQ(status, 0) << again;
+  EXPECT_NE(again.find("motion pitch: resumed from its checkpoint at step "), std::string::npos) << again;
+  EXPECT_EQ(resume_test::file_text(folder / dynstab::loads::history_file),
+            resume_test::file_text(whole / "motion_pitch" / dynstab::loads::history_file));
+  EXPECT_FALSE(fs::exists(folder / "checkpoint.bin"));
+  EXPECT_TRUE(fs::exists(folder / dynstab::solver::solution_file));
+}
+
 }  // namespace

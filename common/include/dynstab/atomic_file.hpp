@@ -14,9 +14,12 @@ void write_file_atomic(const std::filesystem::path& path, std::string_view conte
 /// For writers that need a file name (CGNS, Gmsh, ...): hand them temp_path(), then
 /// commit() renames it to the target. If commit() is never called the temporary file is
 /// removed, and the target keeps its previous content.
+/// A `resumable` output has a fixed temporary name (resumable_temp_path) that survives
+/// without commit(): a checkpointed run that stopped picks it up again.
 class AtomicOutput {
  public:
-  explicit AtomicOutput(std::filesystem::path target);
+  enum class Temporary { unique, resumable };
+  explicit AtomicOutput(std::filesystem::path target, Temporary kind = Temporary::unique);
   AtomicOutput(const AtomicOutput&) = delete;
   AtomicOutput& operator=(const AtomicOutput&) = delete;
   ~AtomicOutput();
@@ -26,10 +29,14 @@ class AtomicOutput {
   /// Renames the temporary file onto the target. Throws IoError if it does not exist.
   void commit();
 
+  /// The fixed temporary of a resumable output: "." + stem + ".partial" + extension, beside it.
+  static std::filesystem::path resumable_temp_path(const std::filesystem::path& target);
+
  private:
   std::filesystem::path target_;
   std::filesystem::path temp_;
   bool committed_ = false;
+  bool keep_temp_ = false;
 };
 
 /// Reads a whole file into a string. Throws IoError naming the file.

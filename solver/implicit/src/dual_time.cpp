@@ -50,6 +50,15 @@ void DualTimeIntegrator::start(const solver::State& u) {
   dt_prev_ = 0.0;
 }
 
+void DualTimeIntegrator::resume(const solver::State& u, const solver::State& u_previous, double dt_previous) {
+  if (u.size() != residual_.mesh().n_cells || u_previous.size() != u.size())
+    throw InputError("implicit: dual time resume: the time levels do not match the mesh");
+  copy_state(un_, u);
+  copy_state(unm1_, u_previous);
+  levels_ = 2;
+  dt_prev_ = dt_previous;
+}
+
 DualTimeStep DualTimeIntegrator::step(solver::State& u, double /*t*/, double dt, const solver::RigidFrame& frame) {
   if (levels_ == 0) throw InputError("implicit: dual time step before start()");
   if (!(dt > 0.0)) throw InputError("implicit: dual time step must be > 0, got " + std::to_string(dt));

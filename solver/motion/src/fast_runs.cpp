@@ -11,6 +11,7 @@
 #include "dynstab/implicit/rotating_frame.hpp"
 #include "dynstab/implicit/time_spectral.hpp"
 #include "dynstab/motion_run.hpp"
+#include "checkpoint.hpp"
 #include "run_recorder.hpp"
 
 namespace dynstab::motion {
@@ -101,14 +102,22 @@ RunStats run_dual_time(const Motion& motion, solver::Residual& residual, solver:
   stats.dt = dual_time_step(motion, s, &stats.steps_planned);
   const double dt = stats.dt;
   const long n_steps = s.max_steps > 0 ? std::min(s.max_steps, stats.steps_planned) : stats.steps_planned;
-  Recorder recorder(motion, residual, ref, outputs, s.frames, stats.steps_planned, n_steps, stats, on_step);
+  Checkpointer checkpoints(motion, s, outputs, dt, stats.steps_planned, residual.mesh().n_cells);
+  std::optional<Checkpoint> start = checkpoints.load(2, stats.resume_note);
+  const auto recorder = start_recorder(motion, residual, ref, outputs, s, n_steps, stats, on_step, checkpoints, start);
+  const double wall_before = stats.wall_s;  // of the run before its checkpoint
 
   implicit::DualTimeSettings ds;
   ds.max_inner = s.max_inner;
   implicit::DualTimeIntegrator dual(residual, ref, ds);
-  dual.start_from_steady(u);  // the steady state fills both time levels: BDF2 from step one
-  recorder.record(0, 0.0, motion.at(0.0), u);
-  for (long k = 0; k < n_steps; ++k) {
+  if (start) {
+    u = start->levels[0];
+    dual.resume(start->levels[0], start->levels[1], start->dt_previous);
+  } else {
+    dual.start_from_steady(u);  // the steady state fills both time levels: BDF2 from step one
+    recorder->record(0, 0.0, motion.at(0.0), u);
+  }
+  for (long k = stats.steps; k < n_steps; ++k) {
     const auto t0 = Clock::now();
     const double t1 = static_cast<double>(k + 1) * dt;
     const Attitude a1 = motion.at(t1);
@@ -118,10 +127,14 @@ RunStats run_dual_time(const Motion& motion, solver::Residual& residual, solver:
     stats.inner_iterations += step.inner_iterations;
     if (!step.converged) ++stats.unconverged_steps;
     ++stats.steps;
-    recorder.record(k + 1, t1, a1, u, &step.loads, step.inner_iterations);
+    recorder->record(k + 1, t1, a1, u, &step.loads, step.inner_iterations);
+    if (k + 1 < n_steps && checkpoints.due())
+      save_checkpoint(checkpoints, *recorder, stats, wall_before + seconds_since(t_start), dual.previous_step(),
+                      {&u, &dual.previous_level()});
   }
-  recorder.commit();
-  stats.wall_s = seconds_since(t_start);
+  recorder->commit();
+  checkpoints.remove();
+  stats.wall_s = wall_before + seconds_since(t_start);
   return stats;
 }
 

@@ -200,6 +200,8 @@ MotionConfig MotionConfig::from_section(Section s, std::string name) {
       m.steps_per_degree = s.number("steps_per_degree", type == MotionType::constant_pitch_rate ? 40.0 : 1.0,
                                     Bounds::left_open(0.0, 1.0e4));
   }
+  // Read for every method (one case file, several methods); only time marching uses it.
+  m.checkpoint_minutes = s.number("checkpoint_minutes", m.checkpoint_minutes, Bounds::closed(0.0, 1.0e6));
   if (m.method == implicit::Method::time_spectral) {
     m.instances = static_cast<int>(s.integer("instances", m.instances, Bounds::closed(3, 31)));
     if (m.instances % 2 == 0) s.fail("instances", "an odd number of time instances (3, 5, 7, ...)");

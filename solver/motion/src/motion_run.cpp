@@ -9,6 +9,7 @@
 #include "dynstab/errors.hpp"
 #include "dynstab/load_history.hpp"
 #include "dynstab/solution_series.hpp"
+#include "checkpoint.hpp"
 #include "run_recorder.hpp"
 
 namespace dynstab::motion {
@@ -85,15 +86,19 @@ RunStats run_explicit(const Motion& motion, solver::Residual& residual, solver::
   stats.dt = motion_time_step(motion, residual, u, cg, s, &stats.steps_planned);
   const double dt = stats.dt;
   const long n_steps = s.max_steps > 0 ? std::min(s.max_steps, stats.steps_planned) : stats.steps_planned;
-  Recorder recorder(motion, residual, ref, outputs, s.frames, stats.steps_planned, n_steps, stats, on_step);
+  Checkpointer checkpoints(motion, s, outputs, dt, stats.steps_planned, mesh.n_cells);
+  std::optional<Checkpoint> start = checkpoints.load(1, stats.resume_note);
+  const auto recorder = start_recorder(motion, residual, ref, outputs, s, n_steps, stats, on_step, checkpoints, start);
+  const double wall_before = stats.wall_s;  // of the run before its checkpoint
+  if (start) u = std::move(start->levels[0]);
 
   solver::TimeIntegrator integrator(s.time_scheme);
   const solver::RhsFunction rhs = [&](const solver::State& v, double tau, solver::State& dvdt) {
     residual.evaluate(v, rigid_frame(motion.at(tau), cg), dvdt);
   };
   solver::State dudt(mesh.n_cells);
-  recorder.record(0, 0.0, motion.at(0.0), u);
-  for (long k = 0; k < n_steps; ++k) {
+  if (!start) recorder->record(0, 0.0, motion.at(0.0), u);
+  for (long k = stats.steps; k < n_steps; ++k) {
     const auto t0 = Clock::now();
     const double t = static_cast<double>(k) * dt;
     rhs(u, t, dudt);  // first stage, also the wave speeds of the Courant number
@@ -102,10 +107,13 @@ RunStats run_explicit(const Motion& motion, solver::Residual& residual, solver::
     stats.step_s += seconds_since(t0);
     ++stats.steps;
     const double t1 = static_cast<double>(k + 1) * dt;
-    recorder.record(k + 1, t1, motion.at(t1), u);
+    recorder->record(k + 1, t1, motion.at(t1), u);
+    if (k + 1 < n_steps && checkpoints.due())
+      save_checkpoint(checkpoints, *recorder, stats, wall_before + seconds_since(t_start), 0.0, {&u});
   }
-  recorder.commit();
-  stats.wall_s = seconds_since(t_start);
+  recorder->commit();
+  checkpoints.remove();
+  stats.wall_s = wall_before + seconds_since(t_start);
   return stats;
 }
 

@@ -4,10 +4,12 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <numbers>
 #include <optional>
 
+#include "dynstab/atomic_file.hpp"
 #include "dynstab/errors.hpp"
 #include "dynstab/load_history.hpp"
 #include "dynstab/solver/parallel.hpp"
@@ -48,20 +50,51 @@ struct FrameFields {
 
 }  // namespace
 
-HistoryWriter::HistoryWriter(fs::path path, const solver::FvMesh& mesh) : path_(std::move(path)) {
+HistoryWriter::HistoryWriter(fs::path path, const solver::FvMesh& mesh, long resume_step) : path_(std::move(path)) {
   if (path_.empty()) return;
   if (path_.has_parent_path()) fs::create_directories(path_.parent_path());
   partial_ = path_;
   partial_ += ".partial";
-  out_.open(partial_, std::ios::trunc);
-  if (!out_) throw IoError(partial_.string() + ": cannot open for writing");
   std::vector<std::string> columns(loads::kinematic_columns.begin(), loads::kinematic_columns.end());
   columns.insert(columns.end(), loads::coefficient_names.begin(), loads::coefficient_names.end());
   for (const auto& p : mesh.patches)
     if (p.kind == mesh::PatchKind::wall)
       for (auto c : loads::coefficient_names) columns.push_back(loads::patch_column(p.family, c));
-  for (std::size_t i = 0; i < columns.size(); ++i) out_ << (i ? "," : "") << columns[i];
-  out_ << '\n';
+  std::string header;
+  for (std::size_t i = 0; i < columns.size(); ++i) header += (i ? "," : "") + columns[i];
+  header += '\n';
+  if (resume_step >= 0) {
+    // The rows up to the checkpoint's step; later ones were written after it.
+    std::ifstream in(partial_);
+    if (!in) throw IoError(partial_.string() + ": no history to resume");
+    std::string line, kept;
+    if (!std::getline(in, line) || line + '\n' != header)
+      throw IoError(partial_.string() + ": its columns are not this run's");
+    kept = header;
+    long last = -1;
+    while (std::getline(in, line)) {
+      const long step = std::strtol(line.c_str(), nullptr, 10);
+      if (step > resume_step || line.find(',') == std::string::npos) break;
+      kept += line + '\n', last = step, ++rows_;
+    }
+    if (last != resume_step)
+      throw IoError(partial_.string() + ": its rows end at step " + std::to_string(last) + ", not at the checkpoint's " +
+                    std::to_string(resume_step));
+    in.close();
+    write_file_atomic(partial_, kept);
+    out_.open(partial_, std::ios::app);
+    if (!out_) throw IoError(partial_.string() + ": cannot open for writing");
+    return;
+  }
+  out_.open(partial_, std::ios::trunc);
+  if (!out_) throw IoError(partial_.string() + ": cannot open for writing");
+  out_ << header;
+}
+
+void HistoryWriter::flush() {
+  if (path_.empty()) return;
+  out_.flush();
+  if (!out_) throw IoError(partial_.string() + ": write failed");
 }
 
 void HistoryWriter::row(long step, double t, const Attitude& a, const solver::Loads& l) {
@@ -96,7 +129,7 @@ void HistoryWriter::commit() {
 
 Recorder::Recorder(const Motion& motion, solver::Residual& residual, const solver::LoadReference& ref,
                    const RunOutputs& outputs, int frames, long steps_planned, long last_step, RunStats& stats,
-                   const std::function<void(const StepRecord&)>& on_step)
+                   const std::function<void(const StepRecord&)>& on_step, bool resumable, long resume_step)
     : motion_(motion),
       residual_(residual),
       ref_(ref),
@@ -105,10 +138,11 @@ Recorder::Recorder(const Motion& motion, solver::Residual& residual, const solve
       last_step_(last_step),
       stats_(stats),
       on_step_(on_step),
-      history_(outputs.forces_csv, residual.mesh()) {
+      history_(outputs.forces_csv, residual.mesh(), resume_step) {
   if (frames > 0 && !outputs.solution_cgns.empty()) {
     if (!outputs.mesh) throw InputError("motion " + motion.name() + ": writing solutions needs the mesh");
-    series_ = std::make_unique<SolutionSeries>(outputs.solution_cgns, *outputs.mesh);
+    series_ = resume_step >= 0 ? SolutionSeries::resume(outputs.solution_cgns, *outputs.mesh, resume_step)
+                               : std::make_unique<SolutionSeries>(outputs.solution_cgns, *outputs.mesh, resumable);
   }
 }
 

@@ -19,8 +19,12 @@ namespace dynstab::motion::detail {
 /// forces.csv rows: step, time, α, φ, p*, q*, r* and the coefficients (total, per patch).
 class HistoryWriter {
  public:
-  HistoryWriter(std::filesystem::path path, const solver::FvMesh& mesh);
+  /// resume_step ≥ 0: continues "<path>.partial" of a run that stopped after its checkpoint
+  /// at that step, keeping the rows up to it (IoError when it has no row of that step).
+  HistoryWriter(std::filesystem::path path, const solver::FvMesh& mesh, long resume_step = -1);
   void row(long step, double t, const Attitude& a, const solver::Loads& loads);
+  /// Everything written so far is in the file (before a checkpoint).
+  void flush();
   void commit();
 
  private:
@@ -32,10 +36,12 @@ class HistoryWriter {
 class Recorder {
  public:
   /// `last_step`: the step of the last row (its frame is always written); frames are
-  /// written every steps_planned / frames steps.
+  /// written every steps_planned / frames steps. With `resumable` the partial outputs
+  /// survive a stop for a resume; resume_step ≥ 0 continues them from the checkpoint at
+  /// that step (IoError when they do not reach it).
   Recorder(const Motion& motion, solver::Residual& residual, const solver::LoadReference& ref,
            const RunOutputs& outputs, int frames, long steps_planned, long last_step, RunStats& stats,
-           const std::function<void(const StepRecord&)>& on_step);
+           const std::function<void(const StepRecord&)>& on_step, bool resumable = false, long resume_step = -1);
 
   /// Row, frame when due and callback for state u (inertial momentum) at step k; the loads
   /// are integrated unless given.
@@ -47,6 +53,8 @@ class Recorder {
   void row(long k, double t, const Attitude& a, const solver::Loads& loads);
   /// A solution frame alone.
   void frame(long k, double t, const Attitude& a, const solver::State& u);
+  /// The history written so far is on disk (the frames are, after each one).
+  void flush() { history_.flush(); }
   /// Renames forces.csv and the time series onto their names.
   void commit();
 

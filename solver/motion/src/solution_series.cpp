@@ -39,9 +39,82 @@ std::string SolutionSeries::solution_name(int frame) {
   return buf;
 }
 
-SolutionSeries::SolutionSeries(const std::filesystem::path& path, const mesh::UnstructuredMesh& mesh)
-    : mesh_(mesh), out_(std::make_unique<AtomicOutput>(path)), shown_(path.string()) {
+SolutionSeries::SolutionSeries(const std::filesystem::path& path, const mesh::UnstructuredMesh& mesh, bool resumable)
+    : mesh_(mesh),
+      out_(std::make_unique<AtomicOutput>(path, resumable ? AtomicOutput::Temporary::resumable
+                                                          : AtomicOutput::Temporary::unique)),
+      shown_(path.string()) {
   mesh::write_cgns(out_->temp_path(), mesh_);
+}
+
+SolutionSeries::SolutionSeries(const std::filesystem::path& path, const mesh::UnstructuredMesh& mesh, Reopen)
+    : mesh_(mesh),
+      out_(std::make_unique<AtomicOutput>(path, AtomicOutput::Temporary::resumable)),
+      shown_(path.string()) {}
+
+std::unique_ptr<SolutionSeries> SolutionSeries::resume(const std::filesystem::path& path,
+                                                       const mesh::UnstructuredMesh& mesh, long last_step) {
+  std::unique_ptr<SolutionSeries> s(new SolutionSeries(path, mesh, Reopen{}));
+  const std::filesystem::path temp = s->out_->temp_path();
+  if (!std::filesystem::exists(temp)) throw IoError(temp.string() + ": no series to resume");
+  mesh::CgnsFile file(temp, CG_MODE_MODIFY, temp.string());
+  const int fn = file.fn(), base = 1, zone = 1;
+  // The frames written so far: BaseIterativeData's steps and times.
+  char name[name_width + 1];
+  int n = 0;
+  file.check(cg_biter_read(fn, base, name, &n), "read BaseIterativeData");
+  std::vector<double> times(static_cast<std::size_t>(n));
+  std::vector<int> steps(static_cast<std::size_t>(n));
+  file.check(cg_goto(fn, base, "BaseIterativeData_t", 1, "end"), "go to BaseIterativeData");
+  int n_arrays = 0, found = 0;
+  file.check(cg_narrays(&n_arrays), "count BaseIterativeData's arrays");
+  for (int a = 1; a <= n_arrays; ++a) {
+    CGNS_ENUMT(DataType_t) type;
+    int dim = 0;
+    cgsize_t len = 0;
+    file.check(cg_array_info(a, name, &type, &dim, &len), "read BaseIterativeData's arrays");
+    if (dim != 1 || len != n) continue;
+    if (std::string(name) == "TimeValues") {
+      file.check(cg_array_read_as(a, CGNS_ENUMV(RealDouble), times.data()), "read TimeValues"), ++found;
+    } else if (std::string(name) == "IterationValues") {
+      file.check(cg_array_read_as(a, CGNS_ENUMV(Integer), steps.data()), "read IterationValues"), ++found;
+    }
+  }
+  if (found != 2) throw IoError(temp.string() + ": no TimeValues and IterationValues of " + std::to_string(n) + " frames");
+  cgsize_t zone_size[3];
+  file.check(cg_zone_read(fn, base, zone, name, zone_size), "read the zone");
+  if (zone_size[0] != mesh.n_nodes() || zone_size[1] != mesh.n_cells())
+    throw IoError(temp.string() + ": its zone is not the run's mesh");
+  // Keep the frames up to last_step; drop the later ones (their grid and solution nodes).
+  int keep = 0;
+  while (keep < n && steps[static_cast<std::size_t>(keep)] <= last_step) ++keep;
+  if (keep == 0) throw IoError(temp.string() + ": no frame at or before step " + std::to_string(last_step));
+  file.check(cg_goto(fn, base, "Zone_t", zone, "end"), "go to the zone");
+  for (int k = keep; k < n; ++k) {
+    file.check(cg_delete_node(grid_name(k).c_str()), "remove " + grid_name(k));
+    file.check(cg_delete_node(solution_name(k).c_str()), "remove " + solution_name(k));
+  }
+  // The field names of the first frame: every later frame must carry the same.
+  int n_sols = 0, sol = 0;
+  file.check(cg_nsols(fn, base, zone, &n_sols), "count the solutions");
+  for (int i = 1; i <= n_sols && sol == 0; ++i) {
+    CGNS_ENUMT(GridLocation_t) loc;
+    file.check(cg_sol_info(fn, base, zone, i, name, &loc), "read a solution's name");
+    if (name == solution_name(0)) sol = i;
+  }
+  if (sol == 0) throw IoError(temp.string() + ": no " + solution_name(0));
+  int n_fields = 0;
+  file.check(cg_nfields(fn, base, zone, sol, &n_fields), "count the fields");
+  for (int f = 1; f <= n_fields; ++f) {
+    CGNS_ENUMT(DataType_t) type;
+    file.check(cg_field_info(fn, base, zone, sol, f, &type, name), "read a field's name");
+    s->field_names_.emplace_back(name);
+  }
+  s->steps_.assign(steps.begin(), steps.begin() + keep);
+  s->times_.assign(times.begin(), times.begin() + keep);
+  s->write_iterative_data(fn);
+  file.close();
+  return s;
 }
 
 SolutionSeries::~SolutionSeries() = default;

@@ -141,6 +141,10 @@ struct MotionConfig {
   int max_iterations = 1000;        // time-spectral, rotating frame: pseudo-time iterations,
   double residual_drop = 1.0e-2;    // converged when the density residual has dropped by this
   double loads_tolerance = 1.0e-5;  // and the loads are steady to this over 20 iterations
+  // explicit, dual time: wall minutes between checkpoints (restart after an interruption;
+  // 0: none; the iterative methods take minutes and have none). Not part of canonical():
+  // it does not change the results.
+  double checkpoint_minutes = 10.0;
 
   MotionType type() const { return static_cast<MotionType>(params.index()); }
   /// Runs of this motion (one per rate of CPRM / CRRM, one for harmonic pitch).

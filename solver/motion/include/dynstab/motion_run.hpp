@@ -26,6 +26,8 @@
 // Outputs per run: the load history (forces.csv, dynstab/load_history.hpp: every step,
 // α, φ, p*, q*, r* and the six coefficients about the CG, total and per wall patch) and a
 // CGNS time series of `frames` + 1 solution frames (dynstab/solution_series.hpp).
+// Explicit and dual-time runs can save checkpoints and resume from them (RunOutputs::checkpoint):
+// a resumed run writes the same forces.csv and frames as one that was never stopped.
 #pragma once
 
 #include <Eigen/Core>
@@ -74,6 +76,9 @@ struct RunSettings {
   // loads are the main criterion.
   double residual_drop = 1.0e-2;    // density residual relative to the first iteration ...
   double loads_tolerance = 1.0e-5;  // ... and loads steady to this over 20 iterations
+  // explicit and dual_time with RunOutputs::checkpoint: after a step, save a checkpoint when
+  // this much wall time has passed since the start or the last one (0: never)
+  double checkpoint_interval_s = 0.0;
 };
 
 struct RunOutputs {
@@ -85,6 +90,13 @@ struct RunOutputs {
   // velocity in inertial axes, the axes of the moved coordinates; without, non-dimensional
   // Density, VelocityX/Y/Z (inertial), Pressure, Mach.
   std::optional<solver::Dimensional> dimensional;
+  // Restart after an interruption (explicit and dual_time): the checkpoint file (empty: none)
+  // and the caller's fingerprint of what the run starts from (mesh, steady state, settings).
+  // A run finding a checkpoint of the same run (tag, method, Δt, steps, cell count) continues
+  // from its step, with forces.csv and the time series kept up to it; otherwise it starts
+  // afresh (RunStats::resume_note says why). The file is removed when the run completes.
+  std::filesystem::path checkpoint;
+  std::string checkpoint_tag;
 };
 
 /// What on_step sees after every step (and for step 0).
@@ -119,6 +131,9 @@ struct RunStats {
   long inner_iterations = 0;  // dual time: inner iterations of all steps
   long unconverged_steps = 0; // dual time: steps that stopped at max_inner
   bool converged = true;      // time-spectral, rotating frame: the solve converged
+  long resumed_from_step = -1;  // ≥ 0: continued from a checkpoint at this step
+  std::string resume_note;      // why a checkpoint found was not used (empty: none found, or used)
+  long checkpoints = 0;         // checkpoints saved by this call
 };
 
 /// Time step of the run (see the header comment), without running it.

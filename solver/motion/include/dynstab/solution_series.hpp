@@ -56,8 +56,15 @@ struct Placement {
 
 class SolutionSeries {
  public:
-  /// Starts the file `path` (a temporary beside it until close()) with `mesh`.
-  SolutionSeries(const std::filesystem::path& path, const mesh::UnstructuredMesh& mesh);
+  /// Starts the file `path` (a temporary beside it until close()) with `mesh`. A
+  /// `resumable` series writes to AtomicOutput::resumable_temp_path(path) and leaves it
+  /// there when it is not closed, for resume().
+  SolutionSeries(const std::filesystem::path& path, const mesh::UnstructuredMesh& mesh, bool resumable = false);
+  /// Reopens the resumable temporary of a series that stopped, keeping its frames of steps
+  /// ≤ last_step and removing those after it (written after the run's last checkpoint).
+  /// Throws IoError when there is no such file or it cannot be read as a series of `mesh`.
+  static std::unique_ptr<SolutionSeries> resume(const std::filesystem::path& path, const mesh::UnstructuredMesh& mesh,
+                                                long last_step);
   SolutionSeries(const SolutionSeries&) = delete;
   SolutionSeries& operator=(const SolutionSeries&) = delete;
   ~SolutionSeries();
@@ -76,6 +83,8 @@ class SolutionSeries {
   static std::string solution_name(int frame);
 
  private:
+  struct Reopen {};
+  SolutionSeries(const std::filesystem::path& path, const mesh::UnstructuredMesh& mesh, Reopen);
   void write_iterative_data(int fn);
 
   const mesh::UnstructuredMesh& mesh_;

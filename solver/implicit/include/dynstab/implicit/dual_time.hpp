@@ -55,6 +55,13 @@ class DualTimeIntegrator {
   void start_from_steady(const solver::State& u);
   /// Only Uⁿ = u known: the first step is BDF1, BDF2 after it.
   void start(const solver::State& u);
+  /// Both levels from a checkpoint: Uⁿ = u, Uⁿ⁻¹ = u_previous and Δtₙ₋₁ = dt_previous
+  /// (what previous_level() and previous_step() gave then; 0: as after start_from_steady).
+  /// The steps that follow are those of the run that was never stopped, bit for bit.
+  void resume(const solver::State& u, const solver::State& u_previous, double dt_previous);
+  /// Uⁿ⁻¹ and Δtₙ₋₁ after the last step, for a checkpoint.
+  const solver::State& previous_level() const { return unm1_; }
+  double previous_step() const { return dt_prev_; }
 
   /// Advances u from t to t + dt with the mesh at t + dt placed by frame_new. u must be the
   /// state of the last start()/step(). Throws what the residual throws (BadStateError);

@@ -1,0 +1,75 @@
+// Checkpoints of the time-marching motion runs (explicit, dual time), internal to
+// dynstab::motion: restart after an interruption (RunOutputs::checkpoint).
+//
+// A checkpoint holds the run's fingerprint (the caller's tag, the method, time scheme, Δt,
+// planned steps, cell count), the step reached, the counters of RunStats, and the time
+// levels of the state in the solver's cell order, bit for bit: the explicit run's Uⁿ, the
+// dual-time run's Uⁿ and Uⁿ⁻¹ with the previous Δt. It is one file written atomically
+// (temporary, then rename): text lines up to "data", then the doubles in native byte order.
+// The history and the time series continue from their resumable partial files (Recorder).
+#pragma once
+
+#include <chrono>
+#include <functional>
+#include <initializer_list>
+#include <memory>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "dynstab/motion_run.hpp"
+#include "run_recorder.hpp"
+
+namespace dynstab::motion::detail {
+
+struct Checkpoint {
+  long step = 0;                    // the state is that after this step
+  double dt_previous = 0.0;         // dual time: Δt of the step that made Uⁿ (0: steady start)
+  double wall_s = 0.0, step_s = 0.0, output_s = 0.0, max_courant = 0.0;
+  long inner_iterations = 0, unconverged_steps = 0;
+  std::vector<solver::State> levels;  // explicit: {Uⁿ}; dual time: {Uⁿ, Uⁿ⁻¹}
+};
+
+/// When to save and where; what a run starts from.
+class Checkpointer {
+ public:
+  /// Enabled when outputs.checkpoint is set and settings.checkpoint_interval_s > 0.
+  Checkpointer(const Motion& motion, const RunSettings& settings, const RunOutputs& outputs, double dt,
+               long steps_planned, solver::index_t n_cells);
+
+  bool enabled() const { return enabled_; }
+  /// The checkpoint of this very run with `levels` time levels, if there is one; `note`
+  /// says why a checkpoint file that exists is not used.
+  std::optional<Checkpoint> load(std::size_t levels, std::string& note) const;
+  /// Whether the interval has passed since the start or the last save.
+  bool due() const;
+  /// Saves (the caller has flushed the history first).
+  void save(const Checkpoint& c);
+  /// Removes the file (the run completed).
+  void remove() const;
+
+ private:
+  bool enabled_ = false;
+  std::filesystem::path path_;
+  std::string fingerprint_;
+  solver::index_t n_cells_ = 0;
+  double interval_s_ = 0.0;
+  std::chrono::steady_clock::time_point last_;
+};
+
+/// The recorder of a time-marching run: continuing the partial outputs of `start` when
+/// they reach its step (stats then take its counters and steps), or afresh (start reset,
+/// stats.resume_note saying why).
+std::unique_ptr<Recorder> start_recorder(const Motion& motion, solver::Residual& residual,
+                                         const solver::LoadReference& ref, const RunOutputs& outputs,
+                                         const RunSettings& settings, long last_step, RunStats& stats,
+                                         const std::function<void(const StepRecord&)>& on_step,
+                                         Checkpointer& checkpoints, std::optional<Checkpoint>& start);
+
+/// Flushes the history and saves the state after step stats.steps: `levels` are Uⁿ (and
+/// Uⁿ⁻¹), dt_previous the Δt that made Uⁿ (dual time).
+void save_checkpoint(Checkpointer& checkpoints, Recorder& recorder, RunStats& stats, double wall_s, double dt_previous,
+                     std::initializer_list<const solver::State*> levels);
+
+}  // namespace dynstab::motion::detail

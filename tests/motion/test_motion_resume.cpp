@@ -1,0 +1,138 @@
+// Restart after an interruption (RunOutputs::checkpoint): a time-marching motion run that
+// stops after a checkpoint and is run again continues from it, and its outputs are those of
+// the run that was never stopped, byte for byte (forces.csv) and frame for frame (the CGNS
+// series as ParaView's reader sees it). The reference is that uninterrupted run.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+
+#include "dynstab/atomic_file.hpp"
+#include "dynstab/case_file.hpp"
+#include "dynstab/motion_run.hpp"
+#include "test_meshes.hpp"
+
+namespace dynstab::motion {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Stop : std::runtime_error {
+  Stop() : std::runtime_error("stopped by the test") {}
+};
+
+std::string series_as_read(const fs::path& file) {  // what ParaView's reader sees
+  FILE* p = popen(("/usr/bin/python3 " + std::string(DYNSTAB_SOURCE_DIR) + "/tests/motion/read_series.py " +
+                   file.string() + " 2>&1").c_str(), "r");
+  if (!p) return "popen failed";
+  char buf[512];
+  std::string text;
+  while (fgets(buf, sizeof buf, p)) text += buf;
+  return pclose(p) == 0 ? text : "read_series failed: " + text;
+}
+
+class ResumedRun : public ::testing::TestWithParam<implicit::Method> {
+ protected:
+  void SetUp() override {
+    um_ = test::cylinder_annulus(12, 6, 12, 3.0, 2.5, 1.2, 0.08);
+    mesh_ = std::make_unique<solver::FvMesh>(solver::build_fv_mesh(um_));
+    auto f = CaseFile::parse("[motion]\ntype = \"constant_roll_rate\"\nalpha_deg = 4\nrate = 0.2\n"
+                             "roll_angle_deg = 30\nframes = 4\n", "test.toml");
+    cfg_ = motions_from_section(f.section("motion")).at(0);
+    ref_.cg_body = Eigen::Vector3d(1.5, 0, 0);
+    settings_.method = GetParam();
+    settings_.frames = cfg_.frames;
+    settings_.steps_per_degree = 1.0;
+    root_ = fs::path(DYNSTAB_BINARY_DIR) / "tests_tmp" /
+            ("motion_resume_" + std::string(implicit::method_name(GetParam())));
+    fs::remove_all(root_);
+  }
+
+  // One run into `dir`; a checkpoint after every step when `tag` is set; stops by throwing
+  // from the step callback after step `stop_at` (≥ 0).
+  RunStats run(const fs::path& dir, const std::string& tag, long stop_at = -1) {
+    const solver::FreeStream fs{1.89, solver::Gas{1.4}};
+    solver::Residual residual(*mesh_, fs, solver::Scheme{});
+    solver::State u = solver::uniform_state(mesh_->n_cells, fs.inertial(), fs.gas);
+    RunOutputs out;
+    out.forces_csv = dir / "forces.csv";
+    out.solution_cgns = dir / "solution.cgns";
+    out.mesh = &um_;
+    RunSettings s = settings_;
+    if (!tag.empty()) {
+      out.checkpoint = dir / "checkpoint.bin";
+      out.checkpoint_tag = tag;
+      s.checkpoint_interval_s = 1e-12;  // after every step
+    }
+    return run_motion(cfg_.motion(fs.mach), residual, u, ref_, s, out, [&](const StepRecord& r) {
+      if (r.step == stop_at) throw Stop();
+    });
+  }
+
+  mesh::UnstructuredMesh um_;
+  std::unique_ptr<solver::FvMesh> mesh_;
+  MotionConfig cfg_;
+  solver::LoadReference ref_;
+  RunSettings settings_;
+  fs::path root_;
+};
+
+TEST_P(ResumedRun, StoppedAfterACheckpointItWritesWhatTheUninterruptedRunWrites) {
+  const RunStats whole = run(root_ / "whole", "");
+  ASSERT_GT(whole.steps_planned, 12);
+  EXPECT_EQ(whole.resumed_from_step, -1);
+  // Stop on a frame's step: its row and frame are written, its checkpoint is not (the
+  // callback comes first), so the resume must drop both.
+  const long stride = whole.steps_planned / cfg_.frames, stop = 2 * stride;
+  const fs::path dir = root_ / "stopped";
+  EXPECT_THROW(run(dir, "start A", stop), Stop);
+  EXPECT_FALSE(fs::exists(dir / "forces.csv"));
+  EXPECT_FALSE(fs::exists(dir / "solution.cgns"));
+  ASSERT_TRUE(fs::exists(dir / "checkpoint.bin"));
+  ASSERT_TRUE(fs::exists(AtomicOutput::resumable_temp_path(dir / "solution.cgns")));
+
+  const RunStats resumed = run(dir, "start A");
+  EXPECT_EQ(resumed.resumed_from_step, stop - 1) << resumed.resume_note;
+  EXPECT_EQ(resumed.steps, whole.steps);
+  EXPECT_EQ(resumed.checkpoints, whole.steps - stop);  // after every step but the last
+  EXPECT_EQ(read_file(dir / "forces.csv"), read_file(root_ / "whole" / "forces.csv"));
+  const std::string series = series_as_read(dir / "solution.cgns");
+  const long frames = whole.steps / stride + 1 + (whole.steps % stride ? 1 : 0);  // step 0, every stride, the last
+  EXPECT_EQ(series.substr(0, series.find('\n')), "steps " + std::to_string(frames)) << series;
+  EXPECT_EQ(series, series_as_read(root_ / "whole" / "solution.cgns"));
+  FILE* check = popen(("cgnscheck " + (dir / "solution.cgns").string() + " 2>&1").c_str(), "r");
+  ASSERT_NE(check, nullptr);
+  char buf[512];
+  std::string checked;
+  while (fgets(buf, sizeof buf, check)) checked += buf;
+  EXPECT_EQ(pclose(check), 0) << checked;  // the frames removed on resume leave a valid file
+  EXPECT_EQ(checked.find("WARNING"), std::string::npos) << checked;
+  EXPECT_EQ(checked.find("ERROR"), std::string::npos) << checked;
+  // Nothing is left behind once the run completes.
+  EXPECT_FALSE(fs::exists(dir / "checkpoint.bin"));
+  EXPECT_FALSE(fs::exists(dir / "forces.csv.partial"));
+  EXPECT_FALSE(fs::exists(AtomicOutput::resumable_temp_path(dir / "solution.cgns")));
+}
+
+TEST_P(ResumedRun, ACheckpointOfAnotherStartIsNotResumed) {
+  const RunStats whole = run(root_ / "whole", "");
+  const fs::path dir = root_ / "changed";
+  EXPECT_THROW(run(dir, "start A", 5), Stop);
+  ASSERT_TRUE(fs::exists(dir / "checkpoint.bin"));
+  const RunStats fresh = run(dir, "start B");  // the steady start changed, say
+  EXPECT_EQ(fresh.resumed_from_step, -1);
+  EXPECT_NE(fresh.resume_note.find("another run"), std::string::npos) << fresh.resume_note;
+  EXPECT_EQ(fresh.steps, whole.steps);
+  EXPECT_EQ(read_file(dir / "forces.csv"), read_file(root_ / "whole" / "forces.csv"));
+}
+
+INSTANTIATE_TEST_SUITE_P(TimeMarching, ResumedRun,
+                         ::testing::Values(implicit::Method::explicit_time, implicit::Method::dual_time),
+                         [](const ::testing::TestParamInfo<implicit::Method>& p) {
+                           return p.param == implicit::Method::explicit_time ? "Explicit" : "DualTime";
+                         });
+
+}  // namespace
+}  // namespace dynstab::motion
