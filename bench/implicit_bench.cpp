@@ -14,6 +14,7 @@
 //                  [--newton-krylov-drop R] [--krylov-forcing F] [--krylov-perturbation E]
 //                  [--explicit-from-time-spectral PERIODS]
 //                  [--watch-own-loads] [--sweep-alignment] [--downstream-length L] [--wake-max-spacing S]
+//                  [--campaign DIR] [--checkpoint-minutes M]
 //
 // The Basic Finner mesh of level L is built in memory by the mesher (dynstab::mesher).
 // Every method starts from the same implicit steady state at α = 0 (timed separately).
@@ -25,18 +26,24 @@
 // explicit pitch run from the steady state by one over P periods from the first
 // time-spectral solution's instance at t = 0 (it checks that solution against the explicit
 // scheme without the start-up transient: one period from the steady state is 3.5 % off on
-// level 0).
+// level 0). --campaign DIR keeps a run that outlasts a session: the steady state, the first
+// time-spectral solution (instance 0 and its table row) and a checkpoint of each explicit
+// run (every --checkpoint-minutes: step, state, samples, wall and CPU seconds so far) are
+// saved in DIR, and the same command run again loads them instead of recomputing, the
+// explicit run continuing from its checkpoint (its times are the sums over the sessions).
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <ctime>
+#include <filesystem>
 #include <functional>
 #include <numbers>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "dynstab/atomic_file.hpp"
 #include "dynstab/implicit/dual_time.hpp"
 #include "dynstab/implicit/rotating_frame.hpp"
 #include "dynstab/implicit/steady.hpp"
@@ -91,6 +98,11 @@ struct Options {
   int explicit_steady = 0;  // > 0: also converge the steady start by explicit LTS, at most this many steps
   int explicit_from_time_spectral = 0;  // > 0: the explicit pitch run over this many periods from the time-spectral solution
   int freeze_at_iteration = 0;  // > 0: freeze the limiter after this steady iteration (diagnosis)
+  // A long run over several sessions: the steady state, the first time-spectral solution
+  // (state of instance 0 and its row) and the explicit runs' checkpoints live in this folder
+  // and are picked up again by the same command (empty: none).
+  std::string campaign;
+  double checkpoint_minutes = 10.0;  // campaign: wall minutes between explicit checkpoints
 };
 
 // Harmonic pitch about the CG: α = αA sin ωt, R = R_y(α), ω_body = α̇ e_y.
@@ -124,6 +136,33 @@ std::vector<double> parse_list(const char* s) {
     p = (*end == ',' || *end == ':') ? end + 1 : end;
   }
   return v;
+}
+
+// A campaign file: a tag line, n_cells, then the state's five arrays and `extra` doubles,
+// in native byte order; written atomically.
+void save_state(const std::string& path, const std::string& tag, const State& u, const std::vector<double>& extra) {
+  std::string bytes = tag + "\n" + std::to_string(u.size()) + " " + std::to_string(extra.size()) + "\n";
+  for (const auto* v : u.vars()) bytes.append(reinterpret_cast<const char*>(v->data()), v->size() * sizeof(double));
+  bytes.append(reinterpret_cast<const char*>(extra.data()), extra.size() * sizeof(double));
+  write_file_atomic(path, bytes);
+}
+
+// Loads a campaign file of this tag and cell count into u and extra; false if there is none
+// (or it is of another run: a different tag or mesh).
+bool load_state(const std::string& path, const std::string& tag, State& u, std::vector<double>& extra) {
+  if (!std::filesystem::exists(path)) return false;
+  const std::string bytes = read_file(path);
+  const std::size_t a = bytes.find('\n'), b = bytes.find('\n', a + 1);
+  if (a == std::string::npos || b == std::string::npos || bytes.substr(0, a) != tag) return false;
+  long cells = 0, n_extra = 0;
+  if (std::sscanf(bytes.c_str() + a + 1, "%ld %ld", &cells, &n_extra) != 2 || cells != u.size()) return false;
+  const std::size_t n = static_cast<std::size_t>(cells), need = (5 * n + static_cast<std::size_t>(n_extra)) * sizeof(double);
+  if (bytes.size() != b + 1 + need) return false;
+  const char* p = bytes.data() + b + 1;
+  for (auto* v : u.vars()) std::memcpy(v->data(), p, n * sizeof(double)), p += n * sizeof(double);
+  extra.resize(static_cast<std::size_t>(n_extra));
+  std::memcpy(extra.data(), p, extra.size() * sizeof(double));
+  return true;
 }
 
 struct Row {
@@ -257,6 +296,8 @@ int main(int argc, char** argv) {
     else if (a == "--freeze-at-iteration") o.freeze_at_iteration = std::atoi(next());
     else if (a == "--newton-krylov") o.steady.newton_krylov.vectors = std::atoi(next());
     else if (a == "--explicit-from-time-spectral") o.explicit_from_time_spectral = std::atoi(next());
+    else if (a == "--campaign") o.campaign = next();
+    else if (a == "--checkpoint-minutes") o.checkpoint_minutes = std::atof(next());
     else if (a == "--newton-krylov-after") o.steady.newton_krylov_after = std::atoi(next());
     else if (a == "--newton-krylov-drop") o.steady.newton_krylov_drop = std::atof(next());
     else if (a == "--krylov-forcing") o.steady.newton_krylov.forcing = std::atof(next());
@@ -284,6 +325,15 @@ int main(int argc, char** argv) {
     }
   }
   solver::set_threads(o.threads);
+  // A campaign's files belong to this very command line (less what does not change results).
+  std::string campaign_tag = "bench_implicit";
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--threads" || a == "--checkpoint-minutes") ++i;
+    else if (a != "--verbose") campaign_tag += " " + a;
+  }
+  if (!o.campaign.empty()) std::filesystem::create_directories(o.campaign);
+  const auto campaign_file = [&](const std::string& name) { return o.campaign.empty() ? std::string() : o.campaign + "/" + name; };
 
   // 1. Mesh and steady start.
   auto t0 = Clock::now();
@@ -318,14 +368,29 @@ int main(int argc, char** argv) {
                   it.krylov.iterations > 0 ? (" gmres " + std::to_string(it.krylov.iterations) + " " +
                                               std::to_string(it.krylov.relative_residual)).c_str() : "");
   };
-  const SteadyResult sr = solve_steady(residual, steady, RigidFrame::attitude(0, 0, ref.cg_body), ref, ss, progress);
+  SteadyResult sr;
+  std::vector<double> steady_saved;  // first residual, iterations
+  if (!o.campaign.empty() && load_state(campaign_file("steady.state"), campaign_tag, steady, steady_saved) &&
+      steady_saved.size() == 2) {
+    sr.first_residual = steady_saved[0];
+    sr.iterations = static_cast<int>(steady_saved[1]);
+    sr.loads = solver::integrate_loads(mesh, steady, fs, ref);
+    std::printf("steady: loaded from %s (%d iterations); CA %.8f\n", campaign_file("steady.state").c_str(), sr.iterations,
+                sr.loads.total.coefficients[0]);
+  } else {
+    sr = solve_steady(residual, steady, RigidFrame::attitude(0, 0, ref.cg_body), ref, ss, progress);
+    if (!o.campaign.empty())
+      save_state(campaign_file("steady.state"), campaign_tag, steady, {sr.first_residual, double(sr.iterations)});
+  }
   const auto& tm = sr.timings;
-  std::printf("  per iteration: residual %.1f ms, linearise %.1f ms, LU-SGS (Newton-Krylov: GMRES) %.1f ms, update %.1f ms\n",
-              1e3 * tm.rhs / tm.iterations, 1e3 * tm.linearise / tm.iterations, 1e3 * tm.solve / tm.iterations,
-              1e3 * tm.update / tm.iterations);
-  std::printf("steady (implicit LU-SGS): %d iterations, %.1f s (CPU %.1f s), density residual drop %.2e, loads change %.2e%s; CA %.8f\n",
-              sr.iterations, since(t0), cpu_seconds() - c0, sr.residual_drop, sr.loads_change, sr.converged ? "" : " (NOT converged)",
-              sr.loads.total.coefficients[0]);
+  if (tm.iterations > 0) {  // solved in this run
+    std::printf("  per iteration: residual %.1f ms, linearise %.1f ms, LU-SGS (Newton-Krylov: GMRES) %.1f ms, update %.1f ms\n",
+                1e3 * tm.rhs / tm.iterations, 1e3 * tm.linearise / tm.iterations, 1e3 * tm.solve / tm.iterations,
+                1e3 * tm.update / tm.iterations);
+    std::printf("steady (implicit LU-SGS): %d iterations, %.1f s (CPU %.1f s), density residual drop %.2e, loads change %.2e%s; CA %.8f\n",
+                sr.iterations, since(t0), cpu_seconds() - c0, sr.residual_drop, sr.loads_change,
+                sr.converged ? "" : " (NOT converged)", sr.loads.total.coefficients[0]);
+  }
   if (o.residual_map) {  // where the density residual of the result is: share of Σ r² by x band and radius
     State d(mesh.n_cells);
     residual.evaluate(steady, RigidFrame::attitude(0, 0, ref.cg_body), d);
@@ -417,7 +482,22 @@ int main(int argc, char** argv) {
     const long run = o.explicit_max_steps > 0 ? std::min(o.explicit_max_steps, n_steps) : n_steps;
     const auto t1 = Clock::now();
     const double c1 = cpu_seconds();
-    for (long k = 0; k < run; ++k) {
+    // A campaign's checkpoint: {step, wall s, CPU s, samples...} after the state.
+    char name[96];
+    std::snprintf(name, sizeof name, "explicit_c%d_dt%.9e_%ld.state", coefficient, dt, n_steps);
+    const std::string checkpoint = campaign_file(name);
+    long k0 = 0;
+    double wall_before = 0.0, cpu_before = 0.0;
+    std::vector<double> saved;
+    if (!checkpoint.empty() && load_state(checkpoint, campaign_tag, u, saved) && saved.size() >= 3) {
+      k0 = static_cast<long>(saved[0]), wall_before = saved[1], cpu_before = saved[2];
+      samples.assign(saved.begin() + 3, saved.end());
+      std::printf("    explicit run resumed from %s at step %ld of %ld (%.0f CPU s so far)\n", checkpoint.c_str(), k0, run,
+                  cpu_before);
+      std::fflush(stdout);
+    }
+    auto last_save = Clock::now();
+    for (long k = k0; k < run; ++k) {
       try {
         rhs(u, k * dt, dudt);
         integrator.step(u, k * dt, solver::StepSize{dt, {}}, dudt, rhs);
@@ -433,10 +513,25 @@ int main(int argc, char** argv) {
         samples.push_back(solver::integrate_loads(mesh, u, fs, ref).total.coefficients[static_cast<std::size_t>(coefficient)]);
       if (o.verbose && (k + 1) % (k < 1000 ? 100 : 1000) == 0)  // a long run's progress, and its history if it is cut short
         std::printf("    explicit step %ld of %ld, t %.4f, coefficient %.8f, %.0f CPU s\n", k + 1, run, (k + 1) * dt,
-                    samples.back(), cpu_seconds() - c1);
+                    samples.back(), cpu_before + cpu_seconds() - c1);
+      if (!checkpoint.empty() && k + 1 < run && since(last_save) >= 60.0 * o.checkpoint_minutes) {
+        std::vector<double> extra{double(k + 1), wall_before + since(t1), cpu_before + cpu_seconds() - c1};
+        extra.insert(extra.end(), samples.begin(), samples.end());
+        save_state(checkpoint, campaign_tag, u, extra);
+        last_save = Clock::now();
+      }
     }
-    row.seconds = since(t1) * double(n_steps) / double(run);
-    row.cpu = (cpu_seconds() - c1) * double(n_steps) / double(run);
+    if (!checkpoint.empty() && k0 < run) {  // the finished run too: the same command then only prints it
+      std::vector<double> extra{double(run), wall_before + since(t1), cpu_before + cpu_seconds() - c1};
+      extra.insert(extra.end(), samples.begin(), samples.end());
+      save_state(checkpoint, campaign_tag, u, extra);
+    }
+    const long stepped = std::max(1L, run - k0);  // in this process; a resumed run adds the sessions before
+    row.seconds = (wall_before + since(t1)) * double(n_steps) / double(run);
+    row.cpu = (cpu_before + cpu_seconds() - c1) * double(n_steps) / double(run);
+    if (k0 > 0 && run > k0)
+      std::printf("    explicit run: %ld steps in this session, %.3f CPU s per step\n", stepped,
+                  (cpu_seconds() - c1) / double(stepped));
     row.extrapolated = run < n_steps;
     row.cost = std::to_string(n_steps) + " steps";
     return run == n_steps;
@@ -532,6 +627,18 @@ int main(int argc, char** argv) {
         ts.iterations.loads_watched = {false, false, true, false, true, false};
         ts.iterations.residual_drop = 1.0;
       }
+      // A campaign keeps the first solution: instance 0 and {wall, CPU, sweeps, converged, values}.
+      const std::string saved_file = ts_start.size() == 0 ? campaign_file("time_spectral_first.state") : std::string();
+      State first(mesh.n_cells);
+      std::vector<double> saved;
+      if (!saved_file.empty() && load_state(saved_file, campaign_tag, first, saved) && saved.size() == 6) {
+        ts_start = first;
+        row.seconds = saved[0], row.cpu = saved[1], row.value = saved[4], row.value2 = saved[5];
+        row.cost = std::to_string(long(saved[2])) + " sweeps" + (saved[3] > 0 ? "" : " (not converged)") + " (earlier session)";
+        rows.push_back(row);
+        std::printf("  time-spectral %d: loaded from %s\n", n, saved_file.c_str());
+        continue;
+      }
       std::vector<State> inst;
       const double c1 = cpu_seconds();
       const TimeSpectralResult r = solve_time_spectral(residual, inst, steady, period, pitch, ref, ts);
@@ -544,6 +651,9 @@ int main(int argc, char** argv) {
       row.value = d.cm_q_plus_cm_alpha_dot, row.value2 = d.cm_alpha;
       row.cost = std::to_string(r.iterations) + " sweeps" + (r.converged ? "" : " (not converged)");
       rows.push_back(row);
+      if (!saved_file.empty())
+        save_state(saved_file, campaign_tag, inst.front(),
+                   {row.seconds, row.cpu, double(r.iterations), r.converged ? 1.0 : 0.0, row.value, row.value2});
       std::printf("  time-spectral %d: %.1f s\n", n, row.seconds);
       std::fflush(stdout);
     }
