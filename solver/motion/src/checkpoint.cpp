@@ -116,7 +116,7 @@ void Checkpointer::save(const Checkpoint& c) {
 }
 
 void Checkpointer::remove() const {
-  if (!enabled_) return;
+  if (path_.empty()) return;  // also a stale one when checkpoints are off now
   std::error_code ec;
   std::filesystem::remove(path_, ec);
 }

@@ -46,7 +46,7 @@ class Checkpointer {
   bool due() const;
   /// Saves (the caller has flushed the history first).
   void save(const Checkpoint& c);
-  /// Removes the file (the run completed).
+  /// Removes the file (the run completed), also one left by an earlier run.
   void remove() const;
 
  private:
