@@ -242,9 +242,85 @@ void print_sweep_alignment(const solver::FvMesh& mesh) {
   }
 }
 
-}  // namespace
+// Where the density residual of a steady state is: its share of Σ r² by x band and radius,
+// and in the wake core the share and the lowest Mach number and u by x band (to see whether
+// a subsonic core reaches the outlet).
+void print_residual_map(const solver::FvMesh& mesh, solver::Residual& residual, const State& steady,
+                        const solver::FreeStream& fs, const solver::LoadReference& ref) {
+  State d(mesh.n_cells);
+  residual.evaluate(steady, RigidFrame::attitude(0, 0, ref.cg_body), d);
+  const double xs[] = {-1e9, 0.0, 3.0, 6.0, 9.0, 10.0, 11.0, 13.0, 16.0, 1e9};
+  const double rs[] = {0.0, 0.6, 1.5, 4.0, 1e9};
+  double share[9][4] = {}, total = 0;
+  for (index_t c = 0; c < mesh.n_cells; ++c) {
+    const std::size_t i = static_cast<std::size_t>(c);
+    const double x = mesh.cx[i], r = std::hypot(mesh.cy[i], mesh.cz[i]), q = d.rho[i] * d.rho[i];
+    share[band_of(x, xs)][band_of(r, rs)] += q, total += q;
+  }
+  std::printf("  share of the squared density residual (%%), x band (D from the nose) by radius r:\n"
+              "      x band     | r<0.6 | 0.6-1.5 | 1.5-4 | >4\n");
+  for (int a = 0; a < 9; ++a)
+    std::printf("  [%6.0f,%6.0f) | %5.1f | %7.1f | %5.1f | %4.1f\n", xs[a] < -1e8 ? -99.0 : xs[a], xs[a + 1] > 1e8 ? 99.0 : xs[a + 1],
+                100 * share[a][0] / total, 100 * share[a][1] / total, 100 * share[a][2] / total, 100 * share[a][3] / total);
+  // The wake core (r < 0.6 D) from the base to the outlet: residual share and the lowest
+  // Mach number of each x band, to see whether a subsonic core reaches the outlet.
+  const double wx[] = {10.0, 10.5, 11.0, 12.0, 13.0, 14.0, 16.0, 20.0, 30.0, 50.0, 70.0, 1e9};
+  constexpr int nw = static_cast<int>(std::size(wx)) - 1;
+  double wshare[nw] = {}, wmach[nw], wu[nw];
+  for (int a = 0; a < nw; ++a) wmach[a] = 1e9, wu[a] = 1e9;
+  for (index_t c = 0; c < mesh.n_cells; ++c) {
+    const std::size_t i = static_cast<std::size_t>(c);
+    const double x = mesh.cx[i], r = std::hypot(mesh.cy[i], mesh.cz[i]);
+    if (r >= 0.6 || x < wx[0]) continue;
+    const int a = band_of(x, wx);
+    const solver::Primitive q = steady.primitive(c, fs.gas);
+    const double speed = std::sqrt(q.u * q.u + q.v * q.v + q.w * q.w);
+    wshare[a] += d.rho[i] * d.rho[i];
+    wmach[a] = std::min(wmach[a], speed / fs.gas.sound_speed(q.rho, q.p));
+    wu[a] = std::min(wu[a], q.u);
+  }
+  std::printf("  wake core r < 0.6 D: x band | residual share %% | lowest Mach | lowest u/U∞\n");
+  for (int a = 0; a < nw; ++a) {
+    if (wmach[a] == 1e9) continue;  // no cell in the band (a shorter domain)
+    std::printf("  [%5.1f,%5.1f) | %5.1f | %6.3f | %7.3f\n", wx[a], wx[a + 1] > 1e8 ? 99.0 : wx[a + 1], 100 * wshare[a] / total,
+                wmach[a], wu[a] / fs.velocity_inertial().norm());
+  }
+}
 
-int main(int argc, char** argv) {
+// The explicit local-time-stepping steady start (at most o.explicit_steady steps, to the
+// implicit solve's criteria), for comparison with the implicit one.
+void explicit_steady_start(const Options& o, const solver::FvMesh& mesh, solver::Residual& residual,
+                           const solver::FreeStream& fs, const solver::LoadReference& ref) {
+  State u = solver::uniform_state(mesh.n_cells, fs.inertial(), fs.gas), dudt(mesh.n_cells);
+  solver::TimeIntegrator integrator(o.scheme);
+  const RigidFrame frame = RigidFrame::attitude(0, 0, ref.cg_body);
+  const solver::RhsFunction rhs = [&](const State& v, double, State& d) { residual.evaluate(v, frame, d); };
+  std::vector<double> dt;
+  std::vector<solver::Coefficients> window;
+  double r0 = 0;
+  const auto t1 = Clock::now();
+  const double c1 = cpu_seconds();
+  int k = 0;
+  for (; k < o.explicit_steady; ++k) {
+    residual.evaluate(u, frame, dudt);
+    const double r = solver::residual_norms(dudt)[0];
+    if (k == 0) r0 = r;
+    window.push_back(solver::integrate_loads(mesh, u, fs, ref).total.coefficients);
+    if (window.size() > static_cast<std::size_t>(o.steady.loads_window)) window.erase(window.begin());
+    const double spread = window.size() == static_cast<std::size_t>(o.steady.loads_window) ? coefficient_spread(window) : 1.0;
+    if (o.verbose && k % 500 == 0) std::printf("    %6d drop %9.3e dC %9.3e\n", k, r / r0, spread);
+    if (r <= o.steady.residual_drop * r0 && spread <= o.steady.loads_tolerance) break;
+    residual.local_time_steps(o.cfl, dt);
+    integrator.step(u, 0.0, solver::StepSize{0.0, dt}, dudt, rhs);
+  }
+  std::printf("steady (explicit %s LTS, CFL %.2f): %d steps, %.1f s (CPU %.1f s); CA %.5f\n",
+              std::string(solver::time_scheme_name(o.scheme)).c_str(), o.cfl, k, since(t1), cpu_seconds() - c1,
+              solver::integrate_loads(mesh, u, fs, ref).total.coefficients[0]);
+  std::fflush(stdout);
+}
+
+// The command line (see the header); exits with status 2 on a bad option.
+Options parse_options(int argc, char** argv) {
   Options o;
   for (int i = 1; i < argc; ++i) {
     auto next = [&]() -> const char* {
@@ -312,7 +388,7 @@ int main(int argc, char** argv) {
         if (solver::limiter_names[l] == s) o.scheme_space.limiter = static_cast<solver::Limiter>(l), found = true;
       if (!found) {
         std::fprintf(stderr, "bench_implicit: unknown limiter %s\n", s.c_str());
-        return 2;
+        std::exit(2);
       }
     }
     else if (a == "--scheme") {
@@ -321,17 +397,29 @@ int main(int argc, char** argv) {
                                                                               : solver::TimeScheme::euler;
     } else {
       std::fprintf(stderr, "bench_implicit: unknown option %s (see the header of bench/implicit_bench.cpp)\n", a.c_str());
-      return 2;
+      std::exit(2);
     }
   }
-  solver::set_threads(o.threads);
-  // A campaign's files belong to this very command line (less what does not change results).
-  std::string campaign_tag = "bench_implicit";
+  return o;
+}
+
+// A campaign's files belong to this very command line (less what does not change results).
+std::string campaign_tag_of(int argc, char** argv) {
+  std::string tag = "bench_implicit";
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--threads" || a == "--checkpoint-minutes") ++i;
-    else if (a != "--verbose") campaign_tag += " " + a;
+    else if (a != "--verbose") tag += " " + a;
   }
+  return tag;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Options o = parse_options(argc, argv);
+  solver::set_threads(o.threads);
+  const std::string campaign_tag = campaign_tag_of(argc, argv);
   if (!o.campaign.empty()) std::filesystem::create_directories(o.campaign);
   const auto campaign_file = [&](const std::string& name) { return o.campaign.empty() ? std::string() : o.campaign + "/" + name; };
 
@@ -391,46 +479,7 @@ int main(int argc, char** argv) {
                 sr.iterations, since(t0), cpu_seconds() - c0, sr.residual_drop, sr.loads_change,
                 sr.converged ? "" : " (NOT converged)", sr.loads.total.coefficients[0]);
   }
-  if (o.residual_map) {  // where the density residual of the result is: share of Σ r² by x band and radius
-    State d(mesh.n_cells);
-    residual.evaluate(steady, RigidFrame::attitude(0, 0, ref.cg_body), d);
-    const double xs[] = {-1e9, 0.0, 3.0, 6.0, 9.0, 10.0, 11.0, 13.0, 16.0, 1e9};
-    const double rs[] = {0.0, 0.6, 1.5, 4.0, 1e9};
-    double share[9][4] = {}, total = 0;
-    for (index_t c = 0; c < mesh.n_cells; ++c) {
-      const std::size_t i = static_cast<std::size_t>(c);
-      const double x = mesh.cx[i], r = std::hypot(mesh.cy[i], mesh.cz[i]), q = d.rho[i] * d.rho[i];
-      share[band_of(x, xs)][band_of(r, rs)] += q, total += q;
-    }
-    std::printf("  share of the squared density residual (%%), x band (D from the nose) by radius r:\n"
-                "      x band     | r<0.6 | 0.6-1.5 | 1.5-4 | >4\n");
-    for (int a = 0; a < 9; ++a)
-      std::printf("  [%6.0f,%6.0f) | %5.1f | %7.1f | %5.1f | %4.1f\n", xs[a] < -1e8 ? -99.0 : xs[a], xs[a + 1] > 1e8 ? 99.0 : xs[a + 1],
-                  100 * share[a][0] / total, 100 * share[a][1] / total, 100 * share[a][2] / total, 100 * share[a][3] / total);
-    // The wake core (r < 0.6 D) from the base to the outlet: residual share and the lowest
-    // Mach number of each x band, to see whether a subsonic core reaches the outlet.
-    const double wx[] = {10.0, 10.5, 11.0, 12.0, 13.0, 14.0, 16.0, 20.0, 30.0, 50.0, 70.0, 1e9};
-    constexpr int nw = static_cast<int>(std::size(wx)) - 1;
-    double wshare[nw] = {}, wmach[nw], wu[nw];
-    for (int a = 0; a < nw; ++a) wmach[a] = 1e9, wu[a] = 1e9;
-    for (index_t c = 0; c < mesh.n_cells; ++c) {
-      const std::size_t i = static_cast<std::size_t>(c);
-      const double x = mesh.cx[i], r = std::hypot(mesh.cy[i], mesh.cz[i]);
-      if (r >= 0.6 || x < wx[0]) continue;
-      const int a = band_of(x, wx);
-      const solver::Primitive q = steady.primitive(c, fs.gas);
-      const double speed = std::sqrt(q.u * q.u + q.v * q.v + q.w * q.w);
-      wshare[a] += d.rho[i] * d.rho[i];
-      wmach[a] = std::min(wmach[a], speed / fs.gas.sound_speed(q.rho, q.p));
-      wu[a] = std::min(wu[a], q.u);
-    }
-    std::printf("  wake core r < 0.6 D: x band | residual share %% | lowest Mach | lowest u/U∞\n");
-    for (int a = 0; a < nw; ++a) {
-      if (wmach[a] == 1e9) continue;  // no cell in the band (a shorter domain)
-      std::printf("  [%5.1f,%5.1f) | %5.1f | %6.3f | %7.3f\n", wx[a], wx[a + 1] > 1e8 ? 99.0 : wx[a + 1], 100 * wshare[a] / total,
-                  wmach[a], wu[a] / fs.velocity_inertial().norm());
-    }
-  }
+  if (o.residual_map) print_residual_map(mesh, residual, steady, fs, ref);
   if (o.freeze_at_iteration > 0) residual.release_limiter();
   if (sr.newton_krylov_from > 0)
     std::printf("  Newton-Krylov from iteration %d: %ld Jacobian products (%.1f per iteration)\n", sr.newton_krylov_from,
@@ -442,34 +491,7 @@ int main(int argc, char** argv) {
                 sr.limiter_frozen_at, solver::residual_norms(d)[0], solver::residual_norms(d)[0] / sr.first_residual);
   }
   std::fflush(stdout);
-  if (o.explicit_steady > 0) {  // the explicit local-time-stepping steady start, for comparison
-    State u = solver::uniform_state(mesh.n_cells, fs.inertial(), fs.gas), dudt(mesh.n_cells);
-    solver::TimeIntegrator integrator(o.scheme);
-    const RigidFrame frame = RigidFrame::attitude(0, 0, ref.cg_body);
-    const solver::RhsFunction rhs = [&](const State& v, double, State& d) { residual.evaluate(v, frame, d); };
-    std::vector<double> dt;
-    std::vector<solver::Coefficients> window;
-    double r0 = 0;
-    const auto t1 = Clock::now();
-    const double c1 = cpu_seconds();
-    int k = 0;
-    for (; k < o.explicit_steady; ++k) {
-      residual.evaluate(u, frame, dudt);
-      const double r = solver::residual_norms(dudt)[0];
-      if (k == 0) r0 = r;
-      window.push_back(solver::integrate_loads(mesh, u, fs, ref).total.coefficients);
-      if (window.size() > static_cast<std::size_t>(ss.loads_window)) window.erase(window.begin());
-      const double spread = window.size() == static_cast<std::size_t>(ss.loads_window) ? coefficient_spread(window) : 1.0;
-      if (o.verbose && k % 500 == 0) std::printf("    %6d drop %9.3e dC %9.3e\n", k, r / r0, spread);
-      if (r <= ss.residual_drop * r0 && spread <= ss.loads_tolerance) break;
-      residual.local_time_steps(o.cfl, dt);
-      integrator.step(u, 0.0, solver::StepSize{0.0, dt}, dudt, rhs);
-    }
-    std::printf("steady (explicit %s LTS, CFL %.2f): %d steps, %.1f s (CPU %.1f s); CA %.5f\n",
-                std::string(solver::time_scheme_name(o.scheme)).c_str(), o.cfl, k, since(t1), cpu_seconds() - c1,
-                solver::integrate_loads(mesh, u, fs, ref).total.coefficients[0]);
-    std::fflush(stdout);
-  }
+  if (o.explicit_steady > 0) explicit_steady_start(o, mesh, residual, fs, ref);
   if (o.only == "steady") return 0;
 
   std::vector<Row> rows;
