@@ -13,6 +13,7 @@
 #include "dynstab/version.hpp"
 #include "plan.hpp"
 #include "stages.hpp"
+#include "stop_request.hpp"
 
 namespace {
 
@@ -51,9 +52,13 @@ int run_pipeline(const dynstab::app::Pipeline& p, const Args& a, const std::stri
     return 0;
   }
   const int threads = a.threads > 0 ? a.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const auto r = p.execute(a.jobs, threads, force, std::cout);
+  const auto r = p.execute(a.jobs, threads, force, std::cout, dynstab::app::stop_requested);
   std::printf("%d ran, %d up to date, %d failed, %d not run\n", r.ran, r.skipped, r.failed, r.not_run);
   for (const auto& f : r.failures) std::fprintf(stderr, "dynstab: error: %s\n", f.c_str());
+  if (dynstab::app::stop_requested()) {  // 128 + the signal, as a shell reports a signal's stop
+    std::fprintf(stderr, "dynstab: stopped by signal %d; the same command continues\n", dynstab::app::stop_signal());
+    return 128 + dynstab::app::stop_signal();
+  }
   return r.ok() ? 0 : 1;
 }
 
@@ -78,6 +83,7 @@ int main(int argc, char** argv) {
     return cli.exit(e);
   }
 
+  app::install_stop_handlers();
   try {
     const app::Case c = app::load_case(a.case_path, a.out);
     if (geometry->parsed()) {

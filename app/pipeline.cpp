@@ -55,8 +55,8 @@ std::vector<TaskDecision> Pipeline::plan(const std::set<std::string>& force) con
   return out;
 }
 
-PipelineResult Pipeline::execute(int jobs, int threads, const std::set<std::string>& force,
-                                 std::ostream& log) const {
+PipelineResult Pipeline::execute(int jobs, int threads, const std::set<std::string>& force, std::ostream& log,
+                                 const std::function<bool()>& stop) const {
   const std::vector<TaskDecision> decisions = plan(force);
   enum class State { waiting, running, done, failed, blocked };
   const std::size_t n = tasks_.size();
@@ -103,7 +103,8 @@ PipelineResult Pipeline::execute(int jobs, int threads, const std::set<std::stri
   std::unique_lock<std::mutex> lock(mu);
   for (;;) {
     bool any_waiting = false;
-    for (std::size_t i = 0; i < n && running < jobs; ++i) {
+    const bool stopping = stop && stop();
+    for (std::size_t i = 0; i < n && running < jobs && !stopping; ++i) {
       if (!ready(i)) {
         any_waiting = any_waiting || state[i] == State::waiting;
         continue;
@@ -122,7 +123,7 @@ PipelineResult Pipeline::execute(int jobs, int threads, const std::set<std::stri
           std::unique_lock<std::mutex> ex(exclusive_mu, std::defer_lock);
           if (t.exclusive) ex.lock();
           fs::create_directories(t.dir);
-          t.action(TaskContext{t, threads_per_task, decisions[i].inputs_hash});
+          t.action(TaskContext{t, threads_per_task, decisions[i].inputs_hash, stop});
           for (const auto& o : t.outputs)
             if (!fs::exists(t.dir / o)) throw CheckError("stage did not write " + o);
           Manifest m;
@@ -152,6 +153,15 @@ PipelineResult Pipeline::execute(int jobs, int threads, const std::set<std::stri
         log.flush();
         cv.notify_all();
       });
+    }
+    if (running == 0 && stopping) {  // what is left does not start
+      for (std::size_t i = 0; i < n; ++i)
+        if (state[i] == State::waiting) {
+          state[i] = State::blocked;
+          ++result.not_run;
+          log << "  not run " << tasks_[i].label << ": stopped on request\n";
+        }
+      break;
     }
     if (running == 0) {
       bool left = false;

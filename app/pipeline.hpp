@@ -26,6 +26,7 @@ struct TaskContext {
   const Task& task;
   int threads = 1;  // OpenMP threads this task may use
   std::string inputs_hash;  // of its parameters and upstream results (a checkpoint's tag)
+  std::function<bool()> stop_requested;  // a long task asks it and stops (empty: never)
 };
 
 struct Task {
@@ -61,8 +62,11 @@ class Pipeline {
   std::vector<TaskDecision> plan(const std::set<std::string>& force) const;
 
   /// Runs what the plan says, `jobs` tasks at a time, `threads` threads in all; writes a
-  /// manifest for each task that succeeds. Progress goes to `log`.
-  PipelineResult execute(int jobs, int threads, const std::set<std::string>& force, std::ostream& log) const;
+  /// manifest for each task that succeeds. Progress goes to `log`. Once `stop` returns
+  /// true no task starts (those left count as not run), and running tasks see it in
+  /// their TaskContext.
+  PipelineResult execute(int jobs, int threads, const std::set<std::string>& force, std::ostream& log,
+                         const std::function<bool()>& stop = {}) const;
 
  private:
   std::vector<Task> tasks_;

@@ -116,6 +116,7 @@ Task motion_task(const Case& c, const StageFolders& folders, const motion::Motio
     out.checkpoint = ctx.task.dir / motion_checkpoint_file;
     out.checkpoint_tag = ctx.inputs_hash;
     s.checkpoint_interval_s = 60.0 * config.checkpoint_minutes;
+    s.stop_requested = ctx.stop_requested;
 
     const std::string method = std::string(implicit::method_name(config.method));
     const std::string type = std::string(motion::motion_type_name(config.type()));

@@ -196,15 +196,17 @@ std::string file_text(const fs::path& p) {
 }  // namespace resume_test
 
 // Restart after an interruption: an explicit motion run killed (SIGKILL: nothing of the
-// process runs after it) once it has saved a checkpoint continues from that checkpoint when
-// the same command runs again, and writes the forces.csv of the run that was never killed.
-TEST(MotionCommand, AKilledMotionRunContinuesFromItsCheckpointWhenRunAgain) {
+// process runs after it) once it has saved a checkpoint, or asked to stop by SIGTERM (a
+// batch scheduler's notice: it saves a checkpoint at once and exits with 128 + 15),
+// continues from that checkpoint when the same command runs again, and writes the
+// forces.csv of the run that was never stopped.
+TEST(MotionCommand, AKilledOrTerminatedMotionRunContinuesFromItsCheckpointWhenRunAgain) {
   const fs::path dir = fs::path(DYNSTAB_BINARY_DIR) / "tests_out" / "motion" / "MotionCommandResume";
   fs::remove_all(dir);
   fs::create_directories(dir);
   const std::string exe = std::string(DYNSTAB_BINARY_DIR) + "/app/dynstab";
   const fs::path case_file = dir / "finner.toml";
-  std::ofstream(case_file) << R"([case]
+  const std::string case_text = R"([case]
 name = "finner_resume"
 [mesh]
 level = 0
@@ -220,30 +222,42 @@ amplitude_deg = 1.0
 reduced_frequency = 2.0
 periods = 0.25
 frames = 3
-checkpoint_minutes = 1e-9
 )";
+  std::ofstream(case_file) << case_text;
   int status = 0;
-  const fs::path whole = dir / "whole", killed = dir / "killed";
+  const fs::path whole = dir / "whole";
   const std::string log = run(exe + " solve " + case_file.string() + " --out " + whole.string(), status);
   ASSERT_EQ(status, 0) << log;
-  const std::string steps_line = log.substr(log.find("motion pitch: harmonic"));
-  // The same command, killed once its history has 40 rows past a checkpoint.
-  const fs::path folder = killed / "motion_pitch";
-  const std::string partial = (folder / (std::string(dynstab::loads::history_file) + ".partial")).string();
-  const std::string kill_it = "(" + exe + " solve " + case_file.string() + " --out " + killed.string() +
-                              " >/dev/null 2>&1 & pid=$!; for i in $(seq 600); do "
-                              "[ -f " + (folder / "checkpoint.bin").string() + " ] && [ $(wc -l < " + partial +
-                              ") -gt 40 ] && break; sleep 0.05; done; kill -9 $pid; wait $pid; true)";
-  run(kill_it, status);
-  ASSERT_TRUE(fs::exists(folder / "checkpoint.bin")) << "the run ended before it could be killed:\n" << steps_line;
-  ASSERT_FALSE(fs::exists(folder / dynstab::loads::history_file));
-  const std::string again = run(exe + " solve " + case_file.string() + " --out " + killed.string(), status);
-  ASSERT_EQ(status, 0) << again;
-  EXPECT_NE(again.find("motion pitch: resumed from its checkpoint at step "), std::string::npos) << again;
-  EXPECT_EQ(resume_test::file_text(folder / dynstab::loads::history_file),
-            resume_test::file_text(whole / "motion_pitch" / dynstab::loads::history_file));
-  EXPECT_FALSE(fs::exists(folder / "checkpoint.bin"));
-  EXPECT_TRUE(fs::exists(folder / dynstab::solver::solution_file));
+  const std::string expected = resume_test::file_text(whole / "motion_pitch" / dynstab::loads::history_file);
+
+  // SIGKILL once the history has 40 rows past a checkpoint (one after every step); SIGTERM
+  // after 40 rows with checkpoints 10 minutes apart (none but the stop's own).
+  for (const auto& [signal, minutes] : {std::pair{"KILL", "1e-9"}, std::pair{"TERM", "10"}}) {
+    const fs::path out = dir / signal, folder = out / "motion_pitch";
+    const fs::path signal_case = dir / (std::string(signal) + ".toml");
+    std::ofstream(signal_case) << case_text << "checkpoint_minutes = " << minutes << "\n";
+    const std::string partial = (folder / (std::string(dynstab::loads::history_file) + ".partial")).string();
+    const std::string wait_for = std::string(signal) == "KILL" ? "[ -f " + (folder / "checkpoint.bin").string() + " ] && "
+                                                               : std::string();
+    const std::string stop_it = "(" + exe + " solve " + signal_case.string() + " --out " + out.string() + " > " +
+                                (dir / (std::string(signal) + ".log")).string() + " 2>&1 & pid=$!; for i in $(seq 600); do " +
+                                wait_for + "[ -f " + partial + " ] && [ $(wc -l < " + partial +
+                                ") -gt 40 ] && break; sleep 0.05; done; kill -" + signal + " $pid; wait $pid; echo \"exit $?\")";
+    const std::string stopped = run(stop_it, status);
+    const std::string stop_log = resume_test::file_text(dir / (std::string(signal) + ".log"));
+    ASSERT_TRUE(fs::exists(folder / "checkpoint.bin")) << signal << ": no checkpoint\n" << stopped << stop_log;
+    ASSERT_FALSE(fs::exists(folder / dynstab::loads::history_file)) << signal;
+    if (std::string(signal) == "TERM") {
+      EXPECT_NE(stopped.find("exit 143"), std::string::npos) << stopped << stop_log;
+      EXPECT_NE(stop_log.find("motion pitch: stopped on request after step "), std::string::npos) << stop_log;
+    }
+    const std::string again = run(exe + " solve " + signal_case.string() + " --out " + out.string(), status);
+    ASSERT_EQ(status, 0) << again;
+    EXPECT_NE(again.find("motion pitch: resumed from its checkpoint at step "), std::string::npos) << again;
+    EXPECT_EQ(resume_test::file_text(folder / dynstab::loads::history_file), expected) << signal;
+    EXPECT_FALSE(fs::exists(folder / "checkpoint.bin")) << signal;
+    EXPECT_TRUE(fs::exists(folder / dynstab::solver::solution_file)) << signal;
+  }
 }
 
 }  // namespace

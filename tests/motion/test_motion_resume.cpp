@@ -10,6 +10,7 @@
 #include <string>
 
 #include "dynstab/atomic_file.hpp"
+#include "dynstab/errors.hpp"
 #include "dynstab/case_file.hpp"
 #include "dynstab/motion_run.hpp"
 #include "test_meshes.hpp"
@@ -50,9 +51,11 @@ class ResumedRun : public ::testing::TestWithParam<implicit::Method> {
     fs::remove_all(root_);
   }
 
-  // One run into `dir`; a checkpoint after every step when `tag` is set; stops by throwing
-  // from the step callback after step `stop_at` (≥ 0).
-  RunStats run(const fs::path& dir, const std::string& tag, long stop_at = -1) {
+  // One run into `dir`; a checkpoint after every step when `tag` is set (`interval_s` apart
+  // when > 0); stops by throwing from the step callback after step `stop_at` (≥ 0), or asks
+  // the run to stop after step `request_at` (≥ 0) through RunSettings::stop_requested.
+  RunStats run(const fs::path& dir, const std::string& tag, long stop_at = -1, long request_at = -1,
+               double interval_s = 1e-12) {
     const solver::FreeStream fs{1.89, solver::Gas{1.4}};
     solver::Residual residual(*mesh_, fs, solver::Scheme{});
     solver::State u = solver::uniform_state(mesh_->n_cells, fs.inertial(), fs.gas);
@@ -64,10 +67,13 @@ class ResumedRun : public ::testing::TestWithParam<implicit::Method> {
     if (!tag.empty()) {
       out.checkpoint = dir / "checkpoint.bin";
       out.checkpoint_tag = tag;
-      s.checkpoint_interval_s = 1e-12;  // after every step
+      s.checkpoint_interval_s = interval_s;
     }
+    long last = -1;
+    s.stop_requested = [&] { return request_at >= 0 && last == request_at; };
     return run_motion(cfg_.motion(fs.mach), residual, u, ref_, s, out, [&](const StepRecord& r) {
       if (r.step == stop_at) throw Stop();
+      last = r.step;
     });
   }
 
@@ -126,6 +132,20 @@ TEST_P(ResumedRun, ACheckpointOfAnotherStartIsNotResumed) {
   EXPECT_NE(fresh.resume_note.find("another run"), std::string::npos) << fresh.resume_note;
   EXPECT_EQ(fresh.steps, whole.steps);
   EXPECT_EQ(read_file(dir / "forces.csv"), read_file(root_ / "whole" / "forces.csv"));
+}
+
+TEST_P(ResumedRun, AStopRequestSavesACheckpointAtOnceAndTheRunContinuesFromIt) {
+  const RunStats whole = run(root_ / "whole", "");
+  const fs::path dir = root_ / "requested";
+  // Checkpoints an hour apart: the one saved is the stop's own, at the step it was asked.
+  EXPECT_THROW(run(dir, "start A", -1, 9, 3600.0), StoppedError);
+  ASSERT_TRUE(fs::exists(dir / "checkpoint.bin"));
+  const RunStats resumed = run(dir, "start A", -1, -1, 3600.0);
+  EXPECT_EQ(resumed.resumed_from_step, 9) << resumed.resume_note;
+  EXPECT_EQ(resumed.checkpoints, 0);
+  EXPECT_EQ(read_file(dir / "forces.csv"), read_file(root_ / "whole" / "forces.csv"));
+  EXPECT_EQ(series_as_read(dir / "solution.cgns"), series_as_read(root_ / "whole" / "solution.cgns"));
+  EXPECT_FALSE(fs::exists(dir / "checkpoint.bin"));
 }
 
 INSTANTIATE_TEST_SUITE_P(TimeMarching, ResumedRun,

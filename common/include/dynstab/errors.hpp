@@ -42,4 +42,11 @@ class IoError : public Error {
   int exit_code() const override { return 5; }
 };
 
+/// A run stopped on request (a signal) after saving what lets the same command continue.
+class StoppedError : public Error {
+ public:
+  using Error::Error;
+  int exit_code() const override { return 6; }
+};
+
 }  // namespace dynstab

@@ -145,17 +145,27 @@ std::unique_ptr<Recorder> start_recorder(const Motion& motion, solver::Residual&
                                     on_step, resumable);
 }
 
-void save_checkpoint(Checkpointer& checkpoints, Recorder& recorder, RunStats& stats, double wall_s, double dt_previous,
-                     std::initializer_list<const solver::State*> levels) {
-  recorder.flush();
-  Checkpoint c;
-  c.step = stats.steps;
-  c.dt_previous = dt_previous;
-  c.wall_s = wall_s, c.step_s = stats.step_s, c.output_s = stats.output_s, c.max_courant = stats.max_courant;
-  c.inner_iterations = stats.inner_iterations, c.unconverged_steps = stats.unconverged_steps;
-  for (const solver::State* u : levels) c.levels.push_back(*u);
-  checkpoints.save(c);
-  ++stats.checkpoints;
+void checkpoint_or_stop(const Motion& motion, const RunSettings& s, Checkpointer& checkpoints, Recorder& recorder,
+                        RunStats& stats, long last_step, double wall_s, double dt_previous,
+                        std::initializer_list<const solver::State*> levels) {
+  if (stats.steps >= last_step) return;  // the run ends here anyway
+  const bool stop = s.stop_requested && s.stop_requested();
+  if (checkpoints.enabled() && (stop || checkpoints.due())) {
+    recorder.flush();
+    Checkpoint c;
+    c.step = stats.steps;
+    c.dt_previous = dt_previous;
+    c.wall_s = wall_s, c.step_s = stats.step_s, c.output_s = stats.output_s, c.max_courant = stats.max_courant;
+    c.inner_iterations = stats.inner_iterations, c.unconverged_steps = stats.unconverged_steps;
+    for (const solver::State* u : levels) c.levels.push_back(*u);
+    checkpoints.save(c);
+    ++stats.checkpoints;
+  }
+  if (stop)
+    throw StoppedError("motion " + motion.name() + ": stopped on request after step " + std::to_string(stats.steps) +
+                       " of " + std::to_string(last_step) +
+                       (checkpoints.enabled() ? "; its checkpoint is saved: the same command continues from it"
+                                              : " (no checkpoint: it starts afresh)"));
 }
 
 }  // namespace dynstab::motion::detail

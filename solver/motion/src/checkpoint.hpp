@@ -67,9 +67,11 @@ std::unique_ptr<Recorder> start_recorder(const Motion& motion, solver::Residual&
                                          const std::function<void(const StepRecord&)>& on_step,
                                          Checkpointer& checkpoints, std::optional<Checkpoint>& start);
 
-/// Flushes the history and saves the state after step stats.steps: `levels` are Uⁿ (and
-/// Uⁿ⁻¹), dt_previous the Δt that made Uⁿ (dual time).
-void save_checkpoint(Checkpointer& checkpoints, Recorder& recorder, RunStats& stats, double wall_s, double dt_previous,
-                     std::initializer_list<const solver::State*> levels);
+/// After step stats.steps of a run ending at last_step: saves a checkpoint when one is due
+/// (history flushed first; `levels` are Uⁿ and, dual time, Uⁿ⁻¹; dt_previous the Δt that
+/// made Uⁿ) or when settings.stop_requested() says stop, and then throws StoppedError.
+void checkpoint_or_stop(const Motion& motion, const RunSettings& settings, Checkpointer& checkpoints,
+                        Recorder& recorder, RunStats& stats, long last_step, double wall_s, double dt_previous,
+                        std::initializer_list<const solver::State*> levels);
 
 }  // namespace dynstab::motion::detail

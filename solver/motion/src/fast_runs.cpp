@@ -128,9 +128,8 @@ RunStats run_dual_time(const Motion& motion, solver::Residual& residual, solver:
     if (!step.converged) ++stats.unconverged_steps;
     ++stats.steps;
     recorder->record(k + 1, t1, a1, u, &step.loads, step.inner_iterations);
-    if (k + 1 < n_steps && checkpoints.due())
-      save_checkpoint(checkpoints, *recorder, stats, wall_before + seconds_since(t_start), dual.previous_step(),
-                      {&u, &dual.previous_level()});
+    checkpoint_or_stop(motion, s, checkpoints, *recorder, stats, n_steps, wall_before + seconds_since(t_start),
+                       dual.previous_step(), {&u, &dual.previous_level()});
   }
   recorder->commit();
   checkpoints.remove();

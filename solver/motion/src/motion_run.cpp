@@ -108,8 +108,7 @@ RunStats run_explicit(const Motion& motion, solver::Residual& residual, solver::
     ++stats.steps;
     const double t1 = static_cast<double>(k + 1) * dt;
     recorder->record(k + 1, t1, motion.at(t1), u);
-    if (k + 1 < n_steps && checkpoints.due())
-      save_checkpoint(checkpoints, *recorder, stats, wall_before + seconds_since(t_start), 0.0, {&u});
+    checkpoint_or_stop(motion, s, checkpoints, *recorder, stats, n_steps, wall_before + seconds_since(t_start), 0.0, {&u});
   }
   recorder->commit();
   checkpoints.remove();

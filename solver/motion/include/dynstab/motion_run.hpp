@@ -79,6 +79,9 @@ struct RunSettings {
   // explicit and dual_time with RunOutputs::checkpoint: after a step, save a checkpoint when
   // this much wall time has passed since the start or the last one (0: never)
   double checkpoint_interval_s = 0.0;
+  // explicit and dual_time: asked after every step; when it returns true the run saves a
+  // checkpoint (with RunOutputs::checkpoint) and throws StoppedError (empty: never)
+  std::function<bool()> stop_requested;
 };
 
 struct RunOutputs {
@@ -143,8 +146,9 @@ double motion_time_step(const Motion& motion, solver::Residual& residual, const 
 /// Runs `motion` from state `u` (the steady state at motion.initial()) by settings.method,
 /// advancing u in place (time-spectral: u is left at the first instance; rotating frame:
 /// at the last attitude). Loads about ref.cg_body, which is also the centre of rotation.
-/// Throws InputError when the method does not apply to the motion, and what the residual
-/// throws (BadStateError) with the history written so far kept in "<forces_csv>.partial".
+/// Throws InputError when the method does not apply to the motion, StoppedError when
+/// settings.stop_requested says so (after its checkpoint), and what the residual throws
+/// (BadStateError) with the history written so far kept in "<forces_csv>.partial".
 RunStats run_motion(const Motion& motion, solver::Residual& residual, solver::State& u,
                     const solver::LoadReference& ref, const RunSettings& settings,
                     const RunOutputs& outputs,

@@ -1,0 +1,35 @@
+// Stop requests by signal (stop_request.hpp).
+#include "stop_request.hpp"
+
+#include <unistd.h>
+
+#include <csignal>
+
+namespace dynstab::app {
+
+namespace {
+
+volatile std::sig_atomic_t stop_signal_number = 0;
+
+extern "C" void on_stop_signal(int sig) {
+  stop_signal_number = sig;
+  std::signal(sig, SIG_DFL);  // a second one stops at once
+  // write(2) is async-signal-safe, printf is not.
+  static const char message[] =
+      "\ndynstab: stopping: running motion runs save a checkpoint and stop, no new task starts; "
+      "the same command continues (signal again to stop at once)\n";
+  [[maybe_unused]] const auto n = ::write(STDERR_FILENO, message, sizeof message - 1);
+}
+
+}  // namespace
+
+void install_stop_handlers() {
+  std::signal(SIGTERM, on_stop_signal);
+  std::signal(SIGINT, on_stop_signal);
+}
+
+bool stop_requested() { return stop_signal_number != 0; }
+
+int stop_signal() { return static_cast<int>(stop_signal_number); }
+
+}  // namespace dynstab::app
