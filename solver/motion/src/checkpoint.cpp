@@ -98,18 +98,19 @@ bool Checkpointer::due() const {
   return enabled_ && std::chrono::duration<double>(std::chrono::steady_clock::now() - last_).count() >= interval_s_;
 }
 
-void Checkpointer::save(const Checkpoint& c) {
+void Checkpointer::save(const Checkpoint& c, std::initializer_list<const solver::State*> levels) {
   std::ostringstream head;
   head << magic << "\nfingerprint " << fingerprint_ << "\nstep " << c.step << "\ndt_previous " << number(c.dt_previous)
        << "\nwall_s " << number(c.wall_s) << "\nstep_s " << number(c.step_s) << "\noutput_s " << number(c.output_s)
        << "\nmax_courant " << number(c.max_courant) << "\ninner_iterations " << c.inner_iterations
-       << "\nunconverged_steps " << c.unconverged_steps << "\nlevels " << c.levels.size() << "\ncells " << n_cells_
+       << "\nunconverged_steps " << c.unconverged_steps << "\nlevels " << levels.size() << "\ncells " << n_cells_
        << "\ndata\n";
   std::string bytes = head.str();
   const std::size_t n = static_cast<std::size_t>(n_cells_);
-  for (const solver::State& u : c.levels) {
-    if (u.size() != n_cells_) throw InputError(path_.string() + ": checkpoint state does not match the mesh");
-    for (const auto* v : u.vars()) bytes.append(reinterpret_cast<const char*>(v->data()), n * sizeof(double));
+  bytes.reserve(bytes.size() + levels.size() * solver::State::n_vars * n * sizeof(double));
+  for (const solver::State* u : levels) {
+    if (u->size() != n_cells_) throw InputError(path_.string() + ": checkpoint state does not match the mesh");
+    for (const auto* v : u->vars()) bytes.append(reinterpret_cast<const char*>(v->data()), n * sizeof(double));
   }
   write_file_atomic(path_, bytes);
   last_ = std::chrono::steady_clock::now();
@@ -157,8 +158,7 @@ void checkpoint_or_stop(const Motion& motion, const RunSettings& s, Checkpointer
     c.dt_previous = dt_previous;
     c.wall_s = wall_s, c.step_s = stats.step_s, c.output_s = stats.output_s, c.max_courant = stats.max_courant;
     c.inner_iterations = stats.inner_iterations, c.unconverged_steps = stats.unconverged_steps;
-    for (const solver::State* u : levels) c.levels.push_back(*u);
-    checkpoints.save(c);
+    checkpoints.save(c, levels);
     ++stats.checkpoints;
   }
   if (stop)

@@ -28,7 +28,7 @@ struct Checkpoint {
   double dt_previous = 0.0;         // dual time: Δt of the step that made Uⁿ (0: steady start)
   double wall_s = 0.0, step_s = 0.0, output_s = 0.0, max_courant = 0.0;
   long inner_iterations = 0, unconverged_steps = 0;
-  std::vector<solver::State> levels;  // explicit: {Uⁿ}; dual time: {Uⁿ, Uⁿ⁻¹}
+  std::vector<solver::State> levels;  // explicit: {Uⁿ}; dual time: {Uⁿ, Uⁿ⁻¹} (as loaded)
 };
 
 /// When to save and where; what a run starts from.
@@ -44,8 +44,9 @@ class Checkpointer {
   std::optional<Checkpoint> load(std::size_t levels, std::string& note) const;
   /// Whether the interval has passed since the start or the last save.
   bool due() const;
-  /// Saves (the caller has flushed the history first).
-  void save(const Checkpoint& c);
+  /// Saves c's counters with the time levels `levels` (not c.levels: no copy of the state;
+  /// the caller has flushed the history first).
+  void save(const Checkpoint& c, std::initializer_list<const solver::State*> levels);
   /// Removes the file (the run completed), also one left by an earlier run.
   void remove() const;
 

@@ -111,8 +111,8 @@ RunStats run_dual_time(const Motion& motion, solver::Residual& residual, solver:
   ds.max_inner = s.max_inner;
   implicit::DualTimeIntegrator dual(residual, ref, ds);
   if (start) {
-    u = start->levels[0];
     dual.resume(start->levels[0], start->levels[1], start->dt_previous);
+    u = std::move(start->levels[0]);
   } else {
     dual.start_from_steady(u);  // the steady state fills both time levels: BDF2 from step one
     recorder->record(0, 0.0, motion.at(0.0), u);
