@@ -134,6 +134,20 @@ TEST_P(ResumedRun, ACheckpointOfAnotherStartIsNotResumed) {
   EXPECT_EQ(read_file(dir / "forces.csv"), read_file(root_ / "whole" / "forces.csv"));
 }
 
+TEST_P(ResumedRun, ACheckpointWhosePartialOutputsAreGoneStartsAfresh) {
+  const RunStats whole = run(root_ / "whole", "");
+  const fs::path dir = root_ / "lost";
+  EXPECT_THROW(run(dir, "start A", 5), Stop);
+  ASSERT_TRUE(fs::exists(dir / "checkpoint.bin"));
+  fs::remove(AtomicOutput::resumable_temp_path(dir / "solution.cgns"));  // the series, say
+  const RunStats fresh = run(dir, "start A");
+  EXPECT_EQ(fresh.resumed_from_step, -1);
+  EXPECT_NE(fresh.resume_note.find("no series to resume"), std::string::npos) << fresh.resume_note;
+  EXPECT_EQ(fresh.steps, whole.steps);
+  EXPECT_EQ(read_file(dir / "forces.csv"), read_file(root_ / "whole" / "forces.csv"));
+  EXPECT_EQ(series_as_read(dir / "solution.cgns"), series_as_read(root_ / "whole" / "solution.cgns"));
+}
+
 TEST_P(ResumedRun, AStopRequestSavesACheckpointAtOnceAndTheRunContinuesFromIt) {
   const RunStats whole = run(root_ / "whole", "");
   const fs::path dir = root_ / "requested";
