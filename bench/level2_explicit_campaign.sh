@@ -11,23 +11,29 @@
 # each, not in the repository); run this again to continue: it appends to
 # CAMPAIGN_ROOT/level2_<which>.log. Once finished, a rerun prints the table at once.
 #   bench/level2_explicit_campaign.sh BUILD_DIR [CAMPAIGN_ROOT (default BUILD_DIR/campaign)] [pitch|roll]
+# THREADS (default 2) sets the threads; on the 2-core machine one thread each for pitch and
+# roll side by side gets more steps through than one run on two threads (0.57 against
+# 0.40 s per SSP-RK2 step and run). BENCH names another bench_implicit binary (a copy, so that
+# a rebuild does not replace it under a running campaign).
 # The campaign's files are tied to the command lines below (less --threads, --verbose and
 # --checkpoint-minutes): keep them as they are, and the folder names relative to CAMPAIGN_ROOT.
 set -euo pipefail
 build=$(cd "${1:?usage: bench/level2_explicit_campaign.sh BUILD_DIR [CAMPAIGN_ROOT] [pitch|roll]}" && pwd)
 root=${2:-$build/campaign}
 which=${3:-pitch}
+bench=${BENCH:-$build/bench/bench_implicit}
+threads=${THREADS:-2}
 mkdir -p "$root"
 cd "$root"
 echo "=== $(date -u +%FT%TZ) $(uname -n), $(nproc) cores" >> "level2_$which.log"
 case $which in
   pitch)
-    exec stdbuf -oL "$build/bench/bench_implicit" --level 2 --threads 2 --only pitch --spp "" --instances 3 \
+    exec stdbuf -oL "$bench" --level 2 --threads "$threads" --only pitch --spp "" --instances 3 \
       --residual-drop 1e-5 --max-iterations 300 --watch-own-loads \
       --explicit-from-time-spectral 1 --scheme ssp_rk2 --cfl 0.8 \
       --campaign level2_pitch --checkpoint-minutes 10 --verbose >> level2_pitch.log 2>&1 ;;
   roll)
-    exec stdbuf -oL "$build/bench/bench_implicit" --level 2 --threads 2 --only roll --steps-per-deg "" --roll-deg 15 \
+    exec stdbuf -oL "$bench" --level 2 --threads "$threads" --only roll --steps-per-deg "" --roll-deg 15 \
       --residual-drop 1e-5 --max-iterations 300 --watch-own-loads --scheme ssp_rk2 --cfl 0.8 \
       --campaign level2_roll --checkpoint-minutes 10 --verbose >> level2_roll.log 2>&1 ;;
   *) echo "bench/level2_explicit_campaign.sh: pitch or roll, not $which" >&2; exit 2 ;;
