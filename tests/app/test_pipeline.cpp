@@ -5,6 +5,7 @@
 #include <atomic>
 #include <filesystem>
 #include <map>
+#include <mutex>
 #include <sstream>
 
 #include "dynstab/atomic_file.hpp"
@@ -23,6 +24,9 @@ struct Chain {
                                             {"motion_a", "k=0.1"}, {"motion_b", "p=0.01"}, {"derive", "lsq"}};
   std::map<std::string, int> runs;
   std::string fail_stage;
+  std::string stop_after;  // a stop is requested once this stage has run (a signal, say)
+  std::atomic<bool> stop{false};
+  std::mutex mu;  // guards runs and seen_stop
 
   Pipeline build() {
     Pipeline p;
@@ -35,9 +39,15 @@ struct Chain {
       t.deps = std::move(deps);
       t.outputs = {"out.txt"};
       t.action = [this, stage](const TaskContext& ctx) {
-        ++runs[stage];
+        {
+          const std::lock_guard<std::mutex> lock(mu);  // tasks run on worker threads at once
+          ++runs[stage];
+        }
         if (stage == fail_stage) throw std::runtime_error("synthetic failure");
         write_file_atomic(ctx.task.dir / "out.txt", stage);
+        if (stage == stop_after) stop = true;
+        const std::lock_guard<std::mutex> lock(mu);
+        seen_stop[stage] = ctx.stop_requested && ctx.stop_requested();
       };
       return p.add(std::move(t));
     };
@@ -49,9 +59,10 @@ struct Chain {
     task("derive", {a, b});
     return p;
   }
+  std::map<std::string, bool> seen_stop;  // what each task's TaskContext said at its end
   PipelineResult run(int jobs = 2, std::set<std::string> force = {}) {
     std::ostringstream log;
-    return build().execute(jobs, 2, force, log);
+    return build().execute(jobs, 2, force, log, [this] { return stop.load(); });
   }
 };
 
@@ -143,4 +154,21 @@ TEST_F(PipelineTest, SameResultWithOneOrManyJobs) {
   const auto r4 = c.run(4);
   EXPECT_EQ(r1.ran, r4.ran);
   EXPECT_EQ(c.runs.size(), 6u);
+}
+
+TEST_F(PipelineTest, AStopRequestStartsNoNewTaskAndTheSameCommandContinues) {
+  c.stop_after = "steady";  // one job: geometry, mesh, steady, then the stop
+  const auto r = c.run(1);
+  EXPECT_EQ(r.ran, 3);
+  EXPECT_EQ(r.not_run, 3);  // motion_a, motion_b, derive
+  EXPECT_TRUE(c.seen_stop["steady"]);   // running tasks see the request
+  EXPECT_FALSE(c.seen_stop["mesh"]);
+  EXPECT_FALSE(fs::exists(c.root / "motion_a" / "out.txt"));
+  c.stop_after.clear();
+  c.stop = false;
+  c.runs.clear();
+  const auto r2 = c.run(1);
+  EXPECT_TRUE(r2.ok());
+  EXPECT_EQ(r2.skipped, 3);
+  EXPECT_EQ(c.runs, (std::map<std::string, int>{{"motion_a", 1}, {"motion_b", 1}, {"derive", 1}}));
 }
