@@ -12,9 +12,10 @@
 # CAMPAIGN_ROOT/level2_<which>.log. Once finished, a rerun prints the table at once.
 #   bench/level2_explicit_campaign.sh BUILD_DIR [CAMPAIGN_ROOT (default BUILD_DIR/campaign)] [pitch|roll]
 # THREADS (default 2) sets the threads; on the 2-core machine one thread each for pitch and
-# roll side by side gets more steps through than one run on two threads (0.57 against
-# 0.40 s per SSP-RK2 step and run). BENCH names another bench_implicit binary (a copy, so that
-# a rebuild does not replace it under a running campaign).
+# roll side by side gets 1.3x more steps through than one run on two threads (measured
+# 2026-12-14: 0.61-0.62 s per SSP-RK2 step for each of the two, 0.40 s wall for one run on
+# two threads). BENCH names another bench_implicit binary (a copy, so that a rebuild does
+# not replace it under a running campaign).
 # The campaign's files are tied to the command lines below (less --threads, --verbose and
 # --checkpoint-minutes): keep them as they are, and the folder names relative to CAMPAIGN_ROOT.
 set -euo pipefail
