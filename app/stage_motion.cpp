@@ -165,7 +165,9 @@ Task motion_task(const Case& c, const StageFolders& folders, const motion::Motio
       std::fflush(stdout);
     };
     bool first_record = true;
+    long last_step = 0;
     const auto on_step_told = [&](const motion::StepRecord& r) {
+      last_step = r.step;
       if (first_record && r.step > 0) {  // a fresh run records step 0 first, a resumed one the step after its checkpoint
         first_step = r.step - 1;
         std::printf("motion %s: resumed from its checkpoint at step %ld\n", name.c_str(), first_step);
@@ -173,7 +175,23 @@ Task motion_task(const Case& c, const StageFolders& folders, const motion::Motio
       first_record = false;
       on_step(r);
     };
-    const motion::RunStats stats = motion::run_motion(motion, residual, u, ref, s, out, on_step_told, on_iteration);
+    motion::RunStats stats;
+    try {
+      stats = motion::run_motion(motion, residual, u, ref, s, out, on_step_told, on_iteration);
+    } catch (const solver::BadStateError& e) {
+      // Where and what to change: the paper's forward Euler at Courant 0.5 diverges on the
+      // level-2 mesh after ~850 steps (docs/fast_paths.md, "explicit-level2").
+      std::string hint;
+      if (config.method == implicit::Method::explicit_time)
+        hint = s.time_scheme == solver::TimeScheme::euler
+                   ? "; forward Euler with the second-order scheme has no stability margin (at Courant 0.5 it "
+                     "diverges on level 2): try time_integrator = \"ssp_rk2\" (stable at Courant 0.8 on level 2) "
+                     "or a smaller cfl"
+                   : "; try a smaller cfl";
+      throw solver::BadStateError(std::string(e.what()) + " (motion " + name + ", after step " +
+                                      std::to_string(last_step) + " of " + std::to_string(n_steps) + hint + ")",
+                                  e.cell, e.density, e.pressure);
+    }
     if (!stats.resume_note.empty()) std::printf("motion %s: %s\n", name.c_str(), stats.resume_note.c_str());
     if (config.method == implicit::Method::explicit_time || config.method == implicit::Method::dual_time) {
       std::printf("motion %s: %s (%s, %ld steps, %.1f s, %.3f us per cell and step, largest Courant number %.3f",

@@ -260,4 +260,39 @@ frames = 3
   }
 }
 
+// A diverging explicit run (forward Euler at Courant 2) fails with the cell, the step and
+// what to change, and leaves no forces.csv under its final name.
+TEST(MotionCommand, ADivergingExplicitRunNamesTheStepAndWhatToChange) {
+  const fs::path dir = fs::path(DYNSTAB_BINARY_DIR) / "tests_out" / "motion" / "MotionCommandDiverges";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string exe = std::string(DYNSTAB_BINARY_DIR) + "/app/dynstab";
+  std::ofstream(dir / "bad.toml") << R"([case]
+name = "diverges"
+[mesh]
+level = 0
+[flow]
+mach = 1.89
+[solver]
+max_steps = 20
+threads = 1
+[motion.pitch]
+type = "harmonic_pitch"
+method = "explicit"
+time_integrator = "euler"
+cfl = 2.0
+amplitude_deg = 1.0
+reduced_frequency = 2.0
+periods = 0.25
+frames = 3
+)";
+  int status = 0;
+  const std::string log = run(exe + " solve " + (dir / "bad.toml").string() + " --out " + (dir / "out").string(), status);
+  EXPECT_EQ(status, 1) << log;
+  EXPECT_NE(log.find("motion pitch: bad state in cell "), std::string::npos) << log;
+  EXPECT_NE(log.find("(motion pitch, after step "), std::string::npos) << log;
+  EXPECT_NE(log.find("time_integrator = \"ssp_rk2\""), std::string::npos) << log;
+  EXPECT_FALSE(fs::exists(dir / "out" / "motion_pitch" / dynstab::loads::history_file));
+}
+
 }  // namespace
