@@ -193,22 +193,10 @@ std::string file_text(const fs::path& p) {
   return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
 
-}  // namespace resume_test
-
-// Restart after an interruption: an explicit motion run killed (SIGKILL: nothing of the
-// process runs after it) once it has saved a checkpoint, or asked to stop by SIGTERM (a
-// batch scheduler's notice: it saves a checkpoint at once and exits with 128 + 15),
-// continues from that checkpoint when the same command runs again, and writes the
-// forces.csv of the run that was never stopped.
-TEST(MotionCommand, AKilledOrTerminatedMotionRunContinuesFromItsCheckpointWhenRunAgain) {
-  const fs::path dir = fs::path(DYNSTAB_BINARY_DIR) / "tests_out" / "motion" / "MotionCommandResume";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  const std::string exe = std::string(DYNSTAB_BINARY_DIR) + "/app/dynstab";
-  const fs::path case_file = dir / "finner.toml";
-  const std::string case_text = R"([case]
-name = "finner_resume"
-[mesh]
+// A quarter period of a fast explicit pitch on the level-0 Basic Finner (182 steps), with
+// `motion_keys` added to its [motion.pitch] table.
+std::string explicit_pitch_case(const std::string& name, const std::string& motion_keys = "") {
+  return "[case]\nname = \"" + name + "\"\n" + R"([mesh]
 level = 0
 [flow]
 mach = 1.89
@@ -222,7 +210,29 @@ amplitude_deg = 1.0
 reduced_frequency = 2.0
 periods = 0.25
 frames = 3
-)";
+)" + motion_keys;
+}
+
+// An empty folder of the build tree for test `name`.
+fs::path fresh_folder(const std::string& name) {
+  const fs::path dir = fs::path(DYNSTAB_BINARY_DIR) / "tests_out" / "motion" / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+}  // namespace resume_test
+
+// Restart after an interruption: an explicit motion run killed (SIGKILL: nothing of the
+// process runs after it) once it has saved a checkpoint, or asked to stop by SIGTERM (a
+// batch scheduler's notice: it saves a checkpoint at once and exits with 128 + 15),
+// continues from that checkpoint when the same command runs again, and writes the
+// forces.csv of the run that was never stopped.
+TEST(MotionCommand, AKilledOrTerminatedMotionRunContinuesFromItsCheckpointWhenRunAgain) {
+  const fs::path dir = resume_test::fresh_folder("MotionCommandResume");
+  const std::string exe = std::string(DYNSTAB_BINARY_DIR) + "/app/dynstab";
+  const fs::path case_file = dir / "finner.toml";
+  const std::string case_text = resume_test::explicit_pitch_case("finner_resume");
   std::ofstream(case_file) << case_text;
   int status = 0;
   const fs::path whole = dir / "whole";
@@ -263,29 +273,9 @@ frames = 3
 // A diverging explicit run (forward Euler at Courant 2) fails with the cell, the step and
 // what to change, and leaves no forces.csv under its final name.
 TEST(MotionCommand, ADivergingExplicitRunNamesTheStepAndWhatToChange) {
-  const fs::path dir = fs::path(DYNSTAB_BINARY_DIR) / "tests_out" / "motion" / "MotionCommandDiverges";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const fs::path dir = resume_test::fresh_folder("MotionCommandDiverges");
   const std::string exe = std::string(DYNSTAB_BINARY_DIR) + "/app/dynstab";
-  std::ofstream(dir / "bad.toml") << R"([case]
-name = "diverges"
-[mesh]
-level = 0
-[flow]
-mach = 1.89
-[solver]
-max_steps = 20
-threads = 1
-[motion.pitch]
-type = "harmonic_pitch"
-method = "explicit"
-time_integrator = "euler"
-cfl = 2.0
-amplitude_deg = 1.0
-reduced_frequency = 2.0
-periods = 0.25
-frames = 3
-)";
+  std::ofstream(dir / "bad.toml") << resume_test::explicit_pitch_case("diverges", "time_integrator = \"euler\"\ncfl = 2.0\n");
   int status = 0;
   const std::string log = run(exe + " solve " + (dir / "bad.toml").string() + " --out " + (dir / "out").string(), status);
   EXPECT_EQ(status, 1) << log;
