@@ -38,6 +38,7 @@ Task steady_task(const Case& c, const StageFolders& folders) {
     in.diameter_m = diameter_m;
     in.out_dir = ctx.task.dir;
     in.threads = ctx.threads;
+    in.stop_requested = ctx.stop_requested;
     if (config.steady_method == solver::SteadyMethod::implicit) {
       // LU-SGS pseudo-time iterations, library defaults (CFL ramp, two symmetric sweeps;
       // docs/fast_paths.md), one per step of the solver's loop.

@@ -20,8 +20,8 @@ extern "C" void on_stop_signal(int sig) {
   std::signal(sig, SIG_DFL);  // a second one stops at once
   // write(2) is async-signal-safe, printf is not.
   static const char message[] =
-      "\ndynstab: stopping: running motion runs save a checkpoint and stop, no new task starts; "
-      "the same command continues (signal again to stop at once)\n";
+      "\ndynstab: stopping: running solves save their state and stop at their next step, no new task "
+      "starts (signal again to stop at once)\n";
   [[maybe_unused]] const auto n = ::write(STDERR_FILENO, message, sizeof message - 1);
 }
 

@@ -1,7 +1,8 @@
 // A stop asked for by a signal (SIGTERM from a batch scheduler running out of time, SIGINT
-// from Ctrl-C): the CLI lets the running motion runs save a checkpoint and stop, and starts
-// no new task, so that the same command continues where it stopped. A second signal stops
-// at once (the handler is installed for one signal only).
+// from Ctrl-C): the CLI lets the running motion runs save a checkpoint (the same command
+// continues from it) and steady solves save their state (`restart = true` continues from
+// it), each at its next step, and starts no new task. A second signal stops at once (the
+// handler is installed for one signal only).
 //
 // Signals are process-wide, so this is the one piece of process-global state of the CLI; the
 // libraries only see a std::function<bool()> (motion::RunSettings::stop_requested).

@@ -210,6 +210,11 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
     info.time = t;
     history.append(info.step, t, in.flow.alpha_deg, in.flow.phi_deg, 0, 0, 0, integrate_loads(fv, u, fs, ref));
     if (info.step % cfg.output_interval == 0) save();
+    if (in.stop_requested && in.stop_requested()) {
+      save();
+      throw StoppedError("solve: stopped on request after step " + std::to_string(info.step) + "; the state is saved in " +
+                         sol_path.string() + " (set [solver] restart = true to continue from it)");
+    }
   }
   save();
   rep.steps = info.step;

@@ -278,6 +278,35 @@ TEST(SolveSteady, StopsAtABadStateNamingCellAndStepWithTheLastGoodStateSaved) {
   EXPECT_NE(what.find("(step " + std::to_string(info.step) + ")"), std::string::npos) << what;
 }
 
+TEST(SolveSteady, AStopRequestSavesTheStateAndARestartContinuesFromIt) {
+  const fs::path dir = scratch();
+  const mesh::UnstructuredMesh um = wedge_mesh(30, 18, 10 * deg);
+  const FvMesh fv = build_fv_mesh(um);
+  SteadyInputs in;
+  in.mesh = &um;
+  in.fv = &fv;
+  in.flow.mach = 2.0;
+  in.solver.max_steps = 40;
+  in.solver.residual_drop = 1e-12;  // runs to max_steps
+  in.out_dir = dir;
+  const SteadyReport whole = solve_steady(in, nullptr);  // the reference: 40 steps at once
+  const State u_whole = read_solution(dir / "solution.cgns", fv);
+
+  long calls = 0;
+  in.stop_requested = [&] { return ++calls == 15; };  // after step 15, as a signal would
+  EXPECT_THROW(solve_steady(in, nullptr), StoppedError);
+  SolutionInfo info;
+  read_solution(dir / "solution.cgns", fv, &info);
+  EXPECT_EQ(info.step, 15);
+  in.stop_requested = {};
+  in.solver.restart = true;
+  in.solver.max_steps = 25;
+  const SteadyReport rest = solve_steady(in, nullptr);
+  EXPECT_EQ(rest.steps, whole.steps);
+  const State u = read_solution(dir / "solution.cgns", fv);
+  for (int v = 0; v < State::n_vars; ++v) EXPECT_EQ(*u.vars()[v], *u_whole.vars()[v]) << v;  // bitwise
+}
+
 TEST(SolutionFile, RoundTripsTheStateBitwiseAndOpensInCgnscheckAndVtk) {
   const fs::path dir = scratch();
   const mesh::UnstructuredMesh um = wedge_mesh(12, 6, 10 * deg);

@@ -42,6 +42,9 @@ struct SteadyInputs {
   int threads = 0;                                    // used when solver.threads = 0
   SteadyUpdate update;      // set: replaces the explicit step (solver.steady_method = implicit)
   std::string update_name;  // its name in the progress lines
+  // Asked after every step; true: save solution.cgns and forces.csv and throw StoppedError
+  // (a signal; `restart = true` continues from the saved state). Empty: never.
+  std::function<bool()> stop_requested;
 };
 
 struct SteadyReport {
@@ -56,7 +59,8 @@ struct SteadyReport {
 };
 
 /// Runs the steady solve. Progress goes to `log` (nullptr: silent). Throws CheckError for a
-/// bad state (after saving the last good one), IoError for output failures.
+/// bad state (after saving the last good one), StoppedError on a stop request (after saving
+/// the state), IoError for output failures.
 SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log = stdout);
 
 }  // namespace dynstab::solver
