@@ -162,6 +162,38 @@ TEST_P(ResumedRun, AStopRequestSavesACheckpointAtOnceAndTheRunContinuesFromIt) {
   EXPECT_FALSE(fs::exists(dir / "checkpoint.bin"));
 }
 
+// The iterative methods keep no checkpoint, but a stop request stops them too, at the next
+// pseudo-time iteration, before any output is written under its name.
+TEST(StoppedRun, ARotatingFrameSolveStopsAtTheIterationOfTheRequest) {
+  const auto um = test::cylinder_annulus(12, 6, 12, 3.0, 2.5, 1.2, 0.08);
+  const solver::FvMesh mesh = solver::build_fv_mesh(um);
+  auto f = CaseFile::parse("[motion]\ntype = \"constant_roll_rate\"\nrate = 0.2\nroll_angle_deg = 30\n", "test.toml");
+  const MotionConfig cfg = motions_from_section(f.section("motion")).at(0);
+  ASSERT_EQ(cfg.method, implicit::Method::rotating_frame);
+  const solver::FreeStream fs{1.89, solver::Gas{1.4}};
+  solver::Residual residual(mesh, fs, solver::Scheme{});
+  solver::State u = solver::uniform_state(mesh.n_cells, fs.inertial(), fs.gas);
+  solver::LoadReference ref;
+  ref.cg_body = Eigen::Vector3d(1.5, 0, 0);
+  RunSettings s;
+  s.method = cfg.method;
+  int asked = 0, iterations = 0;
+  s.stop_requested = [&] { return ++asked == 3; };
+  const fs::path dir = fs::path(DYNSTAB_BINARY_DIR) / "tests_tmp" / "motion_stopped_rotating_frame";
+  fs::remove_all(dir);
+  RunOutputs out;
+  out.forces_csv = dir / "forces.csv";
+  std::string what;
+  try {
+    run_motion(cfg.motion(fs.mach), residual, u, ref, s, out, {}, [&](const IterationRecord&) { ++iterations; });
+  } catch (const StoppedError& e) {
+    what = e.what();
+  }
+  EXPECT_NE(what.find("stopped on request at iteration 3"), std::string::npos) << what;
+  EXPECT_EQ(iterations, 3);
+  EXPECT_FALSE(fs::exists(out.forces_csv));
+}
+
 INSTANTIATE_TEST_SUITE_P(TimeMarching, ResumedRun,
                          ::testing::Values(implicit::Method::explicit_time, implicit::Method::dual_time),
                          [](const ::testing::TestParamInfo<implicit::Method>& p) {

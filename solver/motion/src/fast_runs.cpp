@@ -67,11 +67,17 @@ implicit::SteadySettings iteration_settings(const RunSettings& s) {
   return it;
 }
 
+// The pseudo-time iterations' callback: the caller's, then a stop request (these solves
+// take minutes and keep no checkpoint: a stopped one starts afresh).
 std::function<void(const implicit::SteadyIteration&)> forward(const std::function<void(const IterationRecord&)>& cb,
-                                                              int max_iterations) {
-  if (!cb) return {};
-  return [&cb, max_iterations](const implicit::SteadyIteration& it) {
-    cb({it.iteration, max_iterations, it.residual_drop, it.loads_change, it.coefficients});
+                                                              const RunSettings& s, const Motion& motion) {
+  if (!cb && !s.stop_requested) return {};
+  return [&cb, &s, &motion](const implicit::SteadyIteration& it) {
+    if (cb) cb({it.iteration, s.max_iterations, it.residual_drop, it.loads_change, it.coefficients});
+    if (s.stop_requested && s.stop_requested())
+      throw StoppedError("motion " + motion.name() + ": stopped on request at iteration " + std::to_string(it.iteration) +
+                         " (method \"" + std::string(implicit::method_name(s.method)) +
+                         "\" keeps no checkpoint: the same command starts it afresh)");
   };
 }
 
@@ -152,7 +158,7 @@ RunStats run_time_spectral(const Motion& motion, solver::Residual& residual, sol
   std::vector<solver::State> instances;
   const implicit::FrameAtTime frame_at = [&](double t) { return rigid_frame(motion.at(t), ref.cg_body); };
   const implicit::TimeSpectralResult res = implicit::solve_time_spectral(
-      residual, instances, u, period, frame_at, ref, ts, forward(on_iteration, s.max_iterations));
+      residual, instances, u, period, frame_at, ref, ts, forward(on_iteration, s, motion));
 
   RunStats stats;
   stats.steps = res.iterations;
@@ -195,7 +201,7 @@ RunStats run_rotating_frame(const Motion& motion, solver::Residual& residual, so
   // Body-axis momentum of the steady start; the solve is in the rolling body frame.
   solver::State u_body = implicit::rotate_momentum(u, a0.R.transpose());
   const implicit::SteadyResult res = implicit::solve_rotating_frame(
-      residual, u_body, a0.p_star, ref, iteration_settings(s), forward(on_iteration, s.max_iterations));
+      residual, u_body, a0.p_star, ref, iteration_settings(s), forward(on_iteration, s, motion));
   RunStats stats;
   stats.steps = res.iterations;
   stats.converged = res.converged;

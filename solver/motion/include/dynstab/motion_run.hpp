@@ -79,8 +79,9 @@ struct RunSettings {
   // explicit and dual_time with RunOutputs::checkpoint: after a step, save a checkpoint when
   // this much wall time has passed since the start or the last one (0: never)
   double checkpoint_interval_s = 0.0;
-  // explicit and dual_time: asked after every step; when it returns true the run saves a
-  // checkpoint (with RunOutputs::checkpoint) and throws StoppedError (empty: never)
+  // Asked after every step (explicit, dual_time) or pseudo-time iteration (time_spectral,
+  // rotating_frame); when it returns true the run saves a checkpoint (time marching, with
+  // RunOutputs::checkpoint) and throws StoppedError (empty: never)
   std::function<bool()> stop_requested;
 };
 
