@@ -534,8 +534,9 @@ int main(int argc, char** argv) {
       if ((k + 1) % sample_every == 0)
         samples.push_back(solver::integrate_loads(mesh, u, fs, ref).total.coefficients[static_cast<std::size_t>(coefficient)]);
       if (o.verbose && (k + 1) % (k < 1000 ? 100 : 1000) == 0)  // a long run's progress, and its history if it is cut short
-        std::printf("    explicit step %ld of %ld, t %.4f, coefficient %.8f, %.0f CPU s\n", k + 1, run, (k + 1) * dt,
-                    samples.back(), cpu_before + cpu_seconds() - c1);
+        std::printf("    explicit step %ld of %ld, t %.4f, coefficient %.8f, %.0f CPU s, %.1f h left\n", k + 1, run,
+                    (k + 1) * dt, samples.back(), cpu_before + cpu_seconds() - c1,
+                    since(t1) / double(k + 1 - k0) * double(run - k - 1) / 3600.0);  // at this session's pace
       if (!checkpoint.empty() && k + 1 < run && since(last_save) >= 60.0 * o.checkpoint_minutes) {
         std::vector<double> extra{double(k + 1), wall_before + since(t1), cpu_before + cpu_seconds() - c1};
         extra.insert(extra.end(), samples.begin(), samples.end());
