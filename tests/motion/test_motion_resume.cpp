@@ -46,8 +46,11 @@ class ResumedRun : public ::testing::TestWithParam<implicit::Method> {
     settings_.method = GetParam();
     settings_.frames = cfg_.frames;
     settings_.steps_per_degree = 1.0;
-    root_ = fs::path(DYNSTAB_BINARY_DIR) / "tests_tmp" /
-            ("motion_resume_" + std::string(implicit::method_name(GetParam())));
+    // A folder per test and method: ctest runs the tests of this fixture side by side.
+    std::string name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    for (char& ch : name)
+      if (ch == '/') ch = '_';
+    root_ = fs::path(DYNSTAB_BINARY_DIR) / "tests_tmp" / ("motion_resume_" + name);
     fs::remove_all(root_);
   }
 
