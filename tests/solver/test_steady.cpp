@@ -31,6 +31,16 @@ fs::path scratch() {
 
 using dynstab::test::run;
 
+// The steady solve of a wedge mesh at Mach `mach` into `dir`, every other input the default.
+SteadyInputs wedge_inputs(const mesh::UnstructuredMesh& um, const FvMesh& fv, double mach, const fs::path& dir) {
+  SteadyInputs in;
+  in.mesh = &um;
+  in.fv = &fv;
+  in.flow.mach = mach;
+  in.out_dir = dir;
+  return in;
+}
+
 TEST(SolverConfig, ReadsTheFlowAndSolverTables) {
   const CaseFile f = CaseFile::parse(R"(
 [flow]
@@ -168,10 +178,7 @@ TEST(SolveSteady, WedgeConvergesToTheObliqueShockLoadAndRestartsBitwise) {
   const double theta = 10 * deg, mach = 2.0, g = 1.4;
   const mesh::UnstructuredMesh um = wedge_mesh(60, 36, theta);
   const FvMesh fv = build_fv_mesh(um);
-  SteadyInputs in;
-  in.mesh = &um;
-  in.fv = &fv;
-  in.flow.mach = mach;
+  SteadyInputs in = wedge_inputs(um, fv, mach, dir);
   // The defaults: SSP-RK2 at CFL 0.8 with local time steps. (Forward Euler does not
   // converge a steady residual with a second-order scheme: with vanishing face jumps the
   // KNP flux is central, and Euler amplifies central modes; see docs/solver.md.)
@@ -179,7 +186,6 @@ TEST(SolveSteady, WedgeConvergesToTheObliqueShockLoadAndRestartsBitwise) {
   in.solver.load_tolerance = 0.0;
   in.solver.max_steps = 6000;
   in.solver.print_interval = 1000;
-  in.out_dir = dir;
   const SteadyReport r = solve_steady(in, nullptr);
   EXPECT_TRUE(r.converged) << r.reason;
   EXPECT_LE(r.residual_ratio, 1e-6);
@@ -223,15 +229,11 @@ TEST(SolveSteady, StopsWhenBothCriteriaHoldAndOnlyThen) {
   const fs::path dir = scratch();
   const mesh::UnstructuredMesh um = wedge_mesh(30, 18, 10 * deg);
   const FvMesh fv = build_fv_mesh(um);
-  SteadyInputs in;
-  in.mesh = &um;
-  in.fv = &fv;
-  in.flow.mach = 2.0;
+  SteadyInputs in = wedge_inputs(um, fv, 2.0, dir);
   in.solver.max_steps = 3000;
   in.solver.residual_drop = 1e-3;
   in.solver.load_tolerance = 1e-7;
   in.solver.load_window = 100;
-  in.out_dir = dir;
   const SteadyReport both = solve_steady(in, nullptr);
   ASSERT_TRUE(both.converged) << both.reason;
   EXPECT_LE(both.residual_ratio, 1e-3);
@@ -250,14 +252,10 @@ TEST(SolveSteady, StopsAtABadStateNamingCellAndStepWithTheLastGoodStateSaved) {
   const fs::path dir = scratch();
   const mesh::UnstructuredMesh um = wedge_mesh(30, 18, 10 * deg);
   const FvMesh fv = build_fv_mesh(um);
-  SteadyInputs in;
-  in.mesh = &um;
-  in.fv = &fv;
-  in.flow.mach = 2.0;
+  SteadyInputs in = wedge_inputs(um, fv, 2.0, dir);
   in.solver.time_integrator = TimeScheme::euler;
   in.solver.cfl = 1.9;  // far beyond stability
   in.solver.max_steps = 2000;
-  in.out_dir = dir;
   std::string what;
   try {
     solve_steady(in, nullptr);
@@ -282,13 +280,9 @@ TEST(SolveSteady, AStopRequestSavesTheStateAndARestartContinuesFromIt) {
   const fs::path dir = scratch();
   const mesh::UnstructuredMesh um = wedge_mesh(30, 18, 10 * deg);
   const FvMesh fv = build_fv_mesh(um);
-  SteadyInputs in;
-  in.mesh = &um;
-  in.fv = &fv;
-  in.flow.mach = 2.0;
+  SteadyInputs in = wedge_inputs(um, fv, 2.0, dir);
   in.solver.max_steps = 40;
   in.solver.residual_drop = 1e-12;  // runs to max_steps
-  in.out_dir = dir;
   const SteadyReport whole = solve_steady(in, nullptr);  // the reference: 40 steps at once
   const State u_whole = read_solution(dir / "solution.cgns", fv);
 
