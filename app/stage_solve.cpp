@@ -46,6 +46,7 @@ Task steady_task(const Case& c, const StageFolders& folders) {
       pseudo.lusgs.block_cells = config.lusgs_block_cells > 0
                                      ? static_cast<solver::index_t>(std::min<std::int64_t>(config.lusgs_block_cells, fv.n_cells))
                                      : std::max<solver::index_t>(fv.n_cells, 1);
+      pseudo.lusgs.line_aspect = config.lusgs_line_aspect;
       implicit::NewtonKrylovSwitch nk;
       nk.settings.vectors = config.newton_krylov;
       nk.drop = config.newton_krylov_drop;
@@ -53,7 +54,7 @@ Task steady_task(const Case& c, const StageFolders& folders) {
       nk.freeze = !(config.freeze_limiter_drop > 0.0);  // else the loop freezes it at that drop
       in.update = implicit::steady_update(fv, flow.free_stream().gas, pseudo, nk);
       in.update_name = "implicit LU-SGS (CFL " + format_number(pseudo.cfl_start) + " -> " +
-                       format_number(pseudo.cfl_max) + ")" +
+                       format_number(pseudo.cfl_max) + (pseudo.lusgs.line_aspect > 0.0 ? ", line-implicit" : "") + ")" +
                        (nk.settings.vectors > 0 ? ", Newton-Krylov (" + std::to_string(nk.settings.vectors) +
                                                       " Krylov vectors) from a drop of " + format_number(nk.drop) +
                                                       " or iteration " + std::to_string(nk.after)

@@ -7,7 +7,7 @@
 //                  [--p-star P] [--roll-deg R] [--cg X] [--cfl C] [--scheme euler|ssp_rk2|ssp_rk3]
 //                  [--explicit-max-steps N] [--spp N,N,..] [--steps-per-deg X,X,..]
 //                  [--instances N,N,..] [--only steady|pitch|roll] [--threads T] [--verbose]
-//                  [--sweeps N] [--beta B] [--block N] [--cfl-max C] [--residual-drop R]
+//                  [--sweeps N] [--beta B] [--block N] [--lines ASPECT] [--cfl-max C] [--residual-drop R]
 //                  [--max-iterations N] [--inner-drop R] [--inner-cfl C] [--max-inner N]
 //                  [--limiter minmod|van_leer|van_albada|superbee|none] [--freeze-limiter DROP] [--residual-map]
 //                  [--freeze-at-iteration N] [--newton-krylov VECTORS] [--newton-krylov-after N]
@@ -355,6 +355,7 @@ Options parse_options(int argc, char** argv) {
     else if (a == "--sweeps") o.steady.pseudo.lusgs.sweeps = o.dual.pseudo.lusgs.sweeps = std::atoi(next());
     else if (a == "--beta") o.steady.pseudo.lusgs.dissipation = o.dual.pseudo.lusgs.dissipation = std::atof(next());
     else if (a == "--block") o.steady.pseudo.lusgs.block_cells = o.dual.pseudo.lusgs.block_cells = std::atoi(next());
+    else if (a == "--lines") o.steady.pseudo.lusgs.line_aspect = o.dual.pseudo.lusgs.line_aspect = std::atof(next());
     else if (a == "--cfl-max") o.steady.pseudo.cfl_max = std::atof(next());
     else if (a == "--residual-drop") o.steady.residual_drop = std::atof(next());
     else if (a == "--max-iterations") o.steady.max_iterations = std::atoi(next());
@@ -440,6 +441,12 @@ int main(int argc, char** argv) {
   std::printf("Basic Finner level %d: %d cells, mesh %.1f s; M %.2f, CG %.2f D, %d threads, explicit %s at CFL %.2f\n",
               o.level, mesh.n_cells, mesh_s, o.mach, o.cg, solver::max_threads(),
               std::string(solver::time_scheme_name(o.scheme)).c_str(), o.cfl);
+  if (const double aspect = o.steady.pseudo.lusgs.line_aspect; aspect > 0.0) {
+    const auto tl = Clock::now();
+    const implicit::CellLines lines = implicit::find_cell_lines(mesh, aspect);
+    std::printf("line-implicit LU-SGS (aspect >= %g): %d lines, %d cells in lines of 2 or more, longest %d, found in %.2f s\n",
+                aspect, lines.n_lines(), lines.cells_in_lines(), lines.longest, since(tl));
+  }
   if (o.sweep_alignment) {
     print_sweep_alignment(mesh);
     return 0;

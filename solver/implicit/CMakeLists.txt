@@ -1,7 +1,9 @@
 # Fast paths to the same derivatives (issue 7): implicit steady solver, BDF2 dual time
 # stepping, steady rotating frame, time-spectral; all on the solver's residual.
 add_library(dynstab_implicit
+  src/cell_lines.cpp
   src/lusgs.cpp
+  src/line_sweeps.cpp
   src/steady.cpp
   src/krylov.cpp
   src/dual_time.cpp

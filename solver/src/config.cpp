@@ -56,6 +56,9 @@ SolverConfig SolverConfig::from_section(Section s) {
   c.newton_krylov_drop = s.number("newton_krylov_drop", 1e-3, Bounds::open(0.0, 1.0));
   c.newton_krylov_after = s.integer("newton_krylov_after", 100, Bounds::at_least(1));
   c.lusgs_block_cells = s.integer("lusgs_block_cells", default_lusgs_block_cells, Bounds::at_least(0));
+  c.lusgs_line_aspect = s.number("lusgs_line_aspect", 0.0, Bounds::non_negative());
+  if (c.lusgs_line_aspect > 0.0 && c.lusgs_line_aspect <= 1.0)
+    s.fail("lusgs_line_aspect", "0 (point sweeps) or > 1 (the face-area ratio from which cells form lines)");
   if (c.newton_krylov > 0 && !implicit)
     s.fail("newton_krylov", "Newton-Krylov iterations need steady_method = \"implicit\"");
   c.threads = static_cast<int>(s.integer("threads", 0, Bounds::closed(0, 4096)));
@@ -87,6 +90,7 @@ std::string SolverConfig::canonical() const {
                                   num(newton_krylov_drop) + " newton_krylov_after=" + std::to_string(newton_krylov_after)
                             : std::string()) +
          (lusgs_block_cells != default_lusgs_block_cells ? " lusgs_block_cells=" + std::to_string(lusgs_block_cells) : std::string()) +
+         (lusgs_line_aspect > 0.0 ? " lusgs_line_aspect=" + num(lusgs_line_aspect) : std::string()) +
          " restart=" + (restart ? "true" : "false");
 }
 

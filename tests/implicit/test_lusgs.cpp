@@ -6,7 +6,10 @@
 #include <omp.h>
 
 #include <cmath>
+#include <numbers>
 
+#include "dynstab/errors.hpp"
+#include "dynstab/implicit/cell_lines.hpp"
 #include "dynstab/implicit/lusgs.hpp"
 #include "dynstab/solver/flux.hpp"
 #include "test_meshes.hpp"
@@ -59,15 +62,15 @@ std::array<double, 5> ale_flux(const std::array<double, 5>& u, const Eigen::Vect
   return {f.mass, f.mom_x, f.mom_y, f.mom_z, f.energy};
 }
 
-TEST(LuSgs, SweepsConvergeToTheFirstOrderRusanovLinearSystemOnAMovingMesh) {
-  const FvMesh m = solver::build_fv_mesh(testing::warped_box(6, 1.0, 0.3, mesh::PatchKind::farfield, "farfield"));
+// max |[V(1/Δτ + a) + J] ΔU − V r| / max |V r| of the increment that LU-SGS with settings s
+// gives on mesh m, with the first-order Rusanov-split system written out independently (in
+// inertial axes, J by central differences of the face fluxes):
+//   F_f = ½[F(U_i) + F(U_j)]·S − ½βλ_f (U_j − U_i),  λ_f = max(|U·S − φ_s| + c|S|) at u,
+// boundary faces with a frozen ghost.
+double linear_system_error(const FvMesh& m, const LuSgsSettings& s) {
   const solver::Gas gas{1.4};
   const State u = test_state(m, gas), r = test_rhs(m);
   const RigidFrame frame = test_frame();
-  LuSgsSettings s;
-  s.sweeps = 60;
-  s.dissipation = 1.2;
-  s.block_cells = 50;  // five blocks, coupled through the outer iteration
   LuSgs lusgs(m, gas, s);
   lusgs.linearise(u, frame);
   std::vector<double> inv_dtau(m.n_cells);
@@ -76,9 +79,6 @@ TEST(LuSgs, SweepsConvergeToTheFirstOrderRusanovLinearSystemOnAMovingMesh) {
   State du;
   lusgs.solve(r, inv_dtau, a, du);
 
-  // The system, independently: for each face (S, φ_s in inertial axes), the flux
-  //   F_f = ½[F(U_i) + F(U_j)]·S − ½βλ_f (U_j − U_i),  λ_f = max(|U·S − φ_s| + c|S|) at u,
-  // boundary faces with a frozen ghost; J·ΔU by central differences of Σ_f ±F_f.
   const double gamma = gas.gamma;
   const Eigen::Vector3d vo = frame.origin_velocity_body();
   auto cons = [&](const State& st, index_t c, const State* d, double eps) {
@@ -127,7 +127,95 @@ TEST(LuSgs, SweepsConvergeToTheFirstOrderRusanovLinearSystemOnAMovingMesh) {
       scale = std::max(scale, std::abs(m.volume[c] * rv[k]));
     }
   }
-  EXPECT_LT(err, 1e-7 * scale);
+  return err / scale;
+}
+
+// ni × nj × nk cells of dx × dy × dz about the origin, interior nodes moved by a smooth warp
+// of `warp` times the local spacing (so the cells stay stretched the same way).
+mesh::UnstructuredMesh stretched_box(int ni, int nj, int nk, Eigen::Vector3d spacing, double warp) {
+  testing::Block b;
+  b.ni = ni, b.nj = nj, b.nk = nk;
+  const Eigen::Vector3d half(ni * spacing.x() / 2, nj * spacing.y() / 2, nk * spacing.z() / 2);
+  b.position = [=](int i, int j, int k) {
+    Eigen::Vector3d p = Eigen::Vector3d(i * spacing.x(), j * spacing.y(), k * spacing.z()) - half;
+    if (i > 0 && i < ni && j > 0 && j < nj && k > 0 && k < nk) {
+      const double a = 1.0 * i / ni, c = 1.0 * j / nj, e = 1.0 * k / nk, pi = std::numbers::pi;
+      p += warp * Eigen::Vector3d(spacing.x() * std::sin(pi * c + 0.3) * std::cos(pi * e),
+                                  spacing.y() * std::sin(pi * e + 0.7) * std::cos(pi * a),
+                                  spacing.z() * std::sin(pi * a + 1.1) * std::cos(pi * c));
+    }
+    return p;
+  };
+  b.side_family = {"farfield", "farfield", "farfield", "farfield", "farfield", "farfield"};
+  return testing::block_mesh(b);
+}
+
+TEST(LuSgs, SweepsConvergeToTheFirstOrderRusanovLinearSystemOnAMovingMesh) {
+  const FvMesh m = solver::build_fv_mesh(testing::warped_box(6, 1.0, 0.3, mesh::PatchKind::farfield, "farfield"));
+  LuSgsSettings s;
+  s.sweeps = 60;
+  s.dissipation = 1.2;
+  s.block_cells = 50;  // five blocks, coupled through the outer iteration
+  EXPECT_LT(linear_system_error(m, s), 1e-7);
+}
+
+// Cells 1 × 0.02 × 0.1: the faces normal to y are 50 times the x faces, those normal to z
+// 10 times. Every line must be one j column (the largest faces, straight on), in order.
+TEST(CellLines, RunAcrossTheLargestFacesOfStretchedCellsStraightOn) {
+  const int ni = 5, nj = 9, nk = 4;
+  const FvMesh m = solver::build_fv_mesh(stretched_box(ni, nj, nk, {1.0, 0.02, 0.1}, 0.2));
+  const CellLines lines = find_cell_lines(m, 4.0);
+  ASSERT_EQ(lines.n_lines(), ni * nk);
+  EXPECT_EQ(lines.longest, nj);
+  EXPECT_EQ(lines.cells_in_lines(), m.n_cells);
+  for (index_t l = 0; l < lines.n_lines(); ++l) {
+    ASSERT_EQ(lines.offsets[l + 1] - lines.offsets[l], nj);
+    const index_t c0 = lines.cells[lines.offsets[l]];
+    for (index_t p = lines.offsets[l] + 1; p < lines.offsets[l + 1]; ++p) {
+      const index_t c = lines.cells[p], prev = lines.cells[p - 1];
+      EXPECT_NEAR(m.cx[c], m.cx[c0], 0.3);   // same i (Δx = 1; the warp moves nodes by ≤ 0.2)
+      EXPECT_NEAR(m.cz[c], m.cz[c0], 0.03);  // same k (Δz = 0.1)
+      EXPECT_NEAR(std::abs(m.cy[c] - m.cy[prev]), 0.02, 0.01);  // the next j
+      const index_t entry = lines.link_to_previous[p];
+      const index_t f = entry >= 0 ? entry : ~entry;
+      EXPECT_EQ(entry >= 0 ? m.neighbour[f] : m.owner[f], prev);
+    }
+  }
+  // Isotropic cells: no lines.
+  const FvMesh iso = solver::build_fv_mesh(testing::warped_box(5, 1.0, 0.3, mesh::PatchKind::farfield, "farfield"));
+  const CellLines none = find_cell_lines(iso, 4.0);
+  EXPECT_EQ(none.n_lines(), iso.n_cells);
+  EXPECT_EQ(none.cells_in_lines(), 0);
+  EXPECT_THROW(find_cell_lines(iso, 1.0), InputError);
+}
+
+// One line through every cell: one symmetric sweep is the block-tridiagonal solve, exact;
+// point sweeps are not (the check that the error measure can fail).
+TEST(LuSgs, OneLineSweepSolvesAMeshThatIsOneLineExactly) {
+  const FvMesh m = solver::build_fv_mesh(stretched_box(1, 12, 1, {1.0, 0.05, 1.0}, 0.0));
+  LuSgsSettings s;
+  s.sweeps = 1;
+  s.dissipation = 1.2;
+  s.line_aspect = 4.0;
+  EXPECT_LT(linear_system_error(m, s), 1e-8);
+  s.line_aspect = 0.0;
+  EXPECT_GT(linear_system_error(m, s), 1e-3);
+}
+
+TEST(LuSgs, LineSweepsConvergeToTheSameSystemAndFasterOnStretchedCells) {
+  const FvMesh m = solver::build_fv_mesh(stretched_box(6, 8, 5, {1.0, 0.02, 0.1}, 0.3));
+  LuSgsSettings s;
+  s.dissipation = 1.2;
+  s.block_cells = 70;  // several blocks of lines, coupled through the outer iteration
+  s.line_aspect = 4.0;
+  s.sweeps = 40;
+  EXPECT_LT(linear_system_error(m, s), 1e-7);
+  // Two sweeps: lines across the strong (y) coupling against point sweeps.
+  s.sweeps = 2;
+  const double lines = linear_system_error(m, s);
+  s.line_aspect = 0.0;
+  const double points = linear_system_error(m, s);
+  EXPECT_LT(lines, 0.1 * points) << "lines " << lines << ", points " << points;
 }
 
 TEST(LuSgs, GivesTheSameIncrementForAnyNumberOfThreads) {
@@ -137,6 +225,26 @@ TEST(LuSgs, GivesTheSameIncrementForAnyNumberOfThreads) {
   LuSgsSettings s;
   s.sweeps = 2;
   s.block_cells = 700;  // four blocks
+  std::vector<State> du(2);
+  for (int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    LuSgs lusgs(m, gas, s);
+    lusgs.linearise(u, test_frame());
+    std::vector<double> inv_dtau(m.n_cells, 0.5);
+    lusgs.solve(r, inv_dtau, 0.0, du[threads - 1]);
+  }
+  omp_set_num_threads(omp_get_num_procs());
+  for (int v = 0; v < State::n_vars; ++v) EXPECT_EQ(*du[0].vars()[v], *du[1].vars()[v]);
+}
+
+TEST(LuSgs, LineSweepsGiveTheSameIncrementForAnyNumberOfThreads) {
+  const FvMesh m = solver::build_fv_mesh(stretched_box(10, 12, 8, {1.0, 0.02, 0.1}, 0.3));
+  const solver::Gas gas{1.4};
+  const State u = test_state(m, gas), r = test_rhs(m);
+  LuSgsSettings s;
+  s.sweeps = 2;
+  s.block_cells = 200;  // five blocks of lines
+  s.line_aspect = 4.0;
   std::vector<State> du(2);
   for (int threads : {1, 2}) {
     omp_set_num_threads(threads);

@@ -83,6 +83,11 @@ TEST(SolverConfig, ReadsTheNewtonKrylovKeys) {
   const SolverConfig one = SolverConfig::from_section(CaseFile::parse("[solver]\nlusgs_block_cells = 0\n").section("solver"));
   EXPECT_EQ(one.lusgs_block_cells, 0);
   EXPECT_NE(one.canonical().find("lusgs_block_cells=0"), std::string::npos);
+  EXPECT_EQ(s.lusgs_line_aspect, 0.0);  // point sweeps by default, not in the canonical text
+  EXPECT_EQ(s.canonical().find("lusgs_line_aspect"), std::string::npos);
+  const SolverConfig lines = SolverConfig::from_section(CaseFile::parse("[solver]\nlusgs_line_aspect = 4\n").section("solver"));
+  EXPECT_EQ(lines.lusgs_line_aspect, 4.0);
+  EXPECT_NE(lines.canonical().find("lusgs_line_aspect=4"), std::string::npos);
   EXPECT_NE(s.canonical().find("newton_krylov=30 newton_krylov_drop=0.01 newton_krylov_after=80"), std::string::npos)
       << s.canonical();
 }
@@ -110,6 +115,8 @@ TEST(SolverConfig, RejectsBadValuesNamingTheKey) {
   EXPECT_NE(error("[solver]\nnewton_krylov = -1\n", "solver").find("solver.newton_krylov"), std::string::npos);
   EXPECT_NE(error("[solver]\nnewton_krylov_drop = 0\n", "solver").find("solver.newton_krylov_drop"), std::string::npos);
   EXPECT_NE(error("[solver]\nlusgs_block_cells = -1\n", "solver").find("solver.lusgs_block_cells"), std::string::npos);
+  EXPECT_NE(error("[solver]\nlusgs_line_aspect = 1\n", "solver").find("solver.lusgs_line_aspect"), std::string::npos);
+  EXPECT_NE(error("[solver]\nlusgs_line_aspect = -2\n", "solver").find("solver.lusgs_line_aspect"), std::string::npos);
   EXPECT_NE(error("[solver]\nsteady_method = \"explicit\"\nnewton_krylov = 10\n", "solver").find("steady_method"),
             std::string::npos);  // Newton–Krylov needs the implicit iterations
 }

@@ -5,34 +5,17 @@
 #include <cmath>
 
 #include "dynstab/errors.hpp"
+#include "line_sweeps.hpp"
 #include "parallel_tasks.hpp"
+#include "rusanov_block.hpp"
 
 namespace dynstab::implicit {
 
 namespace {
 
-constexpr std::size_t sz(index_t i) { return static_cast<std::size_t>(i); }
+using detail::off_diagonal;
 
-// out = ½[A(q; S, φ_s) d − βλ d]: the off-diagonal block of a neighbour with state q
-// (ρ, u, v, w, ρH; body axes), applied to its increment d. A = ∂(F·S)/∂U of the ALE flux
-// F·S = [ρθ, ρUθ + pS, ρHθ + pφ_s], θ = U·S − φ_s (Eqs. 2.16–2.18), exactly:
-//   ΔU_vel = (Δm − UΔρ)/ρ,  Δθ = ΔU_vel·S,  Δp = (γ−1)(ΔE − U·Δm + ½|U|²Δρ)
-//   Δ(ρθ) = Δm·S − φ_sΔρ,  Δ(ρUθ + pS) = Δm θ + ρU Δθ + Δp S,
-//   Δ(ρHθ + pφ_s) = (ΔE + Δp)θ + ρH Δθ + Δp φ_s.
-inline void off_diagonal(const double* q, double sx, double sy, double sz_, double phi, double beta_lambda,
-                         const double* d, double gm1, double* out) {
-  const double rho = q[0], u = q[1], v = q[2], w = q[3], rh = q[4];
-  const double inv = 1.0 / rho;
-  const double theta = u * sx + v * sy + w * sz_ - phi;
-  const double du = (d[1] - u * d[0]) * inv, dv = (d[2] - v * d[0]) * inv, dw = (d[3] - w * d[0]) * inv;
-  const double dtheta = du * sx + dv * sy + dw * sz_;
-  const double dp = gm1 * (d[4] - (u * d[1] + v * d[2] + w * d[3]) + 0.5 * (u * u + v * v + w * w) * d[0]);
-  out[0] = 0.5 * (d[1] * sx + d[2] * sy + d[3] * sz_ - phi * d[0] - beta_lambda * d[0]);
-  out[1] = 0.5 * (d[1] * theta + rho * u * dtheta + dp * sx - beta_lambda * d[1]);
-  out[2] = 0.5 * (d[2] * theta + rho * v * dtheta + dp * sy - beta_lambda * d[2]);
-  out[3] = 0.5 * (d[3] * theta + rho * w * dtheta + dp * sz_ - beta_lambda * d[3]);
-  out[4] = 0.5 * ((d[4] + dp) * theta + rh * dtheta + dp * phi - beta_lambda * d[4]);
-}
+constexpr std::size_t sz(index_t i) { return static_cast<std::size_t>(i); }
 
 // |U·S − φ_s| + c|S| of a cell record q (ρ, u, v, w, ρH, c).
 inline double spectral_radius(const double* q, double sx, double sy, double sz_, double mag, double phi) {
@@ -57,18 +40,31 @@ LuSgs::LuSgs(const solver::FvMesh& mesh, solver::Gas gas, LuSgsSettings settings
   x_old_.assign(n * 5, 0.0);
   part_.assign(n * 5, 0.0);
   b_.assign(n * 5, 0.0);
+  if (settings_.line_aspect != 0.0)
+    lines_ = std::make_unique<detail::LineSweeps>(mesh_, find_cell_lines(mesh_, settings_.line_aspect),
+                                                  settings_.block_cells);
+}
+
+LuSgs::~LuSgs() = default;
+LuSgs::LuSgs(LuSgs&&) noexcept = default;
+
+const CellLines& LuSgs::lines() const {
+  static const CellLines none;
+  return lines_ ? lines_->lines() : none;
 }
 
 std::size_t LuSgs::memory_bytes() const {
   return (q_.capacity() + phi_s_.capacity() + lambda_.capacity() + wave_sum_.capacity() + diag_.capacity() +
-          x_.capacity() + x_old_.capacity() + part_.capacity() + b_.capacity()) *
-         sizeof(double);
+          x_.capacity() + x_old_.capacity() + part_.capacity() + b_.capacity() + factored_inv_dtau_.capacity()) *
+             sizeof(double) +
+         (lines_ ? lines_->memory_bytes() : 0);
 }
 
 void LuSgs::linearise(const solver::State& u, const solver::RigidFrame& frame) {
   if (u.size() != mesh_.n_cells)
     throw InputError("implicit: state has " + std::to_string(u.size()) + " cells, mesh " + std::to_string(mesh_.n_cells));
   r_ = frame.R;
+  factored_ = false;
   const Eigen::Matrix3d rt = frame.R.transpose();
   const double gm1 = gas_.gamma - 1.0;
   // 1. Body-axis primitive record per cell.
@@ -107,6 +103,7 @@ void LuSgs::linearise(const solver::State& u, const solver::RigidFrame& frame) {
     }
     wave_sum_[sz(c)] = s;
   });
+  if (lines_) lines_->linearise(q_, phi_s_, lambda_, settings_.dissipation, gm1);
 }
 
 // One half-sweep over the cells of block `block`: forward (ascending, computes the lower
@@ -175,14 +172,25 @@ void LuSgs::solve(const solver::State& r, std::span<const double> inv_dtau, doub
     diag_[i] = v * (inv_dtau[i] + a) + half_beta * wave_sum_[i];
   });
   // 2. Symmetric Gauss–Seidel sweeps, blocks concurrently.
-  const index_t bs = settings_.block_cells;
-  const index_t n_blocks = (n + bs - 1) / bs;
-  const bool several = n_blocks > 1;
-  for (int s = 0; s < settings_.sweeps; ++s) {
-    for (const bool forward : {true, false}) {
-      const bool first = s == 0 && forward;
-      if (several && !first) std::copy(x_.begin(), x_.end(), x_old_.begin());
-      parallel_tasks(n_blocks, [&](index_t b) { half_sweep(b, forward, first); });
+  if (lines_) {
+    // The factors depend on D: made again only when the linearisation, 1/Δτ or a changed
+    // (Newton–Krylov applies the preconditioner many times with the same ones).
+    if (!factored_ || a != factored_a_ || !std::equal(inv_dtau.begin(), inv_dtau.end(), factored_inv_dtau_.begin())) {
+      lines_->factor(diag_);
+      factored_inv_dtau_.assign(inv_dtau.begin(), inv_dtau.end());
+      factored_a_ = a, factored_ = true;
+    }
+    lines_->solve(b_, settings_.sweeps, x_);
+  } else {
+    const index_t bs = settings_.block_cells;
+    const index_t n_blocks = (n + bs - 1) / bs;
+    const bool several = n_blocks > 1;
+    for (int s = 0; s < settings_.sweeps; ++s) {
+      for (const bool forward : {true, false}) {
+        const bool first = s == 0 && forward;
+        if (several && !first) std::copy(x_.begin(), x_.end(), x_old_.begin());
+        parallel_tasks(n_blocks, [&](index_t b) { half_sweep(b, forward, first); });
+      }
     }
   }
   // 3. Back to inertial axes.

@@ -4,7 +4,7 @@
 //   [flow]    mach (required, > 0), alpha_deg, phi_deg, pressure_pa, temperature_k, gamma
 //   [solver]  flux, limiter, steady_method, time_integrator, cfl, local_time_stepping, max_steps,
 //             residual_drop, load_tolerance, load_window, freeze_limiter_drop, newton_krylov,
-//             newton_krylov_drop, newton_krylov_after, lusgs_block_cells, threads, output_interval,
+//             newton_krylov_drop, newton_krylov_after, lusgs_block_cells, lusgs_line_aspect, threads, output_interval,
 //             print_interval, restart
 // README "Case file" lists every key with its default and range.
 #pragma once
@@ -83,6 +83,9 @@ struct SolverConfig {
                                       // concurrently, coupled through the previous half-sweep);
                                       // 0: one block (a sequential sweep: level 2 at α 0 needs
                                       // it, docs/fast_paths.md "LU-SGS blocks")
+  double lusgs_line_aspect = 0.0;     // implicit: 0 point sweeps; > 1 line-implicit sweeps along
+                                      // the cells whose largest face is this many times their
+                                      // smallest (dynstab/implicit/cell_lines.hpp)
   int threads = 0;                    // OpenMP threads; 0: the pipeline's share / all cores
   std::int64_t output_interval = 1000;  // write solution.cgns and forces.csv every N steps
   std::int64_t print_interval = 100;    // progress line every N steps (implicit: 10)

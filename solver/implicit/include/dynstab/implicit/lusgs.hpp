@@ -22,14 +22,22 @@
 // fixed blocks of consecutive cells, one block per task, the couplings between blocks taken
 // from the previous sweep: the result does not depend on the number of threads.
 //
+// Line-implicit variant (line_aspect > 1, dynstab/implicit/cell_lines.hpp): the cells are
+// grouped into lines along their strongest couplings and each sweep visits line after line,
+// solving the line's block-tridiagonal part of the same operator exactly (block Thomas on
+// the 5×5 blocks, the couplings off the line taken as in the point sweep); lines of one
+// cell are the point sweep. Blocks are runs of consecutive lines of about block_cells cells.
+//
 // The operator works in body axes (the metrics' axes): the right-hand side's momentum is
 // turned by Rᵀ, the update back by R; a rotation of the unknowns leaves the scalar diagonal
 // and the flux Jacobian's form unchanged.
 #pragma once
 
+#include <memory>
 #include <span>
 #include <vector>
 
+#include "dynstab/implicit/cell_lines.hpp"
 #include "dynstab/solver/config.hpp"
 #include "dynstab/solver/fv_mesh.hpp"
 #include "dynstab/solver/gas.hpp"
@@ -46,11 +54,20 @@ struct LuSgsSettings {
   // Cells per block (blocks run concurrently; fixed size, so results are independent of
   // the thread count; the solver config's default, see there).
   index_t block_cells = static_cast<index_t>(solver::default_lusgs_block_cells);
+  // 0: point sweeps. > 1: line-implicit sweeps along the lines of cells whose largest face
+  // is at least this many times their smallest (dynstab/implicit/cell_lines.hpp).
+  double line_aspect = 0.0;
 };
+
+namespace detail {
+class LineSweeps;
+}
 
 class LuSgs {
  public:
   LuSgs(const solver::FvMesh& mesh, solver::Gas gas, LuSgsSettings settings = {});
+  ~LuSgs();
+  LuSgs(LuSgs&&) noexcept;
 
   /// Linearises the operator at state u (momentum in inertial axes) on the mesh placed by
   /// frame: body-axis state, face spectral radii, their sum per cell. u must be a valid
@@ -66,6 +83,8 @@ class LuSgs {
   void solve(const solver::State& r, std::span<const double> inv_dtau, double a, solver::State& du);
 
   const LuSgsSettings& settings() const { return settings_; }
+  /// The lines of the line-implicit variant (none without it).
+  const CellLines& lines() const;
   std::size_t memory_bytes() const;
 
  private:
@@ -87,6 +106,11 @@ class LuSgs {
   std::vector<double> part_;      // [n_cells × 5] V r minus the off-diagonal terms of the
                                   // other triangle, from the previous half-sweep
   std::vector<double> b_;         // [n_cells × 5] V r, body axes
+  // Line-implicit variant (null without it); its factors are made with these 1/Δτ and a.
+  std::unique_ptr<detail::LineSweeps> lines_;
+  std::vector<double> factored_inv_dtau_;
+  double factored_a_ = 0.0;
+  bool factored_ = false;
 };
 
 }  // namespace dynstab::implicit
