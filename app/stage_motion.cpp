@@ -105,6 +105,7 @@ Task motion_task(const Case& c, const StageFolders& folders, const motion::Motio
     s.max_iterations = config.max_iterations;
     s.residual_drop = config.residual_drop;
     s.loads_tolerance = config.loads_tolerance;
+    s.lusgs = implicit::lusgs_settings(solver_config, fv.n_cells);
     solver::LoadReference ref;
     ref.cg_body = Eigen::Vector3d(cg_x, 0.0, 0.0);
     motion::RunOutputs out;

@@ -43,10 +43,7 @@ Task steady_task(const Case& c, const StageFolders& folders) {
       // LU-SGS pseudo-time iterations, library defaults (CFL ramp, two symmetric sweeps;
       // docs/fast_paths.md), one per step of the solver's loop.
       implicit::PseudoTimeSettings pseudo;
-      pseudo.lusgs.block_cells = config.lusgs_block_cells > 0
-                                     ? static_cast<solver::index_t>(std::min<std::int64_t>(config.lusgs_block_cells, fv.n_cells))
-                                     : std::max<solver::index_t>(fv.n_cells, 1);
-      pseudo.lusgs.line_aspect = config.lusgs_line_aspect;
+      pseudo.lusgs = implicit::lusgs_settings(config, fv.n_cells);
       implicit::NewtonKrylovSwitch nk;
       nk.settings.vectors = config.newton_krylov;
       nk.drop = config.newton_krylov_drop;

@@ -31,6 +31,7 @@
 // run (every --checkpoint-minutes: step, state, samples, wall and CPU seconds so far) are
 // saved in DIR, and the same command run again loads them instead of recomputing, the
 // explicit run continuing from its checkpoint (its times are the sums over the sessions).
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -188,7 +189,7 @@ int band_of(double v, const double (&edges)[N]) {
 
 // --sweep-alignment: how the cell order follows the free stream, and the cells' aspect, by
 // x band and radius (docs/fast_paths.md, the level-2 Newton–Krylov stall).
-void print_sweep_alignment(const solver::FvMesh& mesh) {
+void print_sweep_alignment(const solver::FvMesh& mesh, double line_aspect) {
   // Share of the streamwise interior faces (|n_x| > 0.7) whose upstream cell comes first in
   // the cell order: the forward Gauss-Seidel half-sweep carries a supersonic disturbance
   // across those in one pass, the others only in the backward one.
@@ -238,6 +239,40 @@ void print_sweep_alignment(const solver::FvMesh& mesh) {
     std::printf("  [%6.0f, %6.0f)", xs[xb], xs[xb + 1]);
     for (int rb = 0; rb < 4; ++rb)
       std::printf(" | %7.1f %8ld", cells[xb][rb] ? aspect[xb][rb] / double(cells[xb][rb]) : 0.0, cells[xb][rb]);
+    std::printf("\n");
+  }
+  // Is the strong coupling one direction (a line) or two (a plane)? The third largest
+  // interior face area over the largest: ~1 for a cell as wide as it is thick (radial and
+  // azimuthal faces alike), small for a cell strong across one pair of faces only.
+  double second_pair[13][4] = {};
+  long in_lines[13][4] = {};
+  std::vector<char> lined(static_cast<std::size_t>(mesh.n_cells), 0);
+  if (line_aspect > 0.0) {
+    const implicit::CellLines lines = implicit::find_cell_lines(mesh, line_aspect);
+    for (index_t l = 0; l < lines.n_lines(); ++l)
+      if (lines.offsets[l + 1] - lines.offsets[l] > 1)
+        for (index_t p = lines.offsets[l]; p < lines.offsets[l + 1]; ++p) lined[static_cast<std::size_t>(lines.cells[p])] = 1;
+  }
+  for (index_t c = 0; c < mesh.n_cells; ++c) {
+    const std::size_t i = static_cast<std::size_t>(c);
+    std::vector<double> a;
+    for (index_t e = mesh.cell_face_offsets[i]; e < mesh.cell_face_offsets[i + 1]; ++e) {
+      const index_t entry = mesh.cell_faces[static_cast<std::size_t>(e)];
+      const index_t f = entry >= 0 ? entry : ~entry;
+      if (f < mesh.n_interior_faces) a.push_back(area(static_cast<std::size_t>(f)));
+    }
+    std::sort(a.begin(), a.end(), std::greater<>());
+    const auto [xb, rb] = band(mesh.cx[i], std::hypot(mesh.cy[i], mesh.cz[i]));
+    second_pair[xb][rb] += a.size() >= 3 ? a[2] / a[0] : 0.0;
+    in_lines[xb][rb] += lined[i];
+  }
+  std::printf("  mean third largest / largest interior face area (%% of cells in lines%s), x band by radius r:\n",
+              line_aspect > 0.0 ? "" : ": no --lines");
+  for (int xb = 0; xb < 13; ++xb) {
+    std::printf("  [%6.0f, %6.0f)", xs[xb], xs[xb + 1]);
+    for (int rb = 0; rb < 4; ++rb)
+      std::printf(" | %5.3f %5.1f", cells[xb][rb] ? second_pair[xb][rb] / double(cells[xb][rb]) : 0.0,
+                  cells[xb][rb] ? 100.0 * double(in_lines[xb][rb]) / double(cells[xb][rb]) : 0.0);
     std::printf("\n");
   }
 }
@@ -448,7 +483,7 @@ int main(int argc, char** argv) {
                 aspect, lines.n_lines(), lines.cells_in_lines(), lines.longest, since(tl));
   }
   if (o.sweep_alignment) {
-    print_sweep_alignment(mesh);
+    print_sweep_alignment(mesh, o.steady.pseudo.lusgs.line_aspect);
     return 0;
   }
   State steady = solver::uniform_state(mesh.n_cells, fs.inertial(), fs.gas);

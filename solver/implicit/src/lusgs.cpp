@@ -24,6 +24,15 @@ inline double spectral_radius(const double* q, double sx, double sy, double sz_,
 
 }  // namespace
 
+LuSgsSettings lusgs_settings(const solver::SolverConfig& config, index_t n_cells) {
+  LuSgsSettings s;
+  s.block_cells = config.lusgs_block_cells > 0
+                      ? static_cast<index_t>(std::min<std::int64_t>(config.lusgs_block_cells, n_cells))
+                      : std::max<index_t>(n_cells, 1);
+  s.line_aspect = config.lusgs_line_aspect;
+  return s;
+}
+
 LuSgs::LuSgs(const solver::FvMesh& mesh, solver::Gas gas, LuSgsSettings settings)
     : mesh_(mesh), gas_(gas), settings_(settings) {
   if (settings_.sweeps < 1) throw InputError("implicit: LU-SGS sweeps must be >= 1, got " + std::to_string(settings_.sweeps));

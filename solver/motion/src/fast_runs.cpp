@@ -60,6 +60,7 @@ solver::Loads interpolate_loads(const std::vector<solver::Loads>& instances, dou
 
 implicit::SteadySettings iteration_settings(const RunSettings& s) {
   implicit::SteadySettings it;
+  it.pseudo.lusgs = s.lusgs;
   it.max_iterations = s.max_iterations;
   it.residual_drop = s.residual_drop;
   it.loads_tolerance = s.loads_tolerance;
@@ -115,6 +116,7 @@ RunStats run_dual_time(const Motion& motion, solver::Residual& residual, solver:
 
   implicit::DualTimeSettings ds;
   ds.max_inner = s.max_inner;
+  ds.pseudo.lusgs = s.lusgs;
   implicit::DualTimeIntegrator dual(residual, ref, ds);
   if (start) {
     dual.resume(start->levels[0], start->levels[1], start->dt_previous);

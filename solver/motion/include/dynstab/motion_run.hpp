@@ -35,6 +35,7 @@
 #include <functional>
 #include <optional>
 
+#include "dynstab/implicit/lusgs.hpp"
 #include "dynstab/implicit/method.hpp"
 #include "dynstab/mesh.hpp"
 #include "dynstab/motion.hpp"
@@ -67,6 +68,8 @@ struct RunSettings {
   double steps_per_period = 100.0;  // harmonic pitch
   double steps_per_degree = 1.0;    // constant pitch or roll rate
   int max_inner = 50;               // inner iterations per step at most
+  // dual_time, time_spectral and rotating_frame: the pseudo-time iterations' smoother
+  implicit::LuSgsSettings lusgs;
   // time_spectral
   int instances = 5;                // N, odd, ≥ 3
   // time_spectral and rotating_frame: the pseudo-time iterations

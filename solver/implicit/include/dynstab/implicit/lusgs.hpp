@@ -59,6 +59,11 @@ struct LuSgsSettings {
   double line_aspect = 0.0;
 };
 
+/// The [solver] table's smoother keys (lusgs_block_cells: 0 one block; lusgs_line_aspect)
+/// for a mesh of n_cells; every implicit solve of a case uses them (steady start, dual time,
+/// time-spectral, rotating frame).
+LuSgsSettings lusgs_settings(const solver::SolverConfig& config, index_t n_cells);
+
 namespace detail {
 class LineSweeps;
 }
