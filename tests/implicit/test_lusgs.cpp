@@ -257,5 +257,18 @@ TEST(LuSgs, LineSweepsGiveTheSameIncrementForAnyNumberOfThreads) {
   for (int v = 0; v < State::n_vars; ++v) EXPECT_EQ(*du[0].vars()[v], *du[1].vars()[v]);
 }
 
+// The [solver] keys as every implicit solve of a case applies them (stage_solve, stage_motion).
+TEST(LuSgs, TakesItsBlocksAndLinesFromTheSolverTable) {
+  solver::SolverConfig c;
+  EXPECT_EQ(lusgs_settings(c, 1000).block_cells, 1000);  // the default 262 144, capped at the mesh
+  EXPECT_EQ(lusgs_settings(c, 1000).line_aspect, 0.0);   // point sweeps
+  c.lusgs_block_cells = 300;
+  c.lusgs_line_aspect = 4.0;
+  EXPECT_EQ(lusgs_settings(c, 1000).block_cells, 300);
+  EXPECT_EQ(lusgs_settings(c, 1000).line_aspect, 4.0);
+  c.lusgs_block_cells = 0;  // one block
+  EXPECT_EQ(lusgs_settings(c, 1000).block_cells, 1000);
+}
+
 }  // namespace
 }  // namespace dynstab::implicit

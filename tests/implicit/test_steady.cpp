@@ -9,6 +9,7 @@
 #include <numbers>
 #include <string>
 
+#include "dynstab/implicit/cell_lines.hpp"
 #include "dynstab/implicit/steady.hpp"
 #include "dynstab/solver/time_integrator.hpp"
 #include "test_meshes.hpp"
@@ -65,6 +66,39 @@ TEST(ImplicitSteady, ConvergesToTheLoadsOfExplicitLocalTimeStepping) {
   const auto exp_loads = solver::integrate_loads(mesh, u_exp, fs, ref);
   for (int c = 0; c < 6; ++c)
     EXPECT_NEAR(imp.loads.total.coefficients[c], exp_loads.total.coefficients[c], 1e-6) << c;
+}
+
+// Line-implicit sweeps (lusgs_line_aspect) converge to the same steady state as point
+// sweeps (the smoother changes the path, not the answer), here in no more iterations (155
+// against 158; the CFL ramp sets most of them on so small a mesh): the body mesh, radially
+// stretched 1.35 per cell, has cells 10 times longer than thick at the wall, which form
+// radial lines.
+TEST(ImplicitSteady, LineImplicitSweepsConvergeToTheSameLoads) {
+  testing::BodySpec spec;
+  spec.n_x = 12, spec.n_r = 12, spec.stretch = 1.35;
+  const FvMesh mesh = solver::build_fv_mesh(testing::body_mesh(spec));
+  const FreeStream fs{1.89, solver::Gas{1.4}};
+  const solver::RigidFrame frame = solver::RigidFrame::attitude(5.0 * deg, 0.0, Eigen::Vector3d(1.5, 0, 0));
+  solver::LoadReference ref;
+  ref.cg_body = frame.cg_body;
+  Residual residual(mesh, fs, solver::Scheme{});
+  const State u0 = solver::uniform_state(mesh.n_cells, fs.inertial(), fs.gas);
+  SteadySettings s;
+  s.max_iterations = 300;
+  s.residual_drop = 1e-8;
+  State u_point = u0;
+  const SteadyResult point = solve_steady(residual, u_point, frame, ref, s);
+  s.pseudo.lusgs.line_aspect = 4.0;
+  const CellLines lines = find_cell_lines(mesh, 4.0);
+  ASSERT_GT(lines.cells_in_lines(), mesh.n_cells / 5) << "the test mesh has too few stretched cells";
+  State u_lines = u0;
+  const SteadyResult line = solve_steady(residual, u_lines, frame, ref, s);
+  std::printf("point sweeps: %d iterations; line sweeps (%d of %d cells in lines): %d\n", point.iterations,
+              lines.cells_in_lines(), mesh.n_cells, line.iterations);
+  ASSERT_TRUE(point.converged);
+  ASSERT_TRUE(line.converged);
+  EXPECT_LE(line.iterations, point.iterations);
+  for (int c = 0; c < 6; ++c) EXPECT_NEAR(line.loads.total.coefficients[c], point.loads.total.coefficients[c], 1e-6) << c;
 }
 
 // The solver stage's steady loop with the implicit update plugged in ([solver]
