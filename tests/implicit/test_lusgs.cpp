@@ -218,6 +218,31 @@ TEST(LuSgs, LineSweepsConvergeToTheSameSystemAndFasterOnStretchedCells) {
   EXPECT_LT(lines, 0.1 * points) << "lines " << lines << ", points " << points;
 }
 
+// Where no cell is stretched every line is one cell, and the line sweeps are the point
+// sweeps (the same order, blocks and splitting; round-off apart).
+TEST(LuSgs, LineSweepsWithoutLinesAreThePointSweeps) {
+  const FvMesh m = solver::build_fv_mesh(testing::warped_box(9, 1.0, 0.3, mesh::PatchKind::farfield, "farfield"));
+  const solver::Gas gas{1.4};
+  const State u = test_state(m, gas), r = test_rhs(m);
+  std::vector<double> inv_dtau(m.n_cells, 0.5);
+  std::vector<State> du(2);
+  for (int k = 0; k < 2; ++k) {
+    LuSgsSettings s;
+    s.sweeps = 3;
+    s.block_cells = 200;  // four blocks
+    s.line_aspect = k == 0 ? 0.0 : 4.0;
+    LuSgs lusgs(m, gas, s);
+    if (k == 1) ASSERT_EQ(lusgs.lines().cells_in_lines(), 0);
+    lusgs.linearise(u, test_frame());
+    lusgs.solve(r, inv_dtau, 0.3, du[k]);
+  }
+  double largest = 0;
+  for (int v = 0; v < State::n_vars; ++v)
+    for (const double x : *du[0].vars()[v]) largest = std::max(largest, std::abs(x));
+  ASSERT_GT(largest, 0.0);
+  EXPECT_LT(testing::max_deviation(du[1], du[0]), 1e-12 * largest);
+}
+
 TEST(LuSgs, GivesTheSameIncrementForAnyNumberOfThreads) {
   const FvMesh m = solver::build_fv_mesh(testing::warped_box(14, 1.0, 0.3, mesh::PatchKind::farfield, "farfield"));
   const solver::Gas gas{1.4};

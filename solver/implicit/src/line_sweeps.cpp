@@ -82,11 +82,12 @@ LineSweeps::LineSweeps(const solver::FvMesh& mesh, CellLines lines, index_t bloc
   b_.assign(n * 5, 0.0);
   x_.assign(n * 5, 0.0);
   x_old_.assign(n * 5, 0.0);
+  part_.assign(n * 5, 0.0);
 }
 
 std::size_t LineSweeps::memory_bytes() const {
   return (q_.capacity() + prev_geo_.capacity() + coupling_geo_.capacity() + diag_.capacity() + ginv_.capacity() +
-          b_.capacity() + x_.capacity() + x_old_.capacity()) *
+          b_.capacity() + x_.capacity() + x_old_.capacity() + part_.capacity()) *
              sizeof(double) +
          (lines_.offsets.capacity() + lines_.cells.capacity() + lines_.link_to_previous.capacity() +
           pos_of_cell_.capacity() + block_line_begin_.capacity() + coupling_offsets_.capacity() +
@@ -133,11 +134,14 @@ void LineSweeps::factor(std::span<const double> diag) {
   });
 }
 
-// One half-sweep over the lines of `block`, forward (ascending) or backward. Neighbours off
-// the line in this block give their latest increments, in other blocks those at the start
-// of the half-sweep (x_old_); y is kept apart from x_, so that a coupling within a line that
-// is not between neighbours along it (a line closing on itself) uses the last sweep's x_.
-void LineSweeps::half_sweep(index_t block, bool forward) {
+// One half-sweep over the lines of `block`, forward (ascending) or backward. As in the point
+// sweep, the couplings to the lines before (after) this one in the block are computed in a
+// forward (backward) half-sweep and kept in part_, whose other half the last half-sweep
+// left: those lines have not moved since. Neighbours in other blocks give their increments
+// at the start of the half-sweep (x_old_); y is kept apart from x_, so that a coupling
+// within a line that is not between neighbours along it (a line closing on itself) uses
+// the last sweep's x_. `first`: x_ is zero (the first forward half-sweep of a solve).
+void LineSweeps::half_sweep(index_t block, bool forward, bool first) {
   const index_t lb = block_line_begin_[sz(block)], le = block_line_begin_[sz(block) + 1];
   const index_t pos_begin = lines_.offsets[sz(lb)], pos_end = lines_.offsets[sz(le)];
   std::vector<double> y(sz(lines_.longest) * 5);
@@ -147,12 +151,21 @@ void LineSweeps::half_sweep(index_t block, bool forward) {
     const index_t begin = lines_.offsets[sz(l)], end = lines_.offsets[sz(l) + 1];
     for (index_t p = begin; p < end; ++p) {
       Vector5 rhs = Eigen::Map<const Vector5>(&b_[sz(p) * 5]);
+      Vector5 own = Vector5::Zero();
       for (index_t e = coupling_offsets_[sz(p)]; e < coupling_offsets_[sz(p) + 1]; ++e) {
         const index_t pj = coupling_pos_[sz(e)];
-        const double* d = pj >= pos_begin && pj < pos_end ? &x_[sz(pj) * 5] : &x_old_[sz(pj) * 5];
-        apply(&q_[sz(pj) * 6], &coupling_geo_[sz(e) * 5], d, gm1_, o);
-        rhs -= Eigen::Map<const Vector5>(o);
+        const bool in_block = pj >= pos_begin && pj < pos_end;
+        const bool this_side = in_block && (forward ? pj < begin : pj >= end);
+        const bool other_side = in_block && (forward ? pj >= end : pj < begin);
+        if (other_side || (first && !this_side)) continue;  // in part_, or zero
+        apply(&q_[sz(pj) * 6], &coupling_geo_[sz(e) * 5], in_block ? &x_[sz(pj) * 5] : &x_old_[sz(pj) * 5], gm1_, o);
+        if (this_side) own += Eigen::Map<const Vector5>(o);
+        else rhs -= Eigen::Map<const Vector5>(o);  // another block, or this line
       }
+      rhs -= own;
+      Eigen::Map<Vector5> part(&part_[sz(p) * 5]);
+      if (!first) rhs -= part;
+      part = own;
       if (p > begin) {
         apply(&q_[sz(p - 1) * 6], &prev_geo_[sz(p) * 5], &y[sz(p - 1 - begin) * 5], gm1_, o);
         rhs -= Eigen::Map<const Vector5>(o);
@@ -175,13 +188,12 @@ void LineSweeps::half_sweep(index_t block, bool forward) {
 void LineSweeps::solve(std::span<const double> b, int sweeps, std::span<double> x) {
   const index_t n = mesh_.n_cells;
   solver::parallel_for(n, [&](index_t p) { std::copy_n(&b[sz(lines_.cells[sz(p)]) * 5], 5, &b_[sz(p) * 5]); });
-  std::fill(x_.begin(), x_.end(), 0.0);
-  std::fill(x_old_.begin(), x_old_.end(), 0.0);
   const index_t n_blocks = static_cast<index_t>(block_line_begin_.size()) - 1;
   for (int s = 0; s < sweeps; ++s) {
     for (const bool forward : {true, false}) {
       if (n_blocks > 1 && !(s == 0 && forward)) std::copy(x_.begin(), x_.end(), x_old_.begin());
-      parallel_tasks(n_blocks, [&](index_t blk) { half_sweep(blk, forward); });
+      const bool first = s == 0 && forward;
+      parallel_tasks(n_blocks, [&](index_t blk) { half_sweep(blk, forward, first); });
     }
   }
   solver::parallel_for(n, [&](index_t p) { std::copy_n(&x_[sz(p) * 5], 5, &x[sz(lines_.cells[sz(p)]) * 5]); });

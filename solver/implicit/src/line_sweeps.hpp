@@ -43,7 +43,7 @@ class LineSweeps {
   std::size_t memory_bytes() const;
 
  private:
-  void half_sweep(index_t block, bool forward);
+  void half_sweep(index_t block, bool forward, bool first);
 
   const solver::FvMesh& mesh_;
   CellLines lines_;
@@ -60,6 +60,8 @@ class LineSweeps {
   std::vector<double> diag_;                // [n] D, line order
   std::vector<double> ginv_;                // [n × 25] Ĝ⁻¹ (row major)
   std::vector<double> b_, x_, x_old_;       // [n × 5] line order
+  std::vector<double> part_;                // [n × 5] couplings to the lines on the other
+                                            // side, from the last half-sweep
 };
 
 }  // namespace dynstab::implicit::detail
