@@ -9,7 +9,7 @@
 //                  [--instances N,N,..] [--only steady|pitch|roll] [--threads T] [--verbose]
 //                  [--sweeps N] [--beta B] [--block N] [--lines ASPECT] [--cfl-max C] [--residual-drop R]
 //                  [--max-iterations N] [--inner-drop R] [--inner-cfl C] [--max-inner N]
-//                  [--limiter minmod|van_leer|van_albada|superbee|none] [--freeze-limiter DROP] [--residual-map]
+//                  [--limiter minmod|van_leer|van_albada|superbee|none] [--freeze-limiter DROP] [--residual-map] [--jacobian-check]
 //                  [--freeze-at-iteration N] [--newton-krylov VECTORS] [--newton-krylov-after N]
 //                  [--newton-krylov-drop R] [--krylov-forcing F] [--krylov-perturbation E]
 //                  [--explicit-from-time-spectral PERIODS]
@@ -92,6 +92,7 @@ struct Options {
   std::vector<double> extra_loads;
   solver::Scheme scheme_space;  // flux and limiter (solver defaults)
   bool residual_map = false;  // print where the steady result's density residual is
+  bool jacobian_check = false;  // check the finite-difference Jacobian products at the result
   double downstream_length = 0.0;  // mesher's nose-to-outlet length, D (0: its default)
   double wake_max_spacing = -1.0;  // mesher's largest wake spacing, D (< 0: its default)
   bool sweep_alignment = false;  // print how the cell order follows the free stream, then stop
@@ -277,6 +278,84 @@ void print_sweep_alignment(const solver::FvMesh& mesh, double line_aspect) {
   }
 }
 
+// Is the finite-difference Jacobian-vector product of the frozen-limiter residual linear
+// and independent of its step at this state? (Newton-Krylov's GMRES assumes it is.) For
+// two directions, z1 = r(u) and z2 = P^-1 r(u) (one LU-SGS solve at CFL 1e4), the product
+// (r(u + e z) - r(u))/e with e = E (1 + rms u)/rms z as the solver takes it, for steps E
+// from 1e-4 to 1e-10, against E = 1e-7; and J(z1 + z2) - J z1 - J z2. Norms over the far
+// wake core (x > 16 D, r < 0.6 D) and the rest apart.
+void print_jacobian_check(const solver::FvMesh& mesh, solver::Residual& residual, const State& u,
+                          const solver::FreeStream& fs, const solver::LoadReference& ref, const LuSgsSettings& lusgs_settings) {
+  const RigidFrame frame = RigidFrame::attitude(0, 0, ref.cg_body);
+  const std::size_t n = static_cast<std::size_t>(mesh.n_cells);
+  State r0(mesh.n_cells), scratch(mesh.n_cells);
+  residual.freeze_limiter();
+  residual.evaluate(u, frame, r0);  // records the limiter
+  residual.evaluate(u, frame, r0);
+  LuSgs lusgs(mesh, fs.gas, lusgs_settings);
+  lusgs.linearise(u, frame);
+  std::vector<double> inv_dtau(n);
+  for (std::size_t c = 0; c < n; ++c) inv_dtau[c] = lusgs.wave_sum()[c] / (2.0 * 1e4 * mesh.volume[c]);
+  State z2(mesh.n_cells);
+  lusgs.solve(r0, inv_dtau, 0.0, z2);
+  std::vector<char> far(n);
+  for (std::size_t c = 0; c < n; ++c) far[c] = mesh.cx[c] > 16.0 && std::hypot(mesh.cy[c], mesh.cz[c]) < 0.6;
+  const auto rms = [&](const State& a) { return std::sqrt(dot(a, a) / (5.0 * double(n))); };
+  const double u_rms = rms(u);
+  const auto product = [&](const State& z, double step, State& jz) {
+    const double eps = step * (1.0 + u_rms) / rms(z);
+    State ue = u;
+    auto uv = ue.vars();
+    const auto zv = z.vars();
+    for (std::size_t k = 0; k < 5; ++k)
+      for (std::size_t c = 0; c < n; ++c) (*uv[k])[c] += eps * (*zv[k])[c];
+    residual.evaluate(ue, frame, jz);
+    auto jv = jz.vars();
+    const auto rv = r0.vars();
+    for (std::size_t k = 0; k < 5; ++k)
+      for (std::size_t c = 0; c < n; ++c) (*jv[k])[c] = ((*jv[k])[c] - (*rv[k])[c]) / eps;
+  };
+  // ||a - b|| / ||b|| over the far wake core and over the rest.
+  const auto difference = [&](const State& a, const State& b) {
+    double d[2] = {0, 0}, m[2] = {0, 0};
+    const auto av = a.vars(), bv = b.vars();
+    for (std::size_t k = 0; k < 5; ++k)
+      for (std::size_t c = 0; c < n; ++c) {
+        const double x = (*av[k])[c] - (*bv[k])[c], y = (*bv[k])[c];
+        d[far[c]] += x * x, m[far[c]] += y * y;
+      }
+    return std::pair{std::sqrt(d[1] / std::max(m[1], 1e-300)), std::sqrt(d[0] / std::max(m[0], 1e-300))};
+  };
+  std::printf("  Jacobian-vector product check (frozen limiter; relative differences: far wake core x > 16 D, r < 0.6 D | rest):\n");
+  State j_ref1(mesh.n_cells), j_ref2(mesh.n_cells), jz(mesh.n_cells);
+  product(r0, 1e-7, j_ref1);
+  product(z2, 1e-7, j_ref2);
+  for (const double step : {1e-4, 1e-5, 1e-6, 1e-8, 1e-9, 1e-10}) {
+    product(r0, step, jz);
+    const auto [f1, o1] = difference(jz, j_ref1);
+    product(z2, step, jz);
+    const auto [f2, o2] = difference(jz, j_ref2);
+    std::printf("    step %.0e against 1e-7:  z = r  %.2e | %.2e    z = P^-1 r  %.2e | %.2e\n", step, f1, o1, f2, o2);
+  }
+  State sum = r0;
+  {
+    auto sv = sum.vars();
+    const auto zv = z2.vars();
+    const double a = rms(r0) / rms(z2);  // the two directions at the same size
+    for (std::size_t k = 0; k < 5; ++k)
+      for (std::size_t c = 0; c < n; ++c) (*sv[k])[c] += a * (*zv[k])[c];
+    product(sum, 1e-7, jz);
+    State lin = j_ref1;
+    auto lv = lin.vars();
+    const auto j2 = j_ref2.vars();
+    for (std::size_t k = 0; k < 5; ++k)
+      for (std::size_t c = 0; c < n; ++c) (*lv[k])[c] += a * (*j2[k])[c];
+    const auto [f, o] = difference(jz, lin);
+    std::printf("    linearity at 1e-7: |J(z1 + a z2) - J z1 - a J z2| / |J z1 + a J z2|  %.2e | %.2e\n", f, o);
+  }
+  residual.release_limiter();
+}
+
 // Where the density residual of a steady state is: its share of Σ r² by x band and radius,
 // and in the wake core the share and the lowest Mach number and u by x band (to see whether
 // a subsonic core reaches the outlet).
@@ -415,6 +494,7 @@ Options parse_options(int argc, char** argv) {
     else if (a == "--krylov-forcing") o.steady.newton_krylov.forcing = std::atof(next());
     else if (a == "--krylov-perturbation") o.steady.newton_krylov.perturbation = std::atof(next());
     else if (a == "--residual-map") o.residual_map = true;
+    else if (a == "--jacobian-check") o.jacobian_check = true;
     else if (a == "--sweep-alignment") o.sweep_alignment = true;
     else if (a == "--watch-own-loads") o.watch_own_loads = true;
     else if (a == "--limiter") {
@@ -522,6 +602,7 @@ int main(int argc, char** argv) {
                 sr.converged ? "" : " (NOT converged)", sr.loads.total.coefficients[0]);
   }
   if (o.residual_map) print_residual_map(mesh, residual, steady, fs, ref);
+  if (o.jacobian_check) print_jacobian_check(mesh, residual, steady, fs, ref, o.steady.pseudo.lusgs);
   if (o.freeze_at_iteration > 0) residual.release_limiter();
   if (sr.newton_krylov_from > 0)
     std::printf("  Newton-Krylov from iteration %d: %ld Jacobian products (%.1f per iteration)\n", sr.newton_krylov_from,
