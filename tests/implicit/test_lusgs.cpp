@@ -243,13 +243,10 @@ TEST(LuSgs, LineSweepsWithoutLinesAreThePointSweeps) {
   EXPECT_LT(testing::max_deviation(du[1], du[0]), 1e-12 * largest);
 }
 
-TEST(LuSgs, GivesTheSameIncrementForAnyNumberOfThreads) {
-  const FvMesh m = solver::build_fv_mesh(testing::warped_box(14, 1.0, 0.3, mesh::PatchKind::farfield, "farfield"));
+// The increments of one and of two threads with settings s on mesh m must be bitwise equal.
+void expect_the_same_increment_for_one_and_two_threads(const FvMesh& m, const LuSgsSettings& s) {
   const solver::Gas gas{1.4};
   const State u = test_state(m, gas), r = test_rhs(m);
-  LuSgsSettings s;
-  s.sweeps = 2;
-  s.block_cells = 700;  // four blocks
   std::vector<State> du(2);
   for (int threads : {1, 2}) {
     omp_set_num_threads(threads);
@@ -262,24 +259,20 @@ TEST(LuSgs, GivesTheSameIncrementForAnyNumberOfThreads) {
   for (int v = 0; v < State::n_vars; ++v) EXPECT_EQ(*du[0].vars()[v], *du[1].vars()[v]);
 }
 
+TEST(LuSgs, GivesTheSameIncrementForAnyNumberOfThreads) {
+  LuSgsSettings s;
+  s.sweeps = 2;
+  s.block_cells = 700;  // four blocks
+  expect_the_same_increment_for_one_and_two_threads(
+      solver::build_fv_mesh(testing::warped_box(14, 1.0, 0.3, mesh::PatchKind::farfield, "farfield")), s);
+}
+
 TEST(LuSgs, LineSweepsGiveTheSameIncrementForAnyNumberOfThreads) {
-  const FvMesh m = solver::build_fv_mesh(stretched_box(10, 12, 8, {1.0, 0.02, 0.1}, 0.3));
-  const solver::Gas gas{1.4};
-  const State u = test_state(m, gas), r = test_rhs(m);
   LuSgsSettings s;
   s.sweeps = 2;
   s.block_cells = 200;  // five blocks of lines
   s.line_aspect = 4.0;
-  std::vector<State> du(2);
-  for (int threads : {1, 2}) {
-    omp_set_num_threads(threads);
-    LuSgs lusgs(m, gas, s);
-    lusgs.linearise(u, test_frame());
-    std::vector<double> inv_dtau(m.n_cells, 0.5);
-    lusgs.solve(r, inv_dtau, 0.0, du[threads - 1]);
-  }
-  omp_set_num_threads(omp_get_num_procs());
-  for (int v = 0; v < State::n_vars; ++v) EXPECT_EQ(*du[0].vars()[v], *du[1].vars()[v]);
+  expect_the_same_increment_for_one_and_two_threads(solver::build_fv_mesh(stretched_box(10, 12, 8, {1.0, 0.02, 0.1}, 0.3)), s);
 }
 
 // The [solver] keys as every implicit solve of a case applies them (stage_solve, stage_motion).

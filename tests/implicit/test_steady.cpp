@@ -43,14 +43,33 @@ int explicit_steady(Residual& residual, State& u, const solver::RigidFrame& fram
   return max_iterations;
 }
 
-TEST(ImplicitSteady, ConvergesToTheLoadsOfExplicitLocalTimeStepping) {
-  const FvMesh mesh = solver::build_fv_mesh(testing::body_mesh({}));
-  const FreeStream fs{1.89, solver::Gas{1.4}};
-  const solver::RigidFrame frame = solver::RigidFrame::attitude(5.0 * deg, 0.0, Eigen::Vector3d(1.5, 0, 0));
+// A body mesh at M 1.89, α 5°, CG 1.5 D with its residual and the free stream; built in
+// place (the residual refers to the mesh and the free stream).
+struct BodyAtFiveDegrees {
+  FvMesh mesh;
+  FreeStream fs{1.89, solver::Gas{1.4}};
+  solver::RigidFrame frame = solver::RigidFrame::attitude(5.0 * deg, 0.0, Eigen::Vector3d(1.5, 0, 0));
   solver::LoadReference ref;
-  ref.cg_body = frame.cg_body;
-  Residual residual(mesh, fs, solver::Scheme{});
-  const State u0 = solver::uniform_state(mesh.n_cells, fs.inertial(), fs.gas);
+  Residual residual;
+  State u0;
+  explicit BodyAtFiveDegrees(const testing::BodySpec& spec)
+      : mesh(solver::build_fv_mesh(testing::body_mesh(spec))),
+        residual(mesh, fs, solver::Scheme{}),
+        u0(solver::uniform_state(mesh.n_cells, fs.inertial(), fs.gas)) {
+    ref.cg_body = frame.cg_body;
+  }
+  BodyAtFiveDegrees(const BodyAtFiveDegrees&) = delete;
+  BodyAtFiveDegrees& operator=(const BodyAtFiveDegrees&) = delete;
+};
+
+TEST(ImplicitSteady, ConvergesToTheLoadsOfExplicitLocalTimeStepping) {
+  BodyAtFiveDegrees b({});
+  const FvMesh& mesh = b.mesh;
+  const FreeStream& fs = b.fs;
+  const solver::RigidFrame& frame = b.frame;
+  const solver::LoadReference& ref = b.ref;
+  Residual& residual = b.residual;
+  const State& u0 = b.u0;
 
   State u_imp = u0;
   SteadySettings s;
@@ -76,23 +95,18 @@ TEST(ImplicitSteady, ConvergesToTheLoadsOfExplicitLocalTimeStepping) {
 TEST(ImplicitSteady, LineImplicitSweepsConvergeToTheSameLoads) {
   testing::BodySpec spec;
   spec.n_x = 12, spec.n_r = 12, spec.stretch = 1.35;
-  const FvMesh mesh = solver::build_fv_mesh(testing::body_mesh(spec));
-  const FreeStream fs{1.89, solver::Gas{1.4}};
-  const solver::RigidFrame frame = solver::RigidFrame::attitude(5.0 * deg, 0.0, Eigen::Vector3d(1.5, 0, 0));
-  solver::LoadReference ref;
-  ref.cg_body = frame.cg_body;
-  Residual residual(mesh, fs, solver::Scheme{});
-  const State u0 = solver::uniform_state(mesh.n_cells, fs.inertial(), fs.gas);
+  BodyAtFiveDegrees b(spec);
+  const FvMesh& mesh = b.mesh;
   SteadySettings s;
   s.max_iterations = 300;
   s.residual_drop = 1e-8;
-  State u_point = u0;
-  const SteadyResult point = solve_steady(residual, u_point, frame, ref, s);
+  State u_point = b.u0;
+  const SteadyResult point = solve_steady(b.residual, u_point, b.frame, b.ref, s);
   s.pseudo.lusgs.line_aspect = 4.0;
   const CellLines lines = find_cell_lines(mesh, 4.0);
   ASSERT_GT(lines.cells_in_lines(), mesh.n_cells / 5) << "the test mesh has too few stretched cells";
-  State u_lines = u0;
-  const SteadyResult line = solve_steady(residual, u_lines, frame, ref, s);
+  State u_lines = b.u0;
+  const SteadyResult line = solve_steady(b.residual, u_lines, b.frame, b.ref, s);
   std::printf("point sweeps: %d iterations; line sweeps (%d of %d cells in lines): %d\n", point.iterations,
               lines.cells_in_lines(), mesh.n_cells, line.iterations);
   ASSERT_TRUE(point.converged);
