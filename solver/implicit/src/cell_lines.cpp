@@ -14,7 +14,7 @@ namespace dynstab::implicit {
 namespace {
 
 constexpr std::size_t sz(index_t i) { return static_cast<std::size_t>(i); }
-inline index_t face_of(index_t entry) { return entry >= 0 ? entry : ~entry; }
+using solver::FvMesh;
 
 struct LineBuilder {
   const solver::FvMesh& m;
@@ -23,10 +23,6 @@ struct LineBuilder {
   std::vector<double> smallest;  // [n_cells] the cell's smallest face area
   std::vector<char> taken;       // [n_cells]
 
-  index_t other(index_t entry) const {
-    const index_t f = face_of(entry);
-    return entry >= 0 ? m.neighbour[sz(f)] : m.owner[sz(f)];
-  }
   Eigen::Vector3d centroid(index_t c) const { return {m.cx[sz(c)], m.cy[sz(c)], m.cz[sz(c)]}; }
 
   // The free neighbour of `cur` across its strongest face that is strong for both cells;
@@ -36,9 +32,9 @@ struct LineBuilder {
     double best_area = 0.0;
     for (index_t e = m.cell_face_offsets[sz(cur)]; e < m.cell_face_offsets[sz(cur) + 1]; ++e) {
       const index_t entry = m.cell_faces[sz(e)];
-      const index_t f = face_of(entry);
+      const index_t f = FvMesh::face_of(entry);
       if (f >= m.n_interior_faces) continue;
-      const index_t j = other(entry);
+      const index_t j = m.cell_across(entry);
       const double a = area[sz(f)];
       if (taken[sz(j)] || a < ratio * smallest[sz(cur)] || a < ratio * smallest[sz(j)] || a <= best_area) continue;
       if (travel && (centroid(j) - centroid(cur)).normalized().dot(*travel) < 0.5) continue;
@@ -84,7 +80,7 @@ CellLines find_cell_lines(const solver::FvMesh& m, double min_ratio) {
   for (index_t c = 0; c < m.n_cells; ++c) {
     double lo = INFINITY, hi = 0.0;
     for (index_t e = m.cell_face_offsets[sz(c)]; e < m.cell_face_offsets[sz(c) + 1]; ++e) {
-      const index_t f = face_of(m.cell_faces[sz(e)]);
+      const index_t f = FvMesh::face_of(m.cell_faces[sz(e)]);
       lo = std::min(lo, b.area[sz(f)]);
       if (f < m.n_interior_faces) hi = std::max(hi, b.area[sz(f)]);
     }
@@ -130,7 +126,7 @@ CellLines find_cell_lines(const solver::FvMesh& m, double min_ratio) {
         const index_t c = line[k];
         for (index_t e = m.cell_face_offsets[sz(c)]; e < m.cell_face_offsets[sz(c) + 1]; ++e) {
           const index_t entry = m.cell_faces[sz(e)];
-          if (face_of(entry) < m.n_interior_faces && b.other(entry) == line[k - 1]) link = entry;
+          if (FvMesh::face_of(entry) < m.n_interior_faces && m.cell_across(entry) == line[k - 1]) link = entry;
         }
       }
       out.cells.push_back(line[k]);

@@ -13,7 +13,6 @@ namespace dynstab::implicit::detail {
 namespace {
 
 constexpr std::size_t sz(index_t i) { return static_cast<std::size_t>(i); }
-inline index_t face_of(index_t entry) { return entry >= 0 ? entry : ~entry; }
 
 using Block5 = Eigen::Matrix<double, 5, 5, Eigen::RowMajor>;
 using Vector5 = Eigen::Matrix<double, 5, 1>;
@@ -64,9 +63,9 @@ LineSweeps::LineSweeps(const solver::FvMesh& mesh, CellLines lines, index_t bloc
       const index_t c = lines_.cells[sz(p)];
       for (index_t e = mesh_.cell_face_offsets[sz(c)]; e < mesh_.cell_face_offsets[sz(c) + 1]; ++e) {
         const index_t entry = mesh_.cell_faces[sz(e)];
-        const index_t f = face_of(entry);
+        const index_t f = solver::FvMesh::face_of(entry);
         if (f >= mesh_.n_interior_faces) continue;
-        const index_t pj = pos_of_cell_[sz(entry >= 0 ? mesh_.neighbour[sz(f)] : mesh_.owner[sz(f)])];
+        const index_t pj = pos_of_cell_[sz(mesh_.cell_across(entry))];
         if ((p > begin && pj == p - 1) || (p + 1 < end && pj == p + 1)) continue;
         coupling_pos_.push_back(pj);
         coupling_entry_.push_back(entry);
@@ -99,7 +98,7 @@ void LineSweeps::linearise(std::span<const double> q, std::span<const double> ph
                            double beta, double gm1) {
   gm1_ = gm1;
   auto geometry = [&](index_t entry, double* g) {
-    const index_t f = face_of(entry);
+    const index_t f = solver::FvMesh::face_of(entry);
     const double sgn = entry >= 0 ? 1.0 : -1.0;
     g[0] = sgn * mesh_.sx[sz(f)], g[1] = sgn * mesh_.sy[sz(f)], g[2] = sgn * mesh_.sz[sz(f)];
     g[3] = sgn * phi_s[sz(f)], g[4] = beta * lambda[sz(f)];
@@ -191,8 +190,8 @@ void LineSweeps::solve(std::span<const double> b, int sweeps, std::span<double> 
   const index_t n_blocks = static_cast<index_t>(block_line_begin_.size()) - 1;
   for (int s = 0; s < sweeps; ++s) {
     for (const bool forward : {true, false}) {
-      if (n_blocks > 1 && !(s == 0 && forward)) std::copy(x_.begin(), x_.end(), x_old_.begin());
       const bool first = s == 0 && forward;
+      if (n_blocks > 1 && !first) std::copy(x_.begin(), x_.end(), x_old_.begin());
       parallel_tasks(n_blocks, [&](index_t blk) { half_sweep(blk, forward, first); });
     }
   }

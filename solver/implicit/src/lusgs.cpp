@@ -46,12 +46,12 @@ LuSgs::LuSgs(const solver::FvMesh& mesh, solver::Gas gas, LuSgsSettings settings
   wave_sum_.assign(n, 0.0);
   diag_.assign(n, 0.0);
   x_.assign(n * 5, 0.0);
-  x_old_.assign(n * 5, 0.0);
-  part_.assign(n * 5, 0.0);
   b_.assign(n * 5, 0.0);
   if (settings_.line_aspect != 0.0)
     lines_ = std::make_unique<detail::LineSweeps>(mesh_, find_cell_lines(mesh_, settings_.line_aspect),
                                                   settings_.block_cells);
+  else  // the point sweep's buffers (the line sweeps keep their own, in line order)
+    x_old_.assign(n * 5, 0.0), part_.assign(n * 5, 0.0);
 }
 
 LuSgs::~LuSgs() = default;

@@ -58,6 +58,11 @@ struct FvMesh {
   std::vector<index_t> cell_from_mesh;      // [n_cells] index of the cell in the input mesh
 
   index_t n_boundary_faces() const { return n_faces - n_interior_faces; }
+  /// The face of a cell_faces entry, and the cell across it (interior faces only).
+  static index_t face_of(index_t entry) { return entry >= 0 ? entry : ~entry; }
+  index_t cell_across(index_t entry) const {
+    return entry >= 0 ? neighbour[static_cast<std::size_t>(entry)] : owner[static_cast<std::size_t>(~entry)];
+  }
   /// Bytes held by this object's arrays.
   std::size_t memory_bytes() const;
 };
