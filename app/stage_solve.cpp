@@ -39,6 +39,8 @@ Task steady_task(const Case& c, const StageFolders& folders) {
     in.out_dir = ctx.task.dir;
     in.threads = ctx.threads;
     in.stop_requested = ctx.stop_requested;
+    in.checkpoint_tag = ctx.inputs_hash;  // a stopped solve with the same inputs resumes
+    in.checkpoint_interval_s = 60.0 * config.checkpoint_minutes;
     if (config.steady_method == solver::SteadyMethod::implicit) {
       // LU-SGS pseudo-time iterations, library defaults (CFL ramp, two symmetric sweeps;
       // docs/fast_paths.md), one per step of the solver's loop.
@@ -58,6 +60,7 @@ Task steady_task(const Case& c, const StageFolders& folders) {
                                                 : std::string());
     }
     const solver::SteadyReport r = solver::solve_steady(in, stdout);
+    if (!r.resume_note.empty()) std::printf("steady: %s\n", r.resume_note.c_str());
     std::printf("steady: %s (%s)\n", (ctx.task.dir / solver::solution_file).c_str(), r.reason.c_str());
     std::fflush(stdout);
   };

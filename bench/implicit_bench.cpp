@@ -298,7 +298,7 @@ void print_jacobian_check(const solver::FvMesh& mesh, solver::Residual& residual
   for (std::size_t c = 0; c < n; ++c) inv_dtau[c] = lusgs.wave_sum()[c] / (2.0 * 1e4 * mesh.volume[c]);
   State z2(mesh.n_cells);
   lusgs.solve(r0, inv_dtau, 0.0, z2);
-  std::vector<char> far(n);
+  std::vector<unsigned char> far(n);  // 1: far-wake core (an index below)
   for (std::size_t c = 0; c < n; ++c) far[c] = mesh.cx[c] > 16.0 && std::hypot(mesh.cy[c], mesh.cz[c]) < 0.6;
   const auto rms = [&](const State& a) { return std::sqrt(dot(a, a) / (5.0 * double(n))); };
   const double u_rms = rms(u);

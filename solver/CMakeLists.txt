@@ -11,7 +11,8 @@ add_library(dynstab_solver
   src/loads.cpp
   src/config.cpp
   src/output.cpp
-  src/steady.cpp)
+  src/steady.cpp
+  src/state_file.cpp)
 add_library(dynstab::solver ALIAS dynstab_solver)
 target_include_directories(dynstab_solver PUBLIC include)
 target_link_libraries(dynstab_solver

@@ -64,6 +64,7 @@ SolverConfig SolverConfig::from_section(Section s) {
   c.threads = static_cast<int>(s.integer("threads", 0, Bounds::closed(0, 4096)));
   c.output_interval = s.integer("output_interval", 1000, Bounds::at_least(1));
   c.print_interval = s.integer("print_interval", implicit ? 10 : 100, Bounds::at_least(1));
+  c.checkpoint_minutes = s.number("checkpoint_minutes", 10.0, Bounds::closed(0.0, 1.0e6));
   c.restart = s.boolean("restart", false);
   if (c.residual_drop == 0.0 && c.load_tolerance == 0.0)
     s.fail("residual_drop", "a convergence criterion: residual_drop and load_tolerance cannot both be 0");
@@ -76,7 +77,7 @@ std::string_view steady_method_name(SteadyMethod method) {
 }
 
 std::string SolverConfig::canonical() const {
-  // threads, print_interval and output_interval do not change the result; restart does
+  // threads, print_interval, output_interval and checkpoint_minutes do not change the result; restart does
   // (it continues an earlier solution).
   return std::string("solver flux=") + std::string(flux_scheme_name(scheme.flux)) +
          " limiter=" + std::string(limiter_name(scheme.limiter)) +

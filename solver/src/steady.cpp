@@ -7,6 +7,8 @@
 #include <deque>
 #include <limits>
 #include <numbers>
+#include <optional>
+#include <stdexcept>
 
 #include "dynstab/solver/output.hpp"
 #include "dynstab/solver/residual.hpp"
@@ -24,6 +26,14 @@ std::string hms(double s) {
   const long t = std::lround(s);
   std::snprintf(b, sizeof b, "%ld:%02ld:%02ld", t / 3600, (t / 60) % 60, t % 60);
   return b;
+}
+
+constexpr const char* checkpoint_magic = "dynstab steady checkpoint 1";
+
+std::string one_line(std::string s) {
+  for (char& c : s)
+    if (c == '\n' || c == '\r') c = ';';
+  return s;
 }
 
 }  // namespace
@@ -44,23 +54,94 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
   ref.cg_body = in.cg_body;
   const std::filesystem::path sol_path = in.out_dir / solution_file;
   const std::filesystem::path csv_path = in.out_dir / loads::history_file;
+  const std::filesystem::path checkpoint_path = in.out_dir / steady_checkpoint_file;
+  const bool checkpoints = !in.checkpoint_tag.empty();
+  const bool use_update = cfg.steady_method == SteadyMethod::implicit;
+  if (use_update && !in.update)
+    throw InputError("solve_steady: steady_method = \"implicit\" needs the implicit update (SteadyInputs::update)");
+  // Everything else that fixes the sequence of states is in the caller's tag.
+  const std::string fingerprint = one_line(in.checkpoint_tag) + "|cells " + std::to_string(fv.n_cells) + "|" +
+                                  (use_update ? "update " + one_line(in.update_name) : "explicit");
+  Residual residual(fv, fs, cfg.scheme);
+  SteadyReport rep;
 
-  // 1. Initial state: the free stream, or the saved solution.
+  // 1. Initial state: the free stream, the saved solution (restart), or the checkpoint of
+  //    this very run (resume).
   SolutionInfo info{0, 0.0, in.flow.mach, in.flow.alpha_deg, in.flow.phi_deg, in.flow.gamma};
   State u;
+  State u_frozen;       // the state the limiter was frozen at (its ψ are recorded there)
+  double r0 = 0.0;      // the density residual the drop is measured from
+  long first_step = 0;  // the step the run started from (the loads window counts from it)
   LoadHistory history = LoadHistory::for_mesh(fv);
-  if (cfg.restart) {
+  auto read_history = [&]() {
+    std::error_code ec;
+    if (!std::filesystem::exists(csv_path, ec)) return false;
+    history = LoadHistory::read(csv_path);
+    if (history.families() != LoadHistory::for_mesh(fv).families())
+      throw IoError(csv_path.string() + ": its wall patches are not the mesh's");
+    history.truncate(info.step);
+    return !history.rows().empty() && history.rows().back().step == info.step;
+  };
+  std::optional<StateFile> resume;
+  std::string limiter;  // of the checkpoint: live, recording (ψ at the next evaluation), frozen
+  if (checkpoints && !cfg.restart) {
+    std::string why;
+    resume = read_state_file(checkpoint_path, checkpoint_magic, fv.n_cells, why);
+    const std::string* tag = resume ? resume->find("fingerprint") : nullptr;
+    if (resume && (!tag || *tag != fingerprint)) {
+      why = "it is of another run (" + (tag ? *tag : std::string("no fingerprint")) + ")";
+      resume.reset();
+    }
+    if (resume) {
+      auto field = [&](const char* key) {
+        const std::string* v = resume->find(key);
+        if (!v) throw std::invalid_argument(key);
+        return *v;
+      };
+      try {
+        info.step = std::stol(field("step"));
+        info.time = std::stod(field("time"));
+        r0 = std::stod(field("first_residual"));
+        first_step = std::stol(field("first_step"));
+        limiter = field("limiter");
+      } catch (const std::exception&) {
+        why = "a counter is missing or unreadable";
+        resume.reset();
+      }
+    }
+    if (resume && resume->levels.size() != (limiter == "frozen" ? 2u : 1u)) {
+      why = "its states do not match its limiter (" + limiter + ")";
+      resume.reset();
+    }
+    if (resume && !read_history()) {
+      why = csv_path.string() + " does not reach its step " + std::to_string(info.step);
+      resume.reset();
+    }
+    if (!resume && std::filesystem::exists(checkpoint_path)) {
+      rep.resume_note = checkpoint_path.string() + ": not resumed: " + why;
+      if (log) std::fprintf(log, "solve: %s; starting afresh\n", rep.resume_note.c_str());
+      info.step = 0, info.time = 0.0, r0 = 0.0, first_step = 0;
+      history = LoadHistory::for_mesh(fv);
+    }
+  }
+  if (resume) {
+    u = std::move(resume->levels[0]);
+    if (limiter != "live") residual.freeze_limiter();
+    if (limiter == "frozen") {  // ψ recorded again at the same state: the same values
+      u_frozen = std::move(resume->levels[1]);
+      State scratch(fv.n_cells);
+      residual.evaluate(u_frozen, frame, scratch);
+    }
+    if (use_update && in.update.restore) in.update.restore(*resume);
+    rep.resumed_from_step = info.step;
+    if (log) std::fprintf(log, "solve: resumed from its checkpoint %s at step %ld\n", checkpoint_path.c_str(), info.step);
+  } else if (cfg.restart) {
     SolutionInfo saved;
     u = read_solution(sol_path, fv, &saved);
     info.step = saved.step;
     info.time = saved.time;
-    std::error_code ec;
-    if (std::filesystem::exists(csv_path, ec)) {
-      history = LoadHistory::read(csv_path);
-      if (history.families() != LoadHistory::for_mesh(fv).families())
-        throw IoError(csv_path.string() + ": its wall patches are not the mesh's");
-      history.truncate(info.step);
-    }
+    first_step = info.step;
+    read_history();
     if (log) std::fprintf(log, "solve: restart from %s at step %ld\n", sol_path.c_str(), info.step);
   } else {
     u = uniform_state(fv.n_cells, fs.inertial(), fs.gas);
@@ -68,7 +149,6 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
   if (history.rows().empty() || history.rows().back().step != info.step)
     history.append(info.step, info.time, in.flow.alpha_deg, in.flow.phi_deg, 0, 0, 0, integrate_loads(fv, u, fs, ref));
 
-  Residual residual(fv, fs, cfg.scheme);
   TimeIntegrator integrator(cfg.time_integrator, fs.gas, fv.cell_from_mesh);
   State dudt(fv.n_cells);
   std::vector<double> dt_local;
@@ -77,10 +157,28 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
     write_solution(sol_path, *in.mesh, fv, u, fs, dim, frame, info);
     history.write(csv_path);
   };
-
-  if (cfg.steady_method == SteadyMethod::implicit && !in.update)
-    throw InputError("solve_steady: steady_method = \"implicit\" needs the implicit update (SteadyInputs::update)");
-  const bool use_update = cfg.steady_method == SteadyMethod::implicit;
+  auto last_checkpoint = Clock::now();
+  auto save_checkpoint = [&]() {  // the history first: a checkpoint never outruns it
+    history.write(csv_path);
+    const bool frozen = residual.limiter_frozen() && !residual.limiter_recording();
+    SteadyUpdate::Fields fields{{"fingerprint", fingerprint},
+                                {"step", std::to_string(info.step)},
+                                {"time", exact_number(info.time)},
+                                {"first_residual", exact_number(r0)},
+                                {"first_step", std::to_string(first_step)},
+                                {"limiter", frozen                          ? "frozen"
+                                            : residual.limiter_recording() ? "recording"
+                                                                           : "live"}};
+    if (use_update && in.update.save)
+      for (auto& f : in.update.save()) fields.push_back(std::move(f));
+    if (frozen) write_state_file(checkpoint_path, checkpoint_magic, fields, {&u, &u_frozen});
+    else write_state_file(checkpoint_path, checkpoint_magic, fields, {&u});
+    last_checkpoint = Clock::now();
+  };
+  auto remove_checkpoint = [&]() {
+    std::error_code ec;
+    std::filesystem::remove(checkpoint_path, ec);
+  };
   std::string stepping;
   if (use_update) {
     stepping = in.update_name.empty() ? "implicit" : in.update_name;
@@ -95,8 +193,7 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
                  in.flow.mach, in.flow.alpha_deg, in.flow.phi_deg, std::string(flux_scheme_name(cfg.scheme.flux)).c_str(),
                  std::string(limiter_name(cfg.scheme.limiter)).c_str(), stepping.c_str(), max_threads());
 
-  SteadyReport rep;
-  double r0 = 0.0, t = info.time;
+  double t = info.time;
   std::deque<std::pair<long, double>> trend;       // (step, log10 ratio) at print points
   std::deque<std::pair<long, double>> load_trend;  // (step, log10 load change) at print points
   const auto loop_start = Clock::now();
@@ -104,9 +201,12 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
   rep.reason = "max_steps";
   while (true) {
     // 2. Residual at the current state, its norm, convergence.
+    const bool recording = residual.limiter_recording();
     try {
       residual.evaluate(u, frame, dudt);
+      if (recording) u_frozen = u;  // for a checkpoint: ψ are a function of this state
     } catch (const BadStateError& e) {
+      remove_checkpoint();
       save();
       throw CheckError("solve: step " + std::to_string(info.step) + ": " + e.what() + "; the last good state (step " +
                        std::to_string(info.step) + ") is saved in " + sol_path.string() +
@@ -118,7 +218,7 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
     const auto& rows = history.rows();
     rep.load_change = 0.0;
     const long window = static_cast<long>(cfg.load_window);
-    const bool full_window = static_cast<long>(rows.size()) > window && steps_run >= window;
+    const bool full_window = static_cast<long>(rows.size()) > window && info.step - first_step >= window;
     if (full_window) {
       for (int k = 0; k < 6; ++k) {
         double lo = 1e300, hi = -1e300;
@@ -148,7 +248,7 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
 
     // 3. Progress.
     const double elapsed = std::chrono::duration<double>(Clock::now() - loop_start).count();
-    const bool last = rep.converged || steps_run >= cfg.max_steps;
+    const bool last = rep.converged || info.step - first_step >= cfg.max_steps;  // a resumed run counts from its start
     if (log && (steps_run % cfg.print_interval == 0 || last)) {
       const double per_step = steps_run > 0 ? elapsed / double(steps_run) : 0.0;
       const double lr = std::log10(std::max(rep.residual_ratio, 1e-300));
@@ -163,7 +263,7 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
         const double slope = (tr.back().second - tr.front().second) / double(tr.back().first - tr.front().first);
         return slope < 0 ? static_cast<long>((target - now) / slope) : std::numeric_limits<long>::max();
       };
-      long left = static_cast<long>(cfg.max_steps) - steps_run;
+      long left = static_cast<long>(cfg.max_steps) - (info.step - first_step);
       long needed = 0;
       if (cfg.residual_drop > 0.0) needed = std::max(needed, steps_to(trend, std::log10(cfg.residual_drop), lr));
       if (cfg.load_tolerance > 0.0)
@@ -191,10 +291,11 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
     }
     try {
       if (use_update)
-        in.update(residual, frame, u, dudt);
+        in.update.advance(residual, frame, u, dudt);
       else
         integrator.step(u, t, dt, dudt, rhs);
     } catch (const BadStateError& e) {
+      remove_checkpoint();
       save();
       throw CheckError("solve: step " + std::to_string(info.step + 1) + ": " + e.what() + "; the last good state (step " +
                        std::to_string(info.step) + ") is saved in " + sol_path.string() +
@@ -210,12 +311,21 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
     info.time = t;
     history.append(info.step, t, in.flow.alpha_deg, in.flow.phi_deg, 0, 0, 0, integrate_loads(fv, u, fs, ref));
     if (info.step % cfg.output_interval == 0) save();
-    if (in.stop_requested && in.stop_requested()) {
+    const bool stop = in.stop_requested && in.stop_requested();
+    if (checkpoints && (stop || (in.checkpoint_interval_s > 0.0 &&
+                                 std::chrono::duration<double>(Clock::now() - last_checkpoint).count() >=
+                                     in.checkpoint_interval_s)))
+      save_checkpoint();
+    if (stop) {
       save();
       throw StoppedError("solve: stopped on request after step " + std::to_string(info.step) + "; the state is saved in " +
-                         sol_path.string() + " (set [solver] restart = true to continue from it)");
+                         sol_path.string() +
+                         (checkpoints ? " and its checkpoint in " + checkpoint_path.string() +
+                                            ": the same command continues from it"
+                                      : std::string(" (set [solver] restart = true to continue from it)")));
     }
   }
+  remove_checkpoint();
   save();
   rep.steps = info.step;
   rep.total = history.rows().back().total;

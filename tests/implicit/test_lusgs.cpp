@@ -232,7 +232,9 @@ TEST(LuSgs, LineSweepsWithoutLinesAreThePointSweeps) {
     s.block_cells = 200;  // four blocks
     s.line_aspect = k == 0 ? 0.0 : 4.0;
     LuSgs lusgs(m, gas, s);
-    if (k == 1) ASSERT_EQ(lusgs.lines().cells_in_lines(), 0);
+    if (k == 1) {
+      ASSERT_EQ(lusgs.lines().cells_in_lines(), 0);
+    }
     lusgs.linearise(u, test_frame());
     lusgs.solve(r, inv_dtau, 0.3, du[k]);
   }

@@ -10,7 +10,10 @@
 #include <string>
 
 #include "dynstab/implicit/cell_lines.hpp"
+#include "dynstab/atomic_file.hpp"
+#include "dynstab/errors.hpp"
 #include "dynstab/implicit/steady.hpp"
+#include "dynstab/solver/output.hpp"
 #include "dynstab/solver/time_integrator.hpp"
 #include "test_meshes.hpp"
 
@@ -182,6 +185,66 @@ TEST(ImplicitSteady, DrivesTheSolverStagesSteadyLoopToTheSameLoads) {
   EXPECT_TRUE(newton.converged) << newton.reason;
   EXPECT_LT(newton.steps, frozen.steps);
   for (int c = 0; c < 6; ++c) EXPECT_NEAR(newton.total[c], lib.loads.total.coefficients[c], 1e-6) << c;
+}
+
+// The stage loop's checkpoints keep what the implicit update adds: its CFL ramp, iteration
+// count and Newton–Krylov switch, and the limiter frozen at the switch. Stopped before the
+// switch (live limiter), at it (ψ to be recorded at the next evaluation) and after it
+// (frozen), each time resumed by the same inputs, the solve ends on the very state and
+// loads of one that ran through.
+TEST(ImplicitSteady, ResumesAcrossTheNewtonKrylovSwitchToTheSameStateBitwise) {
+  const mesh::UnstructuredMesh um = testing::body_mesh({});
+  const FvMesh mesh = solver::build_fv_mesh(um);
+  const FreeStream fs{1.89, solver::Gas{1.4}};
+  solver::SteadyInputs in;
+  in.mesh = &um;
+  in.fv = &mesh;
+  in.flow.mach = 1.89;
+  in.flow.alpha_deg = 5.0;
+  in.solver.steady_method = solver::SteadyMethod::implicit;
+  in.solver.max_steps = 40;
+  in.solver.residual_drop = 1e-14;  // runs to max_steps
+  in.solver.load_tolerance = 0.0;
+  in.cg_body = Eigen::Vector3d(1.5, 0, 0);
+  in.out_dir = std::filesystem::path(DYNSTAB_BINARY_DIR) / "tests_out" / "implicit" / "SteadyResume";
+  in.checkpoint_tag = "the same inputs";
+  in.checkpoint_interval_s = 0.0;
+  NewtonKrylovSwitch nk;
+  nk.settings.vectors = 10;
+  nk.drop = 1e-12;
+  nk.after = 20;  // switches (and freezes) in iteration 20
+  std::filesystem::remove_all(in.out_dir);
+  in.update = steady_update(mesh, fs.gas, {}, nk);
+  in.update_name = "LU-SGS + Newton-Krylov";
+  const solver::SteadyReport whole = solver::solve_steady(in, nullptr);
+  const State u_whole = solver::read_solution(in.out_dir / solver::solution_file, mesh);
+  const std::string loads_whole = read_file(in.out_dir / "forces.csv");
+
+  std::filesystem::remove_all(in.out_dir);
+  for (long stop_at : {10L, 20L, 30L}) {  // live, recording, frozen
+    long step = stop_at == 10 ? 0 : stop_at - 10;
+    in.stop_requested = [&] { return ++step == stop_at; };
+    in.update = steady_update(mesh, fs.gas, {}, nk);  // a new process: a new update
+    EXPECT_THROW(solver::solve_steady(in, nullptr), StoppedError) << stop_at;
+    const solver::StateFile ck = [&] {
+      std::string why;
+      auto f = solver::read_state_file(in.out_dir / solver::steady_checkpoint_file, "dynstab steady checkpoint 1",
+                                       mesh.n_cells, why);
+      EXPECT_TRUE(f) << why;
+      return f ? *f : solver::StateFile{};
+    }();
+    ASSERT_NE(ck.find("limiter"), nullptr);
+    EXPECT_EQ(*ck.find("limiter"), stop_at == 10 ? "live" : stop_at == 20 ? "recording" : "frozen") << stop_at;
+    EXPECT_EQ(*ck.find("update.newton_krylov"), stop_at == 10 ? "off" : "on") << stop_at;
+  }
+  in.stop_requested = {};
+  in.update = steady_update(mesh, fs.gas, {}, nk);
+  const solver::SteadyReport rest = solver::solve_steady(in, nullptr);
+  EXPECT_EQ(rest.resumed_from_step, 30);
+  EXPECT_EQ(rest.steps, whole.steps);
+  const State u = solver::read_solution(in.out_dir / solver::solution_file, mesh);
+  for (int v = 0; v < State::n_vars; ++v) EXPECT_EQ(*u.vars()[v], *u_whole.vars()[v]) << v;  // bitwise
+  EXPECT_EQ(read_file(in.out_dir / "forces.csv"), loads_whole);
 }
 
 }  // namespace

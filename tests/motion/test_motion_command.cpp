@@ -4,6 +4,8 @@
 // motion_<run>/, a bad [motion] key is rejected before anything runs, and an up-to-date
 // rerun skips everything. The fast methods chosen by name (issue 7) write the same files.
 #include <gtest/gtest.h>
+
+#include <tuple>
 #include <sys/wait.h>
 
 #include <array>
@@ -267,6 +269,62 @@ TEST(MotionCommand, AKilledOrTerminatedMotionRunContinuesFromItsCheckpointWhenRu
     EXPECT_EQ(resume_test::file_text(folder / dynstab::loads::history_file), expected) << signal;
     EXPECT_FALSE(fs::exists(folder / "checkpoint.bin")) << signal;
     EXPECT_TRUE(fs::exists(folder / dynstab::solver::solution_file)) << signal;
+  }
+}
+
+// The same for the steady solve that starts every motion: killed (SIGKILL, checkpoints every
+// step) after the Newton–Krylov switch has frozen the limiter, or stopped by SIGTERM before
+// it, the same command continues from the checkpoint and writes the forces.csv of the solve
+// that never stopped, byte for byte (the states bitwise: tests/implicit/test_steady.cpp).
+TEST(SteadyCommand, AKilledOrTerminatedSteadySolveContinuesFromItsCheckpointWhenRunAgain) {
+  const fs::path dir = resume_test::fresh_folder("SteadyCommandResume");
+  const std::string exe = std::string(DYNSTAB_BINARY_DIR) + "/app/dynstab";
+  const std::string case_text = R"([case]
+name = "steady_resume"
+[mesh]
+level = 0
+[flow]
+mach = 1.89
+alpha_deg = 2.0
+[solver]
+max_steps = 60
+residual_drop = 1e-12
+newton_krylov = 10
+newton_krylov_after = 30
+print_interval = 1
+threads = 1
+)";
+  std::ofstream(dir / "whole.toml") << case_text;
+  int status = 0;
+  const fs::path whole = dir / "whole";
+  const std::string log = run(exe + " solve " + (dir / "whole.toml").string() + " --out " + whole.string(), status);
+  ASSERT_EQ(status, 0) << log;
+  const std::string expected = resume_test::file_text(whole / "steady" / dynstab::loads::history_file);
+
+  for (const auto& [signal, minutes, after] : {std::tuple{"KILL", "1e-9", 40}, std::tuple{"TERM", "10", 15}}) {
+    const fs::path out = dir / signal, folder = out / "steady";
+    const fs::path signal_case = dir / (std::string(signal) + ".toml");
+    std::ofstream(signal_case) << case_text << "checkpoint_minutes = " << minutes << "\n";
+    const fs::path signal_log = dir / (std::string(signal) + ".log");
+    const std::string stop_it = "(" + exe + " solve " + signal_case.string() + " --out " + out.string() + " > " +
+                                signal_log.string() + " 2>&1 & pid=$!; for i in $(seq 1200); do grep -q '  step *" +
+                                std::to_string(after) + " ' " + signal_log.string() +
+                                " 2>/dev/null && break; sleep 0.02; done; kill -" + signal +
+                                " $pid; wait $pid; echo \"exit $?\")";
+    const std::string stopped = run(stop_it, status);
+    const std::string stop_log = resume_test::file_text(signal_log);
+    ASSERT_TRUE(fs::exists(folder / "steady_checkpoint.bin"))
+        << signal << ": no checkpoint\n" << stopped << stop_log;
+    if (std::string(signal) == "TERM") {
+      EXPECT_NE(stopped.find("exit 143"), std::string::npos) << stopped << stop_log;
+      EXPECT_NE(stop_log.find("solve: stopped on request after step "), std::string::npos) << stop_log;
+    }
+    const std::string again = run(exe + " solve " + signal_case.string() + " --out " + out.string(), status);
+    ASSERT_EQ(status, 0) << again;
+    EXPECT_NE(again.find("solve: resumed from its checkpoint "), std::string::npos) << again;
+    EXPECT_EQ(resume_test::file_text(folder / dynstab::loads::history_file), expected) << signal;
+    EXPECT_TRUE(fs::exists(folder / dynstab::solver::solution_file)) << signal;
+    EXPECT_FALSE(fs::exists(folder / "steady_checkpoint.bin")) << signal;
   }
 }
 

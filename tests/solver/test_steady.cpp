@@ -10,6 +10,7 @@
 #include <numbers>
 #include <sys/wait.h>
 
+#include "dynstab/atomic_file.hpp"
 #include "dynstab/case_file.hpp"
 #include "dynstab/solver.hpp"
 #include "test_meshes.hpp"
@@ -70,6 +71,14 @@ freeze_limiter_drop = 1e-5
   EXPECT_NE(s.canonical(), SolverConfig{}.canonical());
   EXPECT_EQ(s.newton_krylov, 0);  // off unless asked for, and not in the canonical text then
   EXPECT_EQ(s.canonical().find("newton_krylov"), std::string::npos);
+  // checkpoint_minutes: 10 by default; it changes no result, so no task hash.
+  EXPECT_EQ(s.checkpoint_minutes, 10.0);
+  const SolverConfig often = SolverConfig::from_section(
+      CaseFile::parse("[solver]\nmax_steps = 300\nlimiter = \"van_leer\"\ntime_integrator = \"euler\"\ncfl = 0.5\n"
+                      "freeze_limiter_drop = 1e-5\ncheckpoint_minutes = 0.5\n")
+          .section("solver"));
+  EXPECT_EQ(often.checkpoint_minutes, 0.5);
+  EXPECT_EQ(often.canonical(), s.canonical());
 }
 
 TEST(SolverConfig, ReadsTheNewtonKrylovKeys) {
@@ -117,6 +126,7 @@ TEST(SolverConfig, RejectsBadValuesNamingTheKey) {
   EXPECT_NE(error("[solver]\nlusgs_block_cells = -1\n", "solver").find("solver.lusgs_block_cells"), std::string::npos);
   EXPECT_NE(error("[solver]\nlusgs_line_aspect = 1\n", "solver").find("solver.lusgs_line_aspect"), std::string::npos);
   EXPECT_NE(error("[solver]\nlusgs_line_aspect = -2\n", "solver").find("solver.lusgs_line_aspect"), std::string::npos);
+  EXPECT_NE(error("[solver]\ncheckpoint_minutes = -1\n", "solver").find("solver.checkpoint_minutes"), std::string::npos);
   EXPECT_NE(error("[solver]\nsteady_method = \"explicit\"\nnewton_krylov = 10\n", "solver").find("steady_method"),
             std::string::npos);  // Newton–Krylov needs the implicit iterations
 }
@@ -306,6 +316,48 @@ TEST(SolveSteady, AStopRequestSavesTheStateAndARestartContinuesFromIt) {
   EXPECT_EQ(rest.steps, whole.steps);
   const State u = read_solution(dir / "solution.cgns", fv);
   for (int v = 0; v < State::n_vars; ++v) EXPECT_EQ(*u.vars()[v], *u_whole.vars()[v]) << v;  // bitwise
+}
+
+TEST(SolveSteady, AStoppedSolveWithACheckpointTagResumesByItselfToTheSameStatesAndLoads) {
+  const fs::path dir = scratch();
+  const mesh::UnstructuredMesh um = wedge_mesh(30, 18, 10 * deg);
+  const FvMesh fv = build_fv_mesh(um);
+  SteadyInputs in = wedge_inputs(um, fv, 2.0, dir);
+  in.solver.max_steps = 40;
+  in.solver.residual_drop = 1e-12;  // runs to max_steps
+  in.solver.load_tolerance = 1e-12;
+  in.solver.load_window = 20;       // a window that spans the stop
+  in.checkpoint_tag = "inputs A";
+  in.checkpoint_interval_s = 0.0;   // only on a stop request
+  const SteadyReport whole = solve_steady(in, nullptr);
+  const State u_whole = read_solution(dir / "solution.cgns", fv);
+  const std::string loads_whole = read_file(dir / "forces.csv");
+  EXPECT_FALSE(fs::exists(dir / steady_checkpoint_file));  // none after a run that ended
+
+  long calls = 0;
+  in.stop_requested = [&] { return ++calls == 15; };  // after step 15, as a signal would
+  EXPECT_THROW(solve_steady(in, nullptr), StoppedError);
+  ASSERT_TRUE(fs::exists(dir / steady_checkpoint_file));
+  in.stop_requested = {};
+  const SteadyReport rest = solve_steady(in, nullptr);  // the same inputs, no restart key
+  EXPECT_EQ(rest.resumed_from_step, 15);
+  EXPECT_EQ(rest.steps, whole.steps);
+  const State u = read_solution(dir / "solution.cgns", fv);
+  for (int v = 0; v < State::n_vars; ++v) EXPECT_EQ(*u.vars()[v], *u_whole.vars()[v]) << v;  // bitwise
+  EXPECT_EQ(read_file(dir / "forces.csv"), loads_whole);
+  EXPECT_FALSE(fs::exists(dir / steady_checkpoint_file));
+
+  // A checkpoint of other inputs is not used: the run starts afresh and says why.
+  calls = 0;
+  in.stop_requested = [&] { return ++calls == 15; };
+  EXPECT_THROW(solve_steady(in, nullptr), StoppedError);
+  in.stop_requested = {};
+  in.checkpoint_tag = "inputs B";
+  const SteadyReport fresh = solve_steady(in, nullptr);
+  EXPECT_EQ(fresh.resumed_from_step, 0);
+  EXPECT_NE(fresh.resume_note.find("another run"), std::string::npos) << fresh.resume_note;
+  EXPECT_EQ(fresh.steps, whole.steps);
+  EXPECT_EQ(read_file(dir / "forces.csv"), loads_whole);
 }
 
 TEST(SolutionFile, RoundTripsTheStateBitwiseAndOpensInCgnscheckAndVtk) {

@@ -255,9 +255,14 @@ solver::SteadyUpdate steady_update(const solver::FvMesh& mesh, solver::Gas gas, 
                                    NewtonKrylovSwitch nk) {
   auto pseudo = std::make_shared<PseudoTimeIterator>(mesh, gas, settings);
   check(nk.settings);
-  auto first = std::make_shared<double>(0.0);  // the loop's first density residual
-  return [pseudo, nk, first](solver::Residual& residual, const solver::RigidFrame& frame, solver::State& u,
-                                const solver::State& dudt) {
+  struct Counters {
+    double first = 0.0;    // the loop's first density residual
+    long iterations = 0;   // iterations so far, over every resume
+  };
+  auto counters = std::make_shared<Counters>();
+  solver::SteadyUpdate update;
+  update.advance = [pseudo, nk, counters](solver::Residual& residual, const solver::RigidFrame& frame,
+                                          solver::State& u, const solver::State& dudt) {
     bool fresh = true;  // the first evaluation is at u itself: dudt; retries re-evaluate
     const PseudoRhs rhs = [&](const solver::State& v, solver::State& r) {
       if (fresh) {
@@ -268,14 +273,36 @@ solver::SteadyUpdate steady_update(const solver::FvMesh& mesh, solver::Gas gas, 
       }
     };
     const double norm = pseudo->iterate(u, frame, rhs, 0.0)[0];  // L2 of dudt: the loop's residual
-    const long iterations = pseudo->timings().iterations;
-    if (iterations == 1) *first = norm;
+    const long iterations = ++counters->iterations;
+    if (iterations == 1) counters->first = norm;
     if (nk.settings.vectors > 0 && !pseudo->newton_krylov() &&
-        (norm <= nk.drop * *first || iterations >= nk.after)) {
+        (norm <= nk.drop * counters->first || iterations >= nk.after)) {
       if (nk.freeze) residual.freeze_limiter();
       pseudo->set_newton_krylov(nk.settings);
     }
   };
+  // A checkpoint keeps the CFL ramp, the counters and the switch (the loop keeps the limiter).
+  update.save = [pseudo, counters]() -> solver::SteadyUpdate::Fields {
+    return {{"update.cfl", solver::exact_number(pseudo->cfl())},
+            {"update.first_residual", solver::exact_number(counters->first)},
+            {"update.iterations", std::to_string(counters->iterations)},
+            {"update.newton_krylov", pseudo->newton_krylov() ? "on" : "off"}};
+  };
+  update.restore = [pseudo, nk, counters](const solver::StateFile& checkpoint) {
+    auto field = [&](const char* key) {
+      const std::string* v = checkpoint.find(key);
+      if (!v) throw InputError(std::string("implicit: the steady checkpoint has no ") + key);
+      return *v;
+    };
+    pseudo->set_cfl(std::stod(field("update.cfl")));
+    counters->first = std::stod(field("update.first_residual"));
+    counters->iterations = std::stol(field("update.iterations"));
+    const bool on = field("update.newton_krylov") == "on";
+    if (on && nk.settings.vectors == 0)
+      throw InputError("implicit: the steady checkpoint is of a Newton-Krylov run, this update has none");
+    pseudo->set_newton_krylov(on ? nk.settings : NewtonKrylovSettings{});
+  };
+  return update;
 }
 
 }  // namespace dynstab::implicit

@@ -1,25 +1,15 @@
 // Checkpoints of the time-marching motion runs (checkpoint.hpp).
 #include "checkpoint.hpp"
 
-#include <cstdio>
-#include <cstring>
-#include <fstream>
-#include <sstream>
-
 #include "dynstab/atomic_file.hpp"
 #include "dynstab/errors.hpp"
+#include "dynstab/solver/state_file.hpp"
 
 namespace dynstab::motion::detail {
 
 namespace {
 
 constexpr const char* magic = "dynstab motion checkpoint 1";
-
-std::string number(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
 
 std::string one_line(std::string s) {
   for (char& c : s)
@@ -39,7 +29,7 @@ Checkpointer::Checkpointer(const Motion& motion, const RunSettings& s, const Run
   // Everything that fixes the sequence of states; the caller's tag covers the start.
   fingerprint_ = one_line(outputs.checkpoint_tag) + "|motion " + motion.name() + "|method " +
                  std::string(implicit::method_name(s.method)) + "|scheme " +
-                 std::string(solver::time_scheme_name(s.time_scheme)) + "|dt " + number(dt) + "|steps " +
+                 std::string(solver::time_scheme_name(s.time_scheme)) + "|dt " + solver::exact_number(dt) + "|steps " +
                  std::to_string(steps_planned) + "|max_steps " + std::to_string(s.max_steps) + "|cells " +
                  std::to_string(n_cells) + "|max_inner " + std::to_string(s.max_inner) + "|frames " +
                  std::to_string(s.frames);
@@ -48,49 +38,33 @@ Checkpointer::Checkpointer(const Motion& motion, const RunSettings& s, const Run
 std::optional<Checkpoint> Checkpointer::load(std::size_t levels, std::string& note) const {
   note.clear();
   if (!enabled_ || !std::filesystem::exists(path_)) return std::nullopt;
-  const std::string bytes = read_file(path_);
-  std::istringstream in(bytes);
-  std::string line;
-  auto fail = [&](const std::string& why) {
-    note = path_.string() + ": not resumed: " + why;
+  std::string why;
+  std::optional<solver::StateFile> f = solver::read_state_file(path_, magic, n_cells_, why);
+  auto fail = [&](const std::string& what) {
+    note = path_.string() + ": not resumed: " + what;
     return std::nullopt;
   };
-  if (!std::getline(in, line) || line != magic) return fail("not a dynstab motion checkpoint");
+  if (!f) return fail(why);
+  auto text = [&](const char* key) {
+    const std::string* v = f->find(key);
+    return v ? *v : std::string();
+  };
+  if (text("fingerprint") != fingerprint_) return fail("it is of another run (" + text("fingerprint") + ")");
+  if (f->levels.size() != levels) return fail("its time levels differ");
   Checkpoint c;
-  std::string fingerprint;
-  std::size_t n_levels = 0;
-  long cells = -1;
-  while (std::getline(in, line) && line != "data") {
-    const auto sp = line.find(' ');
-    const std::string key = line.substr(0, sp), value = sp == std::string::npos ? "" : line.substr(sp + 1);
-    if (key == "fingerprint") fingerprint = value;
-    else if (key == "step") c.step = std::stol(value);
-    else if (key == "dt_previous") c.dt_previous = std::stod(value);
-    else if (key == "wall_s") c.wall_s = std::stod(value);
-    else if (key == "step_s") c.step_s = std::stod(value);
-    else if (key == "output_s") c.output_s = std::stod(value);
-    else if (key == "max_courant") c.max_courant = std::stod(value);
-    else if (key == "inner_iterations") c.inner_iterations = std::stol(value);
-    else if (key == "unconverged_steps") c.unconverged_steps = std::stol(value);
-    else if (key == "levels") n_levels = std::stoul(value);
-    else if (key == "cells") cells = std::stol(value);
+  try {
+    c.step = std::stol(text("step"));
+    c.dt_previous = std::stod(text("dt_previous"));
+    c.wall_s = std::stod(text("wall_s"));
+    c.step_s = std::stod(text("step_s"));
+    c.output_s = std::stod(text("output_s"));
+    c.max_courant = std::stod(text("max_courant"));
+    c.inner_iterations = std::stol(text("inner_iterations"));
+    c.unconverged_steps = std::stol(text("unconverged_steps"));
+  } catch (const std::exception&) {
+    return fail("a counter is missing or unreadable");
   }
-  if (line != "data") return fail("truncated header");
-  if (fingerprint != fingerprint_) return fail("it is of another run (" + fingerprint + ")");
-  if (n_levels != levels || cells != n_cells_) return fail("its time levels or cell count differ");
-  const std::size_t n = static_cast<std::size_t>(n_cells_);
-  const std::size_t offset = static_cast<std::size_t>(in.tellg());
-  if (bytes.size() != offset + levels * solver::State::n_vars * n * sizeof(double))
-    return fail("its data has " + std::to_string(bytes.size() - offset) + " bytes, not the expected size");
-  const char* p = bytes.data() + offset;
-  for (std::size_t l = 0; l < levels; ++l) {
-    solver::State u(n_cells_);
-    for (auto* v : u.vars()) {
-      std::memcpy(v->data(), p, n * sizeof(double));
-      p += n * sizeof(double);
-    }
-    c.levels.push_back(std::move(u));
-  }
+  c.levels = std::move(f->levels);
   return c;
 }
 
@@ -99,20 +73,20 @@ bool Checkpointer::due() const {
 }
 
 void Checkpointer::save(const Checkpoint& c, std::initializer_list<const solver::State*> levels) {
-  std::ostringstream head;
-  head << magic << "\nfingerprint " << fingerprint_ << "\nstep " << c.step << "\ndt_previous " << number(c.dt_previous)
-       << "\nwall_s " << number(c.wall_s) << "\nstep_s " << number(c.step_s) << "\noutput_s " << number(c.output_s)
-       << "\nmax_courant " << number(c.max_courant) << "\ninner_iterations " << c.inner_iterations
-       << "\nunconverged_steps " << c.unconverged_steps << "\nlevels " << levels.size() << "\ncells " << n_cells_
-       << "\ndata\n";
-  std::string bytes = head.str();
-  const std::size_t n = static_cast<std::size_t>(n_cells_);
-  bytes.reserve(bytes.size() + levels.size() * solver::State::n_vars * n * sizeof(double));
-  for (const solver::State* u : levels) {
+  using solver::exact_number;
+  for (const solver::State* u : levels)
     if (u->size() != n_cells_) throw InputError(path_.string() + ": checkpoint state does not match the mesh");
-    for (const auto* v : u->vars()) bytes.append(reinterpret_cast<const char*>(v->data()), n * sizeof(double));
-  }
-  write_file_atomic(path_, bytes);
+  solver::write_state_file(path_, magic,
+                           {{"fingerprint", fingerprint_},
+                            {"step", std::to_string(c.step)},
+                            {"dt_previous", exact_number(c.dt_previous)},
+                            {"wall_s", exact_number(c.wall_s)},
+                            {"step_s", exact_number(c.step_s)},
+                            {"output_s", exact_number(c.output_s)},
+                            {"max_courant", exact_number(c.max_courant)},
+                            {"inner_iterations", std::to_string(c.inner_iterations)},
+                            {"unconverged_steps", std::to_string(c.unconverged_steps)}},
+                           levels);
   last_ = std::chrono::steady_clock::now();
 }
 

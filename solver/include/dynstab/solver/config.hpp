@@ -5,7 +5,7 @@
 //   [solver]  flux, limiter, steady_method, time_integrator, cfl, local_time_stepping, max_steps,
 //             residual_drop, load_tolerance, load_window, freeze_limiter_drop, newton_krylov,
 //             newton_krylov_drop, newton_krylov_after, lusgs_block_cells, lusgs_line_aspect, threads, output_interval,
-//             print_interval, restart
+//             print_interval, checkpoint_minutes, restart
 // README "Case file" lists every key with its default and range.
 #pragma once
 
@@ -89,6 +89,7 @@ struct SolverConfig {
   int threads = 0;                    // OpenMP threads; 0: the pipeline's share / all cores
   std::int64_t output_interval = 1000;  // write solution.cgns and forces.csv every N steps
   std::int64_t print_interval = 100;    // progress line every N steps (implicit: 10)
+  double checkpoint_minutes = 10.0;   // wall minutes between the steady solve's checkpoints (0: none)
   bool restart = false;               // continue from the solution.cgns in the output folder
 
   static SolverConfig from_section(Section section);

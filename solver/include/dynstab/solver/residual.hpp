@@ -102,6 +102,8 @@ class Residual {
   void freeze_limiter();
   void release_limiter();
   bool limiter_frozen() const { return limiter_state_ != LimiterState::live; }
+  /// Frozen, and the next evaluate() records ψ (at the state it is given).
+  bool limiter_recording() const { return limiter_state_ == LimiterState::recording; }
 
   const FvMesh& mesh() const { return mesh_; }
   const FreeStream& free_stream() const { return free_stream_; }

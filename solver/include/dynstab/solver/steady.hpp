@@ -9,6 +9,11 @@
 // which carries much of CA, still moves). Progress lines show both and an estimate of the time left. solution.cgns and
 // forces.csv are written every `output_interval` steps and at the end; a bad state stops
 // the run with the cell and the step, the last good state saved as solution.cgns.
+// With a checkpoint tag the run saves steady_checkpoint.bin (state_file.hpp: the state, the
+// step, the first residual, the update's own state such as its CFL ramp, and while the
+// limiter is frozen the state it was frozen at) every checkpoint interval and on a stop
+// request; a run with the same tag continues from it to the very states and loads of a run
+// that never stopped (tested bit for bit), and removes it when it ends.
 #pragma once
 
 #include <Eigen/Core>
@@ -23,13 +28,25 @@
 #include "dynstab/solver/loads.hpp"
 #include "dynstab/solver/residual.hpp"
 #include "dynstab/solver/rigid_frame.hpp"
+#include "dynstab/solver/state_file.hpp"
 
 namespace dynstab::solver {
 
-/// One update of step 4 in place of the explicit time step: advances u given dudt = R(u)
-/// just evaluated on the mesh placed by `frame` (e.g. one implicit pseudo-time iteration,
-/// dynstab/implicit/steady.hpp). Throws BadStateError like the explicit step.
-using SteadyUpdate = std::function<void(Residual& residual, const RigidFrame& frame, State& u, const State& dudt)>;
+inline constexpr const char* steady_checkpoint_file = "steady_checkpoint.bin";
+
+/// An update of step 4 in place of the explicit time step (e.g. one implicit pseudo-time
+/// iteration, dynstab/implicit/steady.hpp), with what a checkpoint needs of its own state.
+struct SteadyUpdate {
+  using Fields = std::vector<std::pair<std::string, std::string>>;
+  /// Advances u given dudt = R(u) just evaluated on the mesh placed by `frame`. Throws
+  /// BadStateError like the explicit step.
+  std::function<void(Residual& residual, const RigidFrame& frame, State& u, const State& dudt)> advance;
+  /// Its state as checkpoint fields (keys "update.…"), and back from a checkpoint's fields
+  /// (throws InputError when one is missing). Empty: the update has no state of its own.
+  std::function<Fields()> save;
+  std::function<void(const StateFile& checkpoint)> restore;
+  explicit operator bool() const { return static_cast<bool>(advance); }
+};
 
 struct SteadyInputs {
   const mesh::UnstructuredMesh* mesh = nullptr;  // written into solution.cgns
@@ -42,9 +59,13 @@ struct SteadyInputs {
   int threads = 0;                                    // used when solver.threads = 0
   SteadyUpdate update;      // set: replaces the explicit step (solver.steady_method = implicit)
   std::string update_name;  // its name in the progress lines
-  // Asked after every step; true: save solution.cgns and forces.csv and throw StoppedError
-  // (a signal; `restart = true` continues from the saved state). Empty: never.
+  // Asked after every step; true: save solution.cgns, forces.csv and (with a tag) the
+  // checkpoint, and throw StoppedError (a signal). Empty: never.
   std::function<bool()> stop_requested;
+  // Non-empty: checkpoints fingerprinted with it (the task's inputs hash), every
+  // checkpoint_interval_s of wall time (0: only on a stop request) and on a stop request.
+  std::string checkpoint_tag;
+  double checkpoint_interval_s = 600.0;
 };
 
 struct SteadyReport {
@@ -56,6 +77,8 @@ struct SteadyReport {
   Coefficients total{};           // CA, CY, CN, Cl, Cm, Cn at the end
   double wall_s = 0.0;
   double us_per_cell_step = 0.0;  // wall time per cell per time step
+  long resumed_from_step = 0;     // > 0: continued from a checkpoint of that step
+  std::string resume_note;        // why a checkpoint that exists was not used
 };
 
 /// Runs the steady solve. Progress goes to `log` (nullptr: silent). Throws CheckError for a

@@ -190,7 +190,8 @@ struct NewtonKrylovSwitch {
 /// place of its explicit step ([solver] steady_method = "implicit"): one pseudo-time
 /// iteration per step of the loop, reusing the R(u) the loop has just evaluated; Newton–
 /// Krylov iterations from the switch on (the switch takes effect at the next step, whose
-/// evaluation at the new state records a frozen limiter).
+/// evaluation at the new state records a frozen limiter). Its checkpoint fields keep the
+/// CFL ramp, the iteration count and the switch, so that a resumed solve goes on exactly.
 solver::SteadyUpdate steady_update(const solver::FvMesh& mesh, solver::Gas gas, PseudoTimeSettings settings = {},
                                    NewtonKrylovSwitch newton_krylov = {});
 
