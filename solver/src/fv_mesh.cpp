@@ -363,7 +363,7 @@ FvMesh build_fv_mesh(const mesh::UnstructuredMesh& m, CellOrdering ordering) {
     double mag = 0.0;
     for (index_t e = fv.cell_face_offsets[static_cast<std::size_t>(c)]; e < fv.cell_face_offsets[static_cast<std::size_t>(c) + 1]; ++e) {
       const index_t ef = fv.cell_faces[static_cast<std::size_t>(e)];
-      const std::size_t f = static_cast<std::size_t>(ef < 0 ? ~ef : ef);
+      const std::size_t f = static_cast<std::size_t>(FvMesh::face_of(ef));
       const Vec3 s(fv.sx[f], fv.sy[f], fv.sz[f]);
       sum += ef < 0 ? Vec3(-s) : s;
       mag += s.norm();

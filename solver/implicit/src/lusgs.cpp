@@ -107,8 +107,7 @@ void LuSgs::linearise(const solver::State& u, const solver::RigidFrame& frame) {
   solver::parallel_for(mesh_.n_cells, [&](index_t c) {
     double s = 0.0;
     for (index_t e = mesh_.cell_face_offsets[sz(c)]; e < mesh_.cell_face_offsets[sz(c) + 1]; ++e) {
-      const index_t ef = mesh_.cell_faces[sz(e)];
-      s += lambda_[sz(ef >= 0 ? ef : ~ef)];
+      s += lambda_[sz(solver::FvMesh::face_of(mesh_.cell_faces[sz(e)]))];
     }
     wave_sum_[sz(c)] = s;
   });
@@ -133,9 +132,9 @@ void LuSgs::half_sweep(index_t block, bool forward, bool first) {
     double tri[5] = {0, 0, 0, 0, 0}, cross[5] = {0, 0, 0, 0, 0}, o[5];
     for (index_t e = off[i]; e < off[i + 1]; ++e) {
       const index_t ef = cf[e];
-      const index_t f = ef >= 0 ? ef : ~ef;
+      const index_t f = solver::FvMesh::face_of(ef);
       if (f >= ni) continue;  // boundary face: ghost increment zero
-      const index_t j = ef >= 0 ? mesh_.neighbour[sz(f)] : mesh_.owner[sz(f)];
+      const index_t j = mesh_.cell_across(ef);
       const bool in_block = j >= begin && j < end;
       const bool lower = j < i;
       double* acc;
