@@ -11,7 +11,7 @@
 //                  [--max-iterations N] [--inner-drop R] [--inner-cfl C] [--max-inner N]
 //                  [--limiter minmod|van_leer|van_albada|superbee|none] [--freeze-limiter DROP] [--residual-map] [--jacobian-check]
 //                  [--freeze-at-iteration N] [--newton-krylov VECTORS] [--newton-krylov-after N]
-//                  [--newton-krylov-drop R] [--krylov-forcing F] [--krylov-perturbation E] [--ilu EVERY]
+//                  [--newton-krylov-drop R] [--krylov-forcing F] [--krylov-perturbation E]
 //                  [--explicit-from-time-spectral PERIODS]
 //                  [--watch-own-loads] [--sweep-alignment] [--downstream-length L] [--wake-max-spacing S]
 //                  [--campaign DIR] [--checkpoint-minutes M]
@@ -490,8 +490,6 @@ Options parse_options(int argc, char** argv) {
     else if (a == "--campaign") o.campaign = next();
     else if (a == "--checkpoint-minutes") o.checkpoint_minutes = std::atof(next());
     else if (a == "--newton-krylov-after") o.steady.newton_krylov_after = std::atoi(next());
-    else if (a == "--ilu") o.steady.newton_krylov.jacobian_every = std::atoi(next());
-    else if (a == "--ilu-dissipation") o.steady.newton_krylov.jacobian_dissipation = std::atof(next());
     else if (a == "--newton-krylov-drop") o.steady.newton_krylov_drop = std::atof(next());
     else if (a == "--krylov-forcing") o.steady.newton_krylov.forcing = std::atof(next());
     else if (a == "--krylov-perturbation") o.steady.newton_krylov.perturbation = std::atof(next());

@@ -6,7 +6,6 @@ add_library(dynstab_implicit
   src/line_sweeps.cpp
   src/steady.cpp
   src/krylov.cpp
-  src/jacobian_ilu.cpp
   src/dual_time.cpp
   src/rotating_frame.cpp
   src/time_spectral.cpp)

@@ -14,6 +14,6 @@ if(TARGET dynstab::mesher)
 endif()
 target_include_directories(test_implicit_verification PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 dynstab_add_test(test_implicit_unit LABELS unit
-  SOURCES test_lusgs.cpp test_method.cpp test_jacobian_ilu.cpp
+  SOURCES test_lusgs.cpp test_method.cpp
   LIBS dynstab::implicit OpenMP::OpenMP_CXX)
 target_include_directories(test_implicit_unit PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

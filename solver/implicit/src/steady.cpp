@@ -8,7 +8,6 @@
 #include <memory>
 
 #include "dynstab/errors.hpp"
-#include "dynstab/implicit/jacobian_ilu.hpp"
 
 namespace dynstab::implicit {
 
@@ -29,15 +28,6 @@ PseudoTimeIterator::PseudoTimeIterator(const solver::FvMesh& mesh, solver::Gas g
     throw InputError("implicit: cfl_growth must be >= 1, got " + std::to_string(settings_.cfl_growth));
   if (!(settings_.max_change > 0.0))
     throw InputError("implicit: max_change must be > 0, got " + std::to_string(settings_.max_change));
-}
-
-PseudoTimeIterator::~PseudoTimeIterator() = default;
-PseudoTimeIterator::PseudoTimeIterator(PseudoTimeIterator&&) noexcept = default;
-
-std::size_t PseudoTimeIterator::memory_bytes() const {
-  return lusgs_.memory_bytes() + r_.memory_bytes() + du_.memory_bytes() +
-         (gmres_ ? gmres_->memory_bytes() + u_eps_.memory_bytes() + r_eps_.memory_bytes() : 0) +
-         (ilu_ ? ilu_->memory_bytes() : 0);
 }
 
 std::array<double, 5> PseudoTimeIterator::iterate(solver::State& u, const solver::RigidFrame& frame,
@@ -118,17 +108,15 @@ std::array<double, 5> PseudoTimeIterator::iterate(solver::State& u, const solver
 
 void check(const NewtonKrylovSettings& nk) {
   if (nk.vectors < 0 || !(nk.forcing > 0.0 && nk.forcing < 1.0) ||
-      !(nk.perturbation > 0.0 && nk.perturbation <= 1e-3) || nk.jacobian_every < 0)
-    throw InputError("implicit: Newton-Krylov needs vectors >= 0, 0 < forcing < 1, 0 < perturbation <= 1e-3 and "
-                     "jacobian_every >= 0, got " + std::to_string(nk.vectors) + ", " + std::to_string(nk.forcing) + ", " +
-                     std::to_string(nk.perturbation) + ", " + std::to_string(nk.jacobian_every));
+      !(nk.perturbation > 0.0 && nk.perturbation <= 1e-3))
+    throw InputError("implicit: Newton-Krylov needs vectors >= 0, 0 < forcing < 1 and 0 < perturbation <= 1e-3, got " +
+                     std::to_string(nk.vectors) + ", " + std::to_string(nk.forcing) + ", " +
+                     std::to_string(nk.perturbation));
 }
 
 void PseudoTimeIterator::set_newton_krylov(NewtonKrylovSettings nk) {
   check(nk);
   nk_ = nk;
-  newton_solves_ = 0;
-  if (nk.jacobian_every == 0) ilu_.reset();
   if (nk.vectors == 0) {
     gmres_.reset();
     u_eps_ = {};
@@ -169,15 +157,6 @@ void PseudoTimeIterator::newton_krylov_solve(const solver::State& u, const Pseud
         (*y_vars[k])[sz(c)] = d * (*z_vars[k])[sz(c)] - ((*re[k])[sz(c)] - (*r_vars[k])[sz(c)]) / eps;
     });
   };
-  if (nk_.jacobian_every > 0) {
-    if (!ilu_) ilu_ = std::make_unique<FrozenJacobianIlu>(mesh_);
-    if (newton_solves_ % nk_.jacobian_every == 0 || !ilu_->assembled()) ilu_->assemble(u, r_, rhs, nk_.perturbation);
-    ilu_->factorise(inv_dtau_, lusgs_.face_waves(), nk_.jacobian_dissipation);
-    ++newton_solves_;
-    const StateOperator ilu = [&](const solver::State& v, solver::State& z) { ilu_->solve(v, z); };
-    last_krylov_ = gmres_->solve(jacobian_system, ilu, r_, du_, nk_.forcing);
-    return;
-  }
   const StateOperator lusgs = [&](const solver::State& v, solver::State& z) { lusgs_.solve(v, inv_dtau_, a, z); };
   last_krylov_ = gmres_->solve(jacobian_system, lusgs, r_, du_, nk_.forcing);
 }
@@ -252,8 +231,7 @@ SteadyResult solve_steady(const solver::FvMesh& mesh, const solver::FreeStream& 
     }
     if (newton_krylov && res.newton_krylov_from == 0 &&
         (rec.residual_drop <= s.newton_krylov_drop || k >= s.newton_krylov_after)) {
-      // The coloured Jacobian needs the compact, frozen residual from the first Newton step.
-      if (res.limiter_frozen_at == 0 && (!(s.freeze_limiter_drop > 0.0) || s.newton_krylov.jacobian_every > 0)) {
+      if (res.limiter_frozen_at == 0 && !(s.freeze_limiter_drop > 0.0)) {
         release.r->freeze_limiter();
         res.limiter_frozen_at = k;
       }

@@ -81,8 +81,6 @@ class LuSgs {
 
   /// Σ_f λ_f|S_f| per cell from the last linearise() [n_cells], D²c∞.
   std::span<const double> wave_sum() const { return wave_sum_; }
-  /// λ_f|S_f| per face from the last linearise() [n_faces], D²c∞.
-  std::span<const double> face_waves() const { return lambda_; }
 
   /// du ≈ ΔU solving [V_c(inv_dtau_c + a) + ½βΣλ|S| + off-diagonal] ΔU = V_c r_c: r in
   /// the residual's dU/dt form, du the increment of the conservative state, both with

@@ -47,12 +47,6 @@ struct NewtonKrylovSettings {
   double forcing = 0.1;   // GMRES stops at this relative linear residual
   // Finite-difference step of the Jacobian products: ε·z has rms perturbation·(1 + rms u).
   double perturbation = 1e-7;
-  // 0: P⁻¹ = the LU-SGS solve on the first-order operator. N ≥ 1: P⁻¹ = the block ILU(0)
-  // of 1/Δτ − J with J the residual's own Jacobian by coloured finite differences
-  // (jacobian_ilu.hpp; exact for the frozen limiter), assembled again every N Newton
-  // iterations (colours × 5 residual evaluations each) and factorised every iteration.
-  int jacobian_every = 0;
-  double jacobian_dissipation = 0.5;  // σ of FrozenJacobianIlu::factorise
 };
 /// Throws InputError unless vectors ≥ 0, 0 < forcing < 1 and 0 < perturbation ≤ 1e-3.
 void check(const NewtonKrylovSettings& nk);
@@ -68,13 +62,9 @@ struct PseudoTimeTimings {
 /// axes (solver::Residual::evaluate's dU/dt form) [n_cells].
 using PseudoRhs = std::function<void(const solver::State& u, solver::State& r)>;
 
-class FrozenJacobianIlu;
-
 class PseudoTimeIterator {
  public:
   PseudoTimeIterator(const solver::FvMesh& mesh, solver::Gas gas, PseudoTimeSettings settings = {});
-  ~PseudoTimeIterator();
-  PseudoTimeIterator(PseudoTimeIterator&&) noexcept;
 
   /// One iteration (steps 1–5 of the header) on the mesh placed by `frame` (the frame the
   /// Jacobian's grid fluxes come from), with extra diagonal a ≥ 0 (c∞/D). Returns the L2
@@ -94,7 +84,10 @@ class PseudoTimeIterator {
   const PseudoTimeSettings& settings() const { return settings_; }
   const PseudoTimeTimings& timings() const { return timings_; }
   LuSgs& smoother() { return lusgs_; }
-  std::size_t memory_bytes() const;
+  std::size_t memory_bytes() const {
+    return lusgs_.memory_bytes() + r_.memory_bytes() + du_.memory_bytes() +
+           (gmres_ ? gmres_->memory_bytes() + u_eps_.memory_bytes() + r_eps_.memory_bytes() : 0);
+  }
 
  private:
   void newton_krylov_solve(const solver::State& u, const PseudoRhs& rhs, double a);
@@ -112,8 +105,6 @@ class PseudoTimeIterator {
   std::unique_ptr<Gmres> gmres_;  // set: Newton–Krylov
   solver::State u_eps_, r_eps_;   // u + εz and r(u + εz)
   KrylovResult last_krylov_;
-  std::unique_ptr<FrozenJacobianIlu> ilu_;  // set: nk_.jacobian_every > 0
-  long newton_solves_ = 0;                  // Newton iterations since the switch
 };
 
 struct SteadySettings {
