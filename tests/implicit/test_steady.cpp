@@ -120,6 +120,21 @@ TEST(ImplicitSteady, LineImplicitSweepsConvergeToTheSameLoads) {
 
 // The solver stage's steady loop with the implicit update plugged in ([solver]
 // steady_method = "implicit") converges to the loads of the library's implicit solver.
+// The solver stage's implicit steady loop on the small finned body at M 1.89, α 5°, CG 1.5 D,
+// writing into tests_out/implicit/<folder> (emptied).
+solver::SteadyInputs body_stage_inputs(const mesh::UnstructuredMesh& um, const FvMesh& mesh, const char* folder) {
+  solver::SteadyInputs in;
+  in.mesh = &um;
+  in.fv = &mesh;
+  in.flow.mach = 1.89;
+  in.flow.alpha_deg = 5.0;
+  in.solver.steady_method = solver::SteadyMethod::implicit;
+  in.cg_body = Eigen::Vector3d(1.5, 0, 0);
+  in.out_dir = std::filesystem::path(DYNSTAB_BINARY_DIR) / "tests_out" / "implicit" / folder;
+  std::filesystem::remove_all(in.out_dir);
+  return in;
+}
+
 TEST(ImplicitSteady, DrivesTheSolverStagesSteadyLoopToTheSameLoads) {
   const mesh::UnstructuredMesh um = testing::body_mesh({});
   const FvMesh mesh = solver::build_fv_mesh(um);
@@ -135,19 +150,12 @@ TEST(ImplicitSteady, DrivesTheSolverStagesSteadyLoopToTheSameLoads) {
   const SteadyResult lib = solve_steady(residual, u_lib, frame, ref, s);
   ASSERT_TRUE(lib.converged);
 
-  solver::SteadyInputs in;
-  in.mesh = &um;
-  in.fv = &mesh;
-  in.flow.mach = 1.89;
-  in.flow.alpha_deg = 5.0;
-  in.solver.steady_method = solver::SteadyMethod::implicit;
+  solver::SteadyInputs in = body_stage_inputs(um, mesh, "SteadyLoop");
+  ASSERT_EQ(in.cg_body, frame.cg_body);
   in.solver.max_steps = 300;
   in.solver.residual_drop = 1e-8;
   in.solver.load_tolerance = 1e-6;
   in.solver.load_window = 10;
-  in.cg_body = frame.cg_body;
-  in.out_dir = std::filesystem::path(DYNSTAB_BINARY_DIR) / "tests_out" / "implicit" / "SteadyLoop";
-  std::filesystem::remove_all(in.out_dir);
   in.update = steady_update(mesh, fs.gas);
   const solver::SteadyReport rep = solver::solve_steady(in, nullptr);
   EXPECT_TRUE(rep.converged) << rep.reason;
@@ -196,24 +204,16 @@ TEST(ImplicitSteady, ResumesAcrossTheNewtonKrylovSwitchToTheSameStateBitwise) {
   const mesh::UnstructuredMesh um = testing::body_mesh({});
   const FvMesh mesh = solver::build_fv_mesh(um);
   const FreeStream fs{1.89, solver::Gas{1.4}};
-  solver::SteadyInputs in;
-  in.mesh = &um;
-  in.fv = &mesh;
-  in.flow.mach = 1.89;
-  in.flow.alpha_deg = 5.0;
-  in.solver.steady_method = solver::SteadyMethod::implicit;
+  solver::SteadyInputs in = body_stage_inputs(um, mesh, "SteadyResume");
   in.solver.max_steps = 40;
   in.solver.residual_drop = 1e-14;  // runs to max_steps
   in.solver.load_tolerance = 0.0;
-  in.cg_body = Eigen::Vector3d(1.5, 0, 0);
-  in.out_dir = std::filesystem::path(DYNSTAB_BINARY_DIR) / "tests_out" / "implicit" / "SteadyResume";
   in.checkpoint_tag = "the same inputs";
   in.checkpoint_interval_s = 0.0;
   NewtonKrylovSwitch nk;
   nk.settings.vectors = 10;
   nk.drop = 1e-12;
   nk.after = 20;  // switches (and freezes) in iteration 20
-  std::filesystem::remove_all(in.out_dir);
   in.update = steady_update(mesh, fs.gas, {}, nk);
   in.update_name = "LU-SGS + Newton-Krylov";
   const solver::SteadyReport whole = solver::solve_steady(in, nullptr);

@@ -293,13 +293,19 @@ TEST(SolveSteady, StopsAtABadStateNamingCellAndStepWithTheLastGoodStateSaved) {
   EXPECT_NE(what.find("(step " + std::to_string(info.step) + ")"), std::string::npos) << what;
 }
 
+// 40 steps of the small wedge at Mach 2 into `dir`, whatever the residual does.
+SteadyInputs forty_wedge_steps(const mesh::UnstructuredMesh& um, const FvMesh& fv, const fs::path& dir) {
+  SteadyInputs in = wedge_inputs(um, fv, 2.0, dir);
+  in.solver.max_steps = 40;
+  in.solver.residual_drop = 1e-12;  // runs to max_steps
+  return in;
+}
+
 TEST(SolveSteady, AStopRequestSavesTheStateAndARestartContinuesFromIt) {
   const fs::path dir = scratch();
   const mesh::UnstructuredMesh um = wedge_mesh(30, 18, 10 * deg);
   const FvMesh fv = build_fv_mesh(um);
-  SteadyInputs in = wedge_inputs(um, fv, 2.0, dir);
-  in.solver.max_steps = 40;
-  in.solver.residual_drop = 1e-12;  // runs to max_steps
+  SteadyInputs in = forty_wedge_steps(um, fv, dir);
   const SteadyReport whole = solve_steady(in, nullptr);  // the reference: 40 steps at once
   const State u_whole = read_solution(dir / "solution.cgns", fv);
 
@@ -322,9 +328,7 @@ TEST(SolveSteady, AStoppedSolveWithACheckpointTagResumesByItselfToTheSameStatesA
   const fs::path dir = scratch();
   const mesh::UnstructuredMesh um = wedge_mesh(30, 18, 10 * deg);
   const FvMesh fv = build_fv_mesh(um);
-  SteadyInputs in = wedge_inputs(um, fv, 2.0, dir);
-  in.solver.max_steps = 40;
-  in.solver.residual_drop = 1e-12;  // runs to max_steps
+  SteadyInputs in = forty_wedge_steps(um, fv, dir);
   in.solver.load_tolerance = 1e-12;
   in.solver.load_window = 20;       // a window that spans the stop
   in.checkpoint_tag = "inputs A";
