@@ -16,6 +16,17 @@ const std::string* StateFile::find(std::string_view key) const {
   return nullptr;
 }
 
+const std::string& StateFile::at(std::string_view key) const {
+  if (const std::string* v = find(key)) return *v;
+  throw InputError("state file: no field '" + std::string(key) + "'");
+}
+
+std::string single_line(std::string s) {
+  for (char& c : s)
+    if (c == '\n' || c == '\r') c = ';';
+  return s;
+}
+
 std::string exact_number(double v) {
   char buf[40];
   std::snprintf(buf, sizeof buf, "%.17g", v);

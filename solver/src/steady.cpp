@@ -8,7 +8,6 @@
 #include <limits>
 #include <numbers>
 #include <optional>
-#include <stdexcept>
 
 #include "dynstab/solver/output.hpp"
 #include "dynstab/solver/residual.hpp"
@@ -29,12 +28,6 @@ std::string hms(double s) {
 }
 
 constexpr const char* checkpoint_magic = "dynstab steady checkpoint 1";
-
-std::string one_line(std::string s) {
-  for (char& c : s)
-    if (c == '\n' || c == '\r') c = ';';
-  return s;
-}
 
 }  // namespace
 
@@ -60,8 +53,8 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
   if (use_update && !in.update)
     throw InputError("solve_steady: steady_method = \"implicit\" needs the implicit update (SteadyInputs::update)");
   // Everything else that fixes the sequence of states is in the caller's tag.
-  const std::string fingerprint = one_line(in.checkpoint_tag) + "|cells " + std::to_string(fv.n_cells) + "|" +
-                                  (use_update ? "update " + one_line(in.update_name) : "explicit");
+  const std::string fingerprint = single_line(in.checkpoint_tag) + "|cells " + std::to_string(fv.n_cells) + "|" +
+                                  (use_update ? "update " + single_line(in.update_name) : "explicit");
   Residual residual(fv, fs, cfg.scheme);
   SteadyReport rep;
 
@@ -93,17 +86,12 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
       resume.reset();
     }
     if (resume) {
-      auto field = [&](const char* key) {
-        const std::string* v = resume->find(key);
-        if (!v) throw std::invalid_argument(key);
-        return *v;
-      };
       try {
-        info.step = std::stol(field("step"));
-        info.time = std::stod(field("time"));
-        r0 = std::stod(field("first_residual"));
-        first_step = std::stol(field("first_step"));
-        limiter = field("limiter");
+        info.step = std::stol(resume->at("step"));
+        info.time = std::stod(resume->at("time"));
+        r0 = std::stod(resume->at("first_residual"));
+        first_step = std::stol(resume->at("first_step"));
+        limiter = resume->at("limiter");
       } catch (const std::exception&) {
         why = "a counter is missing or unreadable";
         resume.reset();

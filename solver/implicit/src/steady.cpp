@@ -289,15 +289,10 @@ solver::SteadyUpdate steady_update(const solver::FvMesh& mesh, solver::Gas gas, 
             {"update.newton_krylov", pseudo->newton_krylov() ? "on" : "off"}};
   };
   update.restore = [pseudo, nk, counters](const solver::StateFile& checkpoint) {
-    auto field = [&](const char* key) {
-      const std::string* v = checkpoint.find(key);
-      if (!v) throw InputError(std::string("implicit: the steady checkpoint has no ") + key);
-      return *v;
-    };
-    pseudo->set_cfl(std::stod(field("update.cfl")));
-    counters->first = std::stod(field("update.first_residual"));
-    counters->iterations = std::stol(field("update.iterations"));
-    const bool on = field("update.newton_krylov") == "on";
+    pseudo->set_cfl(std::stod(checkpoint.at("update.cfl")));
+    counters->first = std::stod(checkpoint.at("update.first_residual"));
+    counters->iterations = std::stol(checkpoint.at("update.iterations"));
+    const bool on = checkpoint.at("update.newton_krylov") == "on";
     if (on && nk.settings.vectors == 0)
       throw InputError("implicit: the steady checkpoint is of a Newton-Krylov run, this update has none");
     pseudo->set_newton_krylov(on ? nk.settings : NewtonKrylovSettings{});

@@ -11,12 +11,6 @@ namespace {
 
 constexpr const char* magic = "dynstab motion checkpoint 1";
 
-std::string one_line(std::string s) {
-  for (char& c : s)
-    if (c == '\n' || c == '\r') c = ';';
-  return s;
-}
-
 }  // namespace
 
 Checkpointer::Checkpointer(const Motion& motion, const RunSettings& s, const RunOutputs& outputs, double dt,
@@ -27,7 +21,7 @@ Checkpointer::Checkpointer(const Motion& motion, const RunSettings& s, const Run
       interval_s_(s.checkpoint_interval_s),
       last_(std::chrono::steady_clock::now()) {
   // Everything that fixes the sequence of states; the caller's tag covers the start.
-  fingerprint_ = one_line(outputs.checkpoint_tag) + "|motion " + motion.name() + "|method " +
+  fingerprint_ = solver::single_line(outputs.checkpoint_tag) + "|motion " + motion.name() + "|method " +
                  std::string(implicit::method_name(s.method)) + "|scheme " +
                  std::string(solver::time_scheme_name(s.time_scheme)) + "|dt " + solver::exact_number(dt) + "|steps " +
                  std::to_string(steps_planned) + "|max_steps " + std::to_string(s.max_steps) + "|cells " +
@@ -45,22 +39,20 @@ std::optional<Checkpoint> Checkpointer::load(std::size_t levels, std::string& no
     return std::nullopt;
   };
   if (!f) return fail(why);
-  auto text = [&](const char* key) {
-    const std::string* v = f->find(key);
-    return v ? *v : std::string();
-  };
-  if (text("fingerprint") != fingerprint_) return fail("it is of another run (" + text("fingerprint") + ")");
+  const std::string* fingerprint = f->find("fingerprint");
+  if (!fingerprint || *fingerprint != fingerprint_)
+    return fail("it is of another run (" + (fingerprint ? *fingerprint : std::string()) + ")");
   if (f->levels.size() != levels) return fail("its time levels differ");
   Checkpoint c;
   try {
-    c.step = std::stol(text("step"));
-    c.dt_previous = std::stod(text("dt_previous"));
-    c.wall_s = std::stod(text("wall_s"));
-    c.step_s = std::stod(text("step_s"));
-    c.output_s = std::stod(text("output_s"));
-    c.max_courant = std::stod(text("max_courant"));
-    c.inner_iterations = std::stol(text("inner_iterations"));
-    c.unconverged_steps = std::stol(text("unconverged_steps"));
+    c.step = std::stol(f->at("step"));
+    c.dt_previous = std::stod(f->at("dt_previous"));
+    c.wall_s = std::stod(f->at("wall_s"));
+    c.step_s = std::stod(f->at("step_s"));
+    c.output_s = std::stod(f->at("output_s"));
+    c.max_courant = std::stod(f->at("max_courant"));
+    c.inner_iterations = std::stol(f->at("inner_iterations"));
+    c.unconverged_steps = std::stol(f->at("unconverged_steps"));
   } catch (const std::exception&) {
     return fail("a counter is missing or unreadable");
   }

@@ -24,7 +24,12 @@ struct StateFile {
   std::vector<State> levels;
   /// The value of `key`, or nullptr when the file has none.
   const std::string* find(std::string_view key) const;
+  /// The value of `key`; throws InputError naming it when the file has none.
+  const std::string& at(std::string_view key) const;
 };
+
+/// s with its line breaks replaced by ';' (a field value, e.g. a fingerprint built from a tag).
+std::string single_line(std::string s);
 
 /// Writes magic, the fields, then the states (all of one cell count). Throws IoError, and
 /// InputError for a key or value with a line break or states of different sizes.
