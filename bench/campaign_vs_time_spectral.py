@@ -15,10 +15,10 @@ before the run has finished.
   bench/campaign_vs_time_spectral.py LOG CMQ_PLUS_CMAD CMA [K AMPLITUDE_DEG MACH SAMPLES_PER_PERIOD]
 """
 import math
-
-import numpy
 import re
 import sys
+
+import numpy
 
 log, damping, cma = sys.argv[1], float(sys.argv[2]), float(sys.argv[3])
 k, amp_deg, mach, spp = (float(sys.argv[4]), float(sys.argv[5]), float(sys.argv[6]), int(sys.argv[7])) \
@@ -56,11 +56,11 @@ for step in sorted(samples):
 print("largest difference %.4f %% of the amplitude over %.1f %% of the period" % (worst, 100 * max(samples) / steps))
 
 steps_sorted = sorted(samples)
-theta = numpy.array([omega * step * dt for step in steps_sorted])
-design = numpy.column_stack([numpy.ones_like(theta), numpy.sin(theta), numpy.cos(theta)])
-values = numpy.array([samples[step] for step in steps_sorted])
 if len(steps_sorted) < 4:
     sys.exit("window fit: %d samples, at least 4 needed" % len(steps_sorted))
+theta = omega * dt * numpy.array(steps_sorted)
+design = numpy.column_stack([numpy.ones_like(theta), numpy.sin(theta), numpy.cos(theta)])
+values = numpy.array([samples[step] for step in steps_sorted])
 weights = numpy.linalg.pinv(design)  # coefficients = weights @ values
 fit_a0, fit_a, fit_b = weights @ values
 fit_damping, fit_cma = fit_b / (k * amp), fit_a / amp
