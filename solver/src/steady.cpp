@@ -31,6 +31,34 @@ constexpr const char* checkpoint_magic = "dynstab steady checkpoint 1";
 
 }  // namespace
 
+ConvergenceTrend::ConvergenceTrend(std::size_t keep, std::size_t recent)
+    : keep_(std::max<std::size_t>(keep, 2)), recent_(std::clamp<std::size_t>(recent, 2, keep_)) {}
+
+void ConvergenceTrend::add(long step, double log10_value, double elapsed_s) {
+  points_.push_back({step, log10_value, elapsed_s});
+  while (points_.size() > keep_) points_.pop_front();
+}
+
+long ConvergenceTrend::steps_to(double log10_target) const {
+  if (points_.empty()) return std::numeric_limits<long>::max();
+  const double now = points_.back().value;
+  if (now <= log10_target) return 0;
+  if (points_.size() < 3) return std::numeric_limits<long>::max();
+  auto slope_from = [&](const Point& a) {
+    const Point& b = points_.back();
+    return (b.value - a.value) / double(b.step - a.step);
+  };
+  const double slope = std::max(slope_from(points_.front()), slope_from(points_[points_.size() - std::min(recent_, points_.size())]));
+  return slope < 0.0 ? static_cast<long>(std::ceil((log10_target - now) / slope)) : std::numeric_limits<long>::max();
+}
+
+double ConvergenceTrend::seconds_per_step() const {
+  if (points_.size() < 2) return 0.0;
+  const Point& a = points_[points_.size() - std::min(recent_, points_.size())];
+  const Point& b = points_.back();
+  return b.step > a.step ? (b.elapsed_s - a.elapsed_s) / double(b.step - a.step) : 0.0;
+}
+
 SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
   if (!in.mesh || !in.fv) throw InputError("solve_steady: no mesh");
   const FvMesh& fv = *in.fv;
@@ -182,8 +210,8 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
                  std::string(limiter_name(cfg.scheme.limiter)).c_str(), stepping.c_str(), max_threads());
 
   double t = info.time;
-  std::deque<std::pair<long, double>> trend;       // (step, log10 ratio) at print points
-  std::deque<std::pair<long, double>> load_trend;  // (step, log10 load change) at print points
+  ConvergenceTrend trend;       // log10 residual ratio at the print points
+  ConvergenceTrend load_trend;  // log10 load change at the print points (full windows only)
   const auto loop_start = Clock::now();
   long steps_run = 0;
   rep.reason = "max_steps";
@@ -238,24 +266,19 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
     const double elapsed = std::chrono::duration<double>(Clock::now() - loop_start).count();
     const bool last = rep.converged || info.step - first_step >= cfg.max_steps;  // a resumed run counts from its start
     if (log && (steps_run % cfg.print_interval == 0 || last)) {
-      const double per_step = steps_run > 0 ? elapsed / double(steps_run) : 0.0;
       const double lr = std::log10(std::max(rep.residual_ratio, 1e-300));
-      trend.emplace_back(info.step, lr);
-      while (trend.size() > 10) trend.pop_front();
+      trend.add(info.step, lr, elapsed);
       const double lc = std::log10(std::max(rep.load_change, 1e-300));
-      if (full_window) load_trend.emplace_back(info.step, lc);
-      while (load_trend.size() > 10) load_trend.pop_front();
-      // Steps until a criterion that does not hold yet would hold at its recent rate.
-      auto steps_to = [](const std::deque<std::pair<long, double>>& tr, double target, double now) -> long {
-        if (tr.size() < 3 || now <= target) return 0;
-        const double slope = (tr.back().second - tr.front().second) / double(tr.back().first - tr.front().first);
-        return slope < 0 ? static_cast<long>((target - now) / slope) : std::numeric_limits<long>::max();
-      };
+      if (full_window) load_trend.add(info.step, lc, elapsed);
+      // Steps until every criterion that does not hold yet would hold at its recent rate, at
+      // the recent cost per step.
+      const double recent_per_step = trend.seconds_per_step();
+      const double per_step = recent_per_step > 0.0 ? recent_per_step : steps_run > 0 ? elapsed / double(steps_run) : 0.0;
       long left = static_cast<long>(cfg.max_steps) - (info.step - first_step);
       long needed = 0;
-      if (cfg.residual_drop > 0.0) needed = std::max(needed, steps_to(trend, std::log10(cfg.residual_drop), lr));
-      if (cfg.load_tolerance > 0.0)
-        needed = std::max(needed, full_window ? steps_to(load_trend, std::log10(cfg.load_tolerance), lc)
+      if (cfg.residual_drop > 0.0 && !residual_ok) needed = std::max(needed, trend.steps_to(std::log10(cfg.residual_drop)));
+      if (cfg.load_tolerance > 0.0 && !loads_ok)
+        needed = std::max(needed, full_window ? load_trend.steps_to(std::log10(cfg.load_tolerance))
                                               : static_cast<long>(cfg.load_window) - steps_run);
       left = std::min(left, needed);
       const Coefficients& c = rows.back().total;

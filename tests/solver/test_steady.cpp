@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 #include <numbers>
 #include <sys/wait.h>
 
@@ -129,6 +130,40 @@ TEST(SolverConfig, RejectsBadValuesNamingTheKey) {
   EXPECT_NE(error("[solver]\ncheckpoint_minutes = -1\n", "solver").find("solver.checkpoint_minutes"), std::string::npos);
   EXPECT_NE(error("[solver]\nsteady_method = \"explicit\"\nnewton_krylov = 10\n", "solver").find("steady_method"),
             std::string::npos);  // Newton–Krylov needs the implicit iterations
+}
+
+// The progress lines' time-left estimate on the level-2 stage run's own residual history
+// (docs/fast_paths/level2_steady_dynstab_solve.log, printed every 10 steps): 2e-3 at step
+// 100, then Newton iterations down to 2.6e-8 at 160 and a slow tail to 9.8e-9 at 195. At
+// step 180 the last 10 points' rate says 1e-8 is 3 steps away; it took 15. The recent
+// rate (the last 3 points: 2.6e-8 at 160, 2.05e-8 at 170, 1.55e-8 at 180) must give the
+// right order (16.5 steps at the 160–180 rate: 17), and the cost per step
+// must be the Newton iterations' (20 s), not the mean over the cheap LU-SGS ones.
+TEST(ConvergenceTrend, EstimatesFromTheRecentRateAndTheRecentCostPerStep) {
+  const std::array<std::pair<long, double>, 9> history{{{100, 1.968e-03}, {110, 9.531e-04}, {120, 1.164e-04},
+                                                        {130, 8.704e-05}, {140, 3.837e-07}, {150, 4.321e-08},
+                                                        {160, 2.642e-08}, {170, 2.051e-08}, {180, 1.551e-08}}};
+  ConvergenceTrend trend;
+  EXPECT_EQ(trend.steps_to(-8.0), std::numeric_limits<long>::max());  // nothing known yet
+  double elapsed = 60.0;                                               // 100 LU-SGS steps at 0.6 s
+  for (const auto& [step, drop] : history) {
+    trend.add(step, std::log10(drop), elapsed);
+    elapsed += 10 * 20.0;  // ten Newton iterations of 20 s
+  }
+  const double rate = (std::log10(1.551e-08) - std::log10(2.642e-08)) / 20.0;  // decades per step, 160–180
+  const long expected = static_cast<long>(std::ceil((-8.0 - std::log10(1.551e-08)) / rate));
+  EXPECT_EQ(expected, 17);
+  EXPECT_EQ(trend.steps_to(-8.0), expected);
+  EXPECT_NEAR(trend.seconds_per_step(), 20.0, 1e-12);
+  EXPECT_EQ(trend.steps_to(-7.0), 0);  // already there
+  // Not falling: no estimate; fewer than 3 points: none either.
+  ConvergenceTrend flat;
+  for (long k = 0; k < 5; ++k) flat.add(10 * k, -3.0 + 0.01 * double(k % 2), 0.5 * double(k));
+  EXPECT_EQ(flat.steps_to(-4.0), std::numeric_limits<long>::max());
+  EXPECT_NEAR(flat.seconds_per_step(), 0.05, 1e-12);
+  ConvergenceTrend two;
+  two.add(0, -1.0, 0.0), two.add(10, -2.0, 1.0);
+  EXPECT_EQ(two.steps_to(-3.0), std::numeric_limits<long>::max());
 }
 
 TEST(Attitude, PitchesTheNoseUpAndRollsAboutTheForwardAxis) {

@@ -18,6 +18,7 @@
 
 #include <Eigen/Core>
 #include <cstdio>
+#include <deque>
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -79,6 +80,32 @@ struct SteadyReport {
   double us_per_cell_step = 0.0;  // wall time per cell per time step
   long resumed_from_step = 0;     // > 0: continued from a checkpoint of that step
   std::string resume_note;        // why a checkpoint that exists was not used
+};
+
+/// The time-left estimate of the progress lines: a criterion's log10 value (the residual drop,
+/// the loads' change) at the printed steps, with the wall time. The rate is the slower of the
+/// last `keep` points' and the last `recent` points': a steady solve often falls fast and then
+/// slowly (the frozen Newton iterations' tail), and an estimate from the long trend alone
+/// says "done" there while tens of costly steps remain.
+class ConvergenceTrend {
+ public:
+  explicit ConvergenceTrend(std::size_t keep = 10, std::size_t recent = 3);
+  void add(long step, double log10_value, double elapsed_s);
+  /// Steps until the value reaches log10_target: 0 when it is there, the largest long when
+  /// it is not falling or fewer than 3 points are known.
+  long steps_to(double log10_target) const;
+  /// Wall seconds per step over the recent points (a Newton iteration costs tens of LU-SGS
+  /// ones); 0 with fewer than 2 points.
+  double seconds_per_step() const;
+  bool empty() const { return points_.empty(); }
+
+ private:
+  struct Point {
+    long step;
+    double value, elapsed_s;
+  };
+  std::size_t keep_, recent_;
+  std::deque<Point> points_;
 };
 
 /// Runs the steady solve. Progress goes to `log` (nullptr: silent). Throws CheckError for a
