@@ -48,13 +48,13 @@ long ConvergenceTrend::steps_to(double log10_target) const {
     const Point& b = points_.back();
     return (b.value - a.value) / double(b.step - a.step);
   };
-  const double slope = std::max(slope_from(points_.front()), slope_from(points_[points_.size() - std::min(recent_, points_.size())]));
+  const double slope = std::max(slope_from(points_.front()), slope_from(recent_first()));
   return slope < 0.0 ? static_cast<long>(std::ceil((log10_target - now) / slope)) : std::numeric_limits<long>::max();
 }
 
 double ConvergenceTrend::seconds_per_step() const {
   if (points_.size() < 2) return 0.0;
-  const Point& a = points_[points_.size() - std::min(recent_, points_.size())];
+  const Point& a = recent_first();
   const Point& b = points_.back();
   return b.step > a.step ? (b.elapsed_s - a.elapsed_s) / double(b.step - a.step) : 0.0;
 }

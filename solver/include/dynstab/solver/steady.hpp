@@ -17,6 +17,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cstdio>
 #include <deque>
 #include <filesystem>
@@ -97,13 +98,13 @@ class ConvergenceTrend {
   /// Wall seconds per step over the recent points (a Newton iteration costs tens of LU-SGS
   /// ones); 0 with fewer than 2 points.
   double seconds_per_step() const;
-  bool empty() const { return points_.empty(); }
 
  private:
   struct Point {
     long step;
     double value, elapsed_s;
   };
+  const Point& recent_first() const { return points_[points_.size() - std::min(recent_, points_.size())]; }
   std::size_t keep_, recent_;
   std::deque<Point> points_;
 };
