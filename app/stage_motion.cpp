@@ -266,14 +266,50 @@ Task motion_task(const Case& c, const StageFolders& folders, const motion::Motio
     };
     bool first_record = true;
     long last_step = 0;
+    double last_time = 0.0;
+    motion::Attitude last_attitude{};
     const auto on_step_told = [&](const motion::StepRecord& r) {
       last_step = r.step;
+      last_time = r.time;
+      if (r.attitude) last_attitude = *r.attitude;
       if (first_record && r.step > 0) {  // a fresh run records step 0 first, a resumed one the step after its checkpoint
         first_step = r.step - 1;
         std::printf("motion %s: resumed from its checkpoint at step %ld\n", name.c_str(), first_step);
       }
       first_record = false;
       on_step(r);
+    };
+    // A failed explicit or dual-time step leaves u at the last good state (both restore it):
+    // saved in its own file for inspection, never over the checkpoint or a finished result.
+    // Time-spectral and rotating-frame iterates have no such state; their checkpoint stays.
+    const auto keep_last_finite_state = [&](const std::filesystem::path& dir, long step, double time,
+                                            const motion::Attitude& attitude) -> std::string {
+      const bool stepped = config.method == implicit::Method::explicit_time ||
+                           config.method == implicit::Method::dual_time;
+      const std::string checkpoint_note =
+          std::filesystem::exists(dir / motion_checkpoint_file)
+              ? "; its checkpoint " + (dir / motion_checkpoint_file).string() + " is kept as it was"
+              : "";
+      if (!stepped) return checkpoint_note;
+      for (const auto* v : u.vars())
+        for (const double x : *v)
+          if (!std::isfinite(x)) return checkpoint_note;
+      solver::SolutionInfo at;
+      at.step = step;
+      at.time = time;
+      at.mach = flow.mach;
+      at.alpha_deg = attitude.alpha * rad_to_deg;
+      at.phi_deg = attitude.phi * rad_to_deg;
+      at.gamma = fs.gas.gamma;
+      const std::filesystem::path path = dir / last_finite_state_file;
+      try {
+        solver::write_solution(path, um, fv, u, fs, *out.dimensional, motion::rigid_frame(attitude, ref.cg_body), at,
+                               solver::FieldPrecision::real_double);
+      } catch (const std::exception& write_error) {
+        return checkpoint_note + "; the last finite state could not be saved: " + write_error.what();
+      }
+      return "; the last finite state (step " + std::to_string(step) + ") is saved in " + path.string() +
+             " for inspection" + checkpoint_note;
     };
     motion::RunStats stats;
     try {
@@ -289,7 +325,8 @@ Task motion_task(const Case& c, const StageFolders& folders, const motion::Motio
                      "or a smaller cfl"
                    : "; try a smaller cfl";
       throw solver::BadStateError(std::string(e.what()) + " (motion " + name + ", after step " +
-                                      std::to_string(last_step) + " of " + std::to_string(n_steps) + hint + ")",
+                                      std::to_string(last_step) + " of " + std::to_string(n_steps) + hint + ")" +
+                                      keep_last_finite_state(ctx.task.dir, last_step, last_time, last_attitude),
                                   e.cell, e.density, e.pressure);
     }
     if (!stats.resume_note.empty()) std::printf("motion %s: %s\n", name.c_str(), stats.resume_note.c_str());

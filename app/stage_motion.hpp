@@ -21,6 +21,9 @@ namespace dynstab::app {
 std::filesystem::path motion_folder(const std::filesystem::path& root, const std::string& run_name);
 /// The checkpoint of a motion run in its folder, while it runs.
 inline constexpr const char* motion_checkpoint_file = "checkpoint.bin";
+/// The last finite state of an explicit or dual-time run that stopped at a bad state, for
+/// inspection (beside the checkpoint, never over it).
+inline constexpr const char* last_finite_state_file = "last_finite_state.cgns";
 
 /// The case whose [flow] attitude is the initial attitude of run `run` of `m` (the steady
 /// solution that run starts from), and the folder of that steady solution: `steady` when

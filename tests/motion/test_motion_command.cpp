@@ -9,11 +9,14 @@
 #include <sys/wait.h>
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 
 #include "dynstab/load_history.hpp"
+#include "dynstab/mesh.hpp"
+#include "dynstab/solver/fv_mesh.hpp"
 #include "dynstab/solver/output.hpp"
 #include "run_command.hpp"
 
@@ -341,6 +344,19 @@ TEST(MotionCommand, ADivergingExplicitRunNamesTheStepAndWhatToChange) {
   EXPECT_NE(log.find("(motion pitch, after step "), std::string::npos) << log;
   EXPECT_NE(log.find("time_integrator = \"ssp_rk2\""), std::string::npos) << log;
   EXPECT_FALSE(fs::exists(dir / "out" / "motion_pitch" / dynstab::loads::history_file));
+  // The last finite state is kept for inspection: a finite, positive state at the step named.
+  const fs::path kept = dir / "out" / "motion_pitch" / "last_finite_state.cgns";
+  ASSERT_TRUE(fs::exists(kept)) << log;
+  EXPECT_NE(log.find("the last finite state (step "), std::string::npos) << log;
+  const dynstab::mesh::UnstructuredMesh um = dynstab::mesh::read_cgns(dir / "out" / dynstab::mesh::mesh_file);
+  const dynstab::solver::FvMesh fv = dynstab::solver::build_fv_mesh(um);
+  dynstab::solver::SolutionInfo info;
+  const dynstab::solver::State u = dynstab::solver::read_solution(kept, fv, &info);
+  EXPECT_NE(log.find("(step " + std::to_string(info.step) + ")"), std::string::npos) << log;
+  EXPECT_GT(info.step, 0);
+  for (std::size_t i = 0; i < u.rho.size(); ++i) {
+    ASSERT_TRUE(u.rho[i] > 0.0 && std::isfinite(u.energy[i])) << "cell " << i;
+  }
 }
 
 }  // namespace
