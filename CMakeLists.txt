@@ -31,3 +31,7 @@ if(DYNSTAB_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 add_subdirectory(bench)
+
+# cmake --install: the executable, the libraries and their headers, the CMake and
+# pkg-config packages (after every target is defined).
+include(Install)

@@ -1,4 +1,5 @@
 #include "pipeline.hpp"
+#include "task_log.hpp"
 
 #include <algorithm>
 #include <condition_variable>
@@ -252,6 +253,24 @@ PipelineResult Pipeline::execute(int jobs, int threads, const std::set<std::stri
   for (std::size_t i = 0; i < n; ++i)
     if (state[i] == State::failed || state[i] == State::blocked) block_dependents(i);
 
+  // Progress lines carry the task's short name when several tasks may run at once.
+  const bool name_lines = jobs > 1 && n_to_run > 1;
+  fs::path root;
+  for (std::size_t i = 0; i < n; ++i) {
+    const fs::path d = tasks_[i].dir.lexically_normal();
+    if (i == 0) {
+      root = d;
+      continue;
+    }
+    fs::path common;
+    for (auto a = root.begin(), b = d.begin(); a != root.end() && b != d.end() && *a == *b; ++a, ++b) common /= *a;
+    root = common;
+  }
+  std::vector<fs::path> dirs;
+  for (const Task& t : tasks_)
+    if (t.stage == "derive") dirs.push_back(t.dir);  // one per member, in the member's folder
+  const std::string member_prefix = member_folder_prefix(dirs, root);
+
   std::vector<std::thread> workers;
   std::unique_lock<std::mutex> lock(mu);
   for (;;) {
@@ -272,8 +291,10 @@ PipelineResult Pipeline::execute(int jobs, int threads, const std::set<std::stri
           std::unique_lock<std::mutex> ex(exclusive_mu, std::defer_lock);
           if (t.exclusive) ex.lock();
           fs::create_directories(t.dir);
+          const TaskLog task_log(t.dir / (t.stage + ".log"),
+                                 name_lines ? "[" + task_short_name(t.dir, t.stage, root, member_prefix) + "] " : std::string());
           std::vector<std::string> also_wrote;
-          TaskContext ctx{t, threads_per_task, decisions[i].inputs_hash, stop, &also_wrote, {}, {}};
+          TaskContext ctx{t, threads_per_task, decisions[i].inputs_hash, stop, &also_wrote, {}, {}, task_log.stream()};
           {
             std::lock_guard<std::mutex> g(mu);
             for (int d : t.deps) {

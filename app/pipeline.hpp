@@ -21,6 +21,7 @@
 #pragma once
 
 #include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <functional>
 #include <iosfwd>
@@ -49,6 +50,8 @@ struct TaskContext {
   /// (a task that runs after failures reads only what finished).
   std::vector<std::string> upstream_hashes;
   std::vector<bool> upstream_done;
+  /// Where the task prints its progress: its log file and the terminal (task_log.hpp).
+  std::FILE* out = stdout;
 };
 
 struct Task {

@@ -144,9 +144,9 @@ Task derive_task(const Case& c, const StageFolders& folders, const DeriveSources
     write_cost(ctx.task.dir / cost_file, sources.upstream);
     if (ctx.also_wrote)
       for (const auto& f : res.files) ctx.also_wrote->push_back(f.lexically_relative(ctx.task.dir).string());
-    std::printf("derive: %s\n", (ctx.task.dir / "derivatives.csv").c_str());
-    std::fputs(postproc::format_derivatives_text(res.rows).c_str(), stdout);
-    std::fflush(stdout);
+    std::fprintf(ctx.out, "derive: %s\n", (ctx.task.dir / "derivatives.csv").c_str());
+    std::fputs(postproc::format_derivatives_text(res.rows).c_str(), ctx.out);
+    std::fflush(ctx.out);
   };
   return t;
 }
@@ -221,9 +221,9 @@ Task summary_task(const Case& c, const std::filesystem::path& dir, const std::ve
     const auto files = postproc::write_sweep_summary(ctx.task.dir, s, postproc::builtin_references(), png);
     if (ctx.also_wrote)
       for (const auto& f : files) ctx.also_wrote->push_back(f.lexically_relative(ctx.task.dir).string());
-    std::printf("summary: %s (%zu members, %zu files)\n", (ctx.task.dir / "summary.csv").c_str(), members.size(),
+    std::fprintf(ctx.out, "summary: %s (%zu members, %zu files)\n", (ctx.task.dir / "summary.csv").c_str(), members.size(),
                 files.size());
-    std::fflush(stdout);
+    std::fflush(ctx.out);
   };
   return t;
 }

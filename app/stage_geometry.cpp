@@ -29,20 +29,20 @@ Task geometry_task(const Case& c, const StageFolders& folders) {
   const geometry::GeometryConfig config = c.geometry;
   t.action = [config](const TaskContext& ctx) {
     const geometry::GeometryReport r = geometry::build_geometry(config, ctx.task.dir);
-    std::printf("geometry: %s\n", (ctx.task.dir / geometry::json_file).c_str());
-    std::printf("  volume          %.6f D^3 (triangulation %.6f, %+.3f %%)\n", r.volume, r.stl_volume,
+    std::fprintf(ctx.out, "geometry: %s\n", (ctx.task.dir / geometry::json_file).c_str());
+    std::fprintf(ctx.out, "  volume          %.6f D^3 (triangulation %.6f, %+.3f %%)\n", r.volume, r.stl_volume,
                 100 * (r.stl_volume / r.volume - 1));
     for (std::size_t i = 0; i < r.component_area.size(); ++i) {
       const double a = r.component_area[i].second, a_stl = r.component_stl_area[i].second;
-      std::printf("  area %-10s %.6f D^2 (triangulation %+.3f %%)\n", r.component_area[i].first.c_str(), a,
+      std::fprintf(ctx.out, "  area %-10s %.6f D^2 (triangulation %+.3f %%)\n", r.component_area[i].first.c_str(), a,
                   100 * (a_stl / a - 1));
     }
-    std::printf("  surface.stl     %zu triangles, closed, manifold, outward, no self-intersection (CGAL)\n",
+    std::fprintf(ctx.out, "  surface.stl     %zu triangles, closed, manifold, outward, no self-intersection (CGAL)\n",
                 r.n_triangles);
-    std::printf("  wetted area     %.6f D^2, reference area %.6f D^2, reference length 1 D\n",
+    std::fprintf(ctx.out, "  wetted area     %.6f D^2, reference area %.6f D^2, reference length 1 D\n",
                 r.wetted_area, r.reference_area);
-    std::printf("  time            %.2f s\n", r.wall_s);
-    std::fflush(stdout);
+    std::fprintf(ctx.out, "  time            %.2f s\n", r.wall_s);
+    std::fflush(ctx.out);
   };
   return t;
 }

@@ -1,4 +1,5 @@
 // Mesh stage task: geometry.json -> mesh.cgns, mesh_quality.json (and constant/polyMesh).
+#include <sstream>
 #include <omp.h>
 
 #include <algorithm>
@@ -8,6 +9,7 @@
 
 #include "dynstab/load_history.hpp"
 #include "dynstab/mesher.hpp"
+#include "dynstab/polymesh.hpp"
 #include "stages.hpp"
 
 namespace dynstab::app {
@@ -59,9 +61,10 @@ Task mesh_task(const Case& c, const StageFolders& folders) {
   t.dir = folders.mesh;
   t.parameters = c.mesh.canonical();
   t.outputs = {mesh::mesh_file, mesh::quality_file};
-  if (c.mesh.polymesh)
-    for (const char* f : {"points", "faces", "owner", "neighbour", "boundary"})
-      t.outputs.push_back(std::string("constant/polyMesh/") + f);
+  if (c.mesh.polymesh) {
+    for (const char* f : mesh::foam_polymesh_files) t.outputs.push_back(std::string(mesh::foam_polymesh_dir) + "/" + f);
+    for (const char* f : mesh::foam_system_files) t.outputs.push_back(std::string(mesh::foam_system_dir) + "/" + f);
+  }
   const MeshSizeEstimate size = estimate_mesh_size(c);
   t.output_bytes_estimate = size.cgns_bytes + (c.mesh.polymesh ? static_cast<std::uint64_t>(
                                                                      polymesh_bytes_per_cell * static_cast<double>(size.cells))
@@ -71,10 +74,12 @@ Task mesh_task(const Case& c, const StageFolders& folders) {
   t.action = [config, geometry_dir](const TaskContext& ctx) {
     omp_set_num_threads(ctx.threads);
     const mesher::MeshStageReport r = mesher::run_mesh_stage(geometry_dir, config, ctx.task.dir);
-    std::printf("mesh: %s\n", (ctx.task.dir / mesh::mesh_file).c_str());
-    std::fflush(stdout);
-    mesher::print_mesh_report(std::cout, r);
-    std::cout.flush();
+    std::fprintf(ctx.out, "mesh: %s\n", (ctx.task.dir / mesh::mesh_file).c_str());
+    std::fflush(ctx.out);
+    std::ostringstream report;
+    mesher::print_mesh_report(report, r);
+    std::fputs(report.str().c_str(), ctx.out);
+    std::fflush(ctx.out);
   };
   return t;
 }

@@ -12,6 +12,7 @@
 #include "dynstab/motion_run.hpp"
 #include "dynstab/solver/output.hpp"
 #include "dynstab/solver/parallel.hpp"
+#include "dynstab/solver/residual_history.hpp"
 #include "dynstab/solution_series.hpp"
 
 namespace dynstab::app {
@@ -83,12 +84,17 @@ std::uint64_t motion_output_bytes(const Case& c, const motion::MotionConfig& m, 
     frame_times = {0.0};
     rows = std::max(2L, static_cast<long>(std::ceil(roll_deg - 1e-9))) + 1;
   }
+  // The series: the mesh, the reference state, the wall base (as many nodes as faces, near
+  // enough: a closed surface of quadrilaterals has two more) and per frame 7 fields and Cp.
   const MeshSizeEstimate mesh = estimate_mesh_size(c);
-  std::uint64_t bytes = mesh.cgns_bytes + history_bytes(c, rows) + (instance_rows > 0 ? history_bytes(c, instance_rows) : 0);
+  std::uint64_t bytes = mesh.cgns_bytes + solution_metadata_bytes +
+                        motion::SolutionSeries::wall_base_bytes(mesh.wall_faces, mesh.wall_faces) +
+                        history_bytes(c, rows) + (instance_rows > 0 ? history_bytes(c, instance_rows) : 0);
   for (double t : frame_times) {
     motion::Placement at;
     at.R = motion.at(t).R;
-    bytes += motion::SolutionSeries::frame_bytes(mesh.nodes, mesh.cells, 7, m.field_precision, at.is_reference());
+    bytes += motion::SolutionSeries::frame_bytes(mesh.nodes, mesh.cells, 7, m.field_precision, at.is_reference(),
+                                                 mesh.wall_faces, mesh.wall_faces, 1);
   }
   return bytes;
 }
@@ -229,9 +235,9 @@ Task motion_task(const Case& c, const StageFolders& folders, const motion::Motio
     } else {
       stepping = "steady rotating frame";
     }
-    std::printf("motion %s: %s, %s (%d cells, %d threads)\n", name.c_str(), type.c_str(), stepping.c_str(), fv.n_cells,
+    std::fprintf(ctx.out, "motion %s: %s, %s (%d cells, %d threads)\n", name.c_str(), type.c_str(), stepping.c_str(), fv.n_cells,
                 solver::max_threads());
-    std::fflush(stdout);
+    std::fflush(ctx.out);
     const long every = std::max(1L, n_steps / 20);
     const auto t0 = std::chrono::steady_clock::now();
     auto left = [&](double done, double total) {
@@ -242,27 +248,42 @@ Task motion_task(const Case& c, const StageFolders& folders, const motion::Motio
     const auto on_step = [&](const motion::StepRecord& r) {
       if (n_steps == 0 || r.step % every != 0 || r.step == 0) return;
       const auto& k = r.loads->total.coefficients;
-      std::printf("  step %7ld  t %9.4f  alpha %7.3f  phi %8.3f  CN %9.5f  Cm %9.5f  Cl %10.6f", r.step, r.time,
+      std::fprintf(ctx.out, "  step %7ld  t %9.4f  alpha %7.3f  phi %8.3f  CN %9.5f  Cm %9.5f  Cl %10.6f", r.step, r.time,
                   r.attitude->alpha * rad_to_deg, r.attitude->phi * rad_to_deg, k[2], k[4], k[3]);
-      if (r.inner_iterations > 0) std::printf("  inner %2d", r.inner_iterations);
-      std::printf("  (%.0f s left)\n", left(double(r.step - first_step), double(n_steps - first_step)));
-      std::fflush(stdout);
+      if (r.inner_iterations > 0) std::fprintf(ctx.out, "  inner %2d", r.inner_iterations);
+      std::fprintf(ctx.out, "  (%.0f s left)\n", left(double(r.step - first_step), double(n_steps - first_step)));
+      std::fflush(ctx.out);
     };
     int first_iteration = -1;  // > 0 after a resume: the rate counts this process's iterations
+    // The pseudo-time iterations of the time-spectral and rotating-frame solves: the density
+    // residual and the load change (residual_history.hpp).
+    solver::ResidualHistory residuals;
+    const std::filesystem::path residuals_path = ctx.task.dir / solver::residual_history_file;
     const auto on_iteration = [&](const motion::IterationRecord& r) {
       if (first_iteration < 0) {
         first_iteration = r.iteration - 1;
         if (first_iteration > 0)
-          std::printf("motion %s: resumed from its checkpoint at iteration %d\n", name.c_str(), first_iteration);
+          std::fprintf(ctx.out, "motion %s: resumed from its checkpoint at iteration %d\n", name.c_str(), first_iteration);
+        if (first_iteration > 0 && std::filesystem::exists(residuals_path)) {
+          residuals = solver::ResidualHistory::read_csv(residuals_path);
+          residuals.truncate_after(first_iteration);
+        }
       }
+      solver::ResidualRow row;
+      row.iteration = r.iteration;
+      for (std::size_t q = 0; q < r.residual.size(); ++q) row.residual[q] = r.residual[q];
+      row.cfl = r.cfl;
+      if (std::isfinite(r.loads_change)) row.load_change = r.loads_change;
+      residuals.append(row);
+      residuals.write_csv(residuals_path);  // every iteration: a kill loses none before its checkpoint
       if (r.iteration % 10 != 0) return;
       const auto& k = r.coefficients;
       // An upper bound on the time left: the iterations up to max_iterations at the mean
       // rate so far (the solve usually stops earlier, on its criteria).
-      std::printf("  iteration %4d  res %.2e  dC %.1e  CN %9.5f  Cm %9.5f  Cl %10.6f  (at most %.0f s left)\n",
+      std::fprintf(ctx.out, "  iteration %4d  res %.2e  dC %.1e  CN %9.5f  Cm %9.5f  Cl %10.6f  (at most %.0f s left)\n",
                   r.iteration, r.residual_drop, r.loads_change, k[2], k[4], k[3],
                   left(double(r.iteration - first_iteration), double(r.max_iterations - first_iteration)));
-      std::fflush(stdout);
+      std::fflush(ctx.out);
     };
     bool first_record = true;
     long last_step = 0;
@@ -274,7 +295,7 @@ Task motion_task(const Case& c, const StageFolders& folders, const motion::Motio
       if (r.attitude) last_attitude = *r.attitude;
       if (first_record && r.step > 0) {  // a fresh run records step 0 first, a resumed one the step after its checkpoint
         first_step = r.step - 1;
-        std::printf("motion %s: resumed from its checkpoint at step %ld\n", name.c_str(), first_step);
+        std::fprintf(ctx.out, "motion %s: resumed from its checkpoint at step %ld\n", name.c_str(), first_step);
       }
       first_record = false;
       on_step(r);
@@ -329,17 +350,17 @@ Task motion_task(const Case& c, const StageFolders& folders, const motion::Motio
                                       keep_last_finite_state(ctx.task.dir, last_step, last_time, last_attitude),
                                   e.cell, e.density, e.pressure);
     }
-    if (!stats.resume_note.empty()) std::printf("motion %s: %s\n", name.c_str(), stats.resume_note.c_str());
+    if (!stats.resume_note.empty()) std::fprintf(ctx.out, "motion %s: %s\n", name.c_str(), stats.resume_note.c_str());
     if (config.method == implicit::Method::explicit_time || config.method == implicit::Method::dual_time) {
-      std::printf("motion %s: %s (%s, %ld steps, %.1f s, %.3f us per cell and step, largest Courant number %.3f",
+      std::fprintf(ctx.out, "motion %s: %s (%s, %ld steps, %.1f s, %.3f us per cell and step, largest Courant number %.3f",
                   name.c_str(), out.forces_csv.c_str(), method.c_str(), stats.steps, stats.wall_s,
                   1e6 * stats.step_s / (static_cast<double>(std::max(1L, stats.steps)) * fv.n_cells), stats.max_courant);
       if (config.method == implicit::Method::dual_time)
-        std::printf(", %.1f inner iterations per step, %ld steps at the inner limit",
+        std::fprintf(ctx.out, ", %.1f inner iterations per step, %ld steps at the inner limit",
                     double(stats.inner_iterations) / double(std::max(1L, stats.steps)), stats.unconverged_steps);
-      std::printf(")\n");
+      std::fprintf(ctx.out, ")\n");
     } else {
-      std::printf("motion %s: %s (%s, %s after %ld iterations, %.1f s)\n", name.c_str(), out.forces_csv.c_str(),
+      std::fprintf(ctx.out, "motion %s: %s (%s, %s after %ld iterations, %.1f s)\n", name.c_str(), out.forces_csv.c_str(),
                   method.c_str(), stats.converged ? "converged" : "NOT converged (max iterations)", stats.steps,
                   stats.wall_s);
     }
@@ -358,7 +379,11 @@ Task motion_task(const Case& c, const StageFolders& folders, const motion::Motio
     if (config.method == implicit::Method::dual_time)
       reason += ", " + std::to_string(stats.unconverged_steps) + " at the inner iteration limit";
     write_convergence(ctx.task.dir, converged, reason);
-    std::fflush(stdout);
+    if (!residuals.rows.empty()) {
+      residuals.write_csv(residuals_path);
+      record_residual_history(ctx, ctx.task.label);
+    }
+    std::fflush(ctx.out);
   };
   return t;
 }

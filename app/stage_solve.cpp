@@ -6,7 +6,9 @@
 #include "dynstab/atomic_file.hpp"
 #include "dynstab/implicit/steady.hpp"
 #include "dynstab/mesh.hpp"
+#include "dynstab/postproc.hpp"
 #include "dynstab/solver/output.hpp"
+#include "dynstab/solver/residual_history.hpp"
 #include "dynstab/solver/steady.hpp"
 #include "stages.hpp"
 
@@ -37,6 +39,20 @@ bool read_convergence(const std::filesystem::path& dir, std::string* reason) {
   }
 }
 
+void record_residual_history(const TaskContext& ctx, const std::string& title) {
+  const std::filesystem::path residuals = ctx.task.dir / solver::residual_history_file;
+  if (!std::filesystem::exists(residuals)) return;
+  ctx.also_wrote->push_back(solver::residual_history_file);
+  try {
+    // Its stem is the history's own: the plot's data file is residuals.csv itself.
+    for (const auto& f : postproc::plot_convergence(ctx.task.dir / "residuals", residuals, title,
+                                                    postproc::gnuplot_available()))
+      ctx.also_wrote->push_back(f.filename().string());
+  } catch (const std::exception& e) {
+    std::fprintf(ctx.out, "warning: no convergence plot: %s\n", e.what());
+  }
+}
+
 Task steady_task(const Case& c, const StageFolders& folders) {
   if (!c.flow)
     throw InputError(c.file.file() + ": the solve stage needs a [flow] table with at least mach = <M>");
@@ -51,12 +67,12 @@ Task steady_task(const Case& c, const StageFolders& folders) {
   t.parameters = c.flow->nondimensional_canonical() + "\n" + c.solver.canonical() + "\n" + cg_parameter(c);
   t.outputs = {solver::solution_file, loads::history_file, convergence_file};
   // solution.cgns: the mesh, 7 flow fields in field_precision and the 5 of the restart
-  // state in double, and the wall zone (its nodes, quads and 2 fields: ≈ 56 bytes per wall
-  // face); forces.csv counted at max_steps rows, the most it can have.
+  // state in double, the reference state, and the wall zone (its nodes, quads and 2 fields:
+  // ≈ 56 bytes per wall face); forces.csv counted at max_steps rows, the most it can have.
   const MeshSizeEstimate mesh_size = estimate_mesh_size(c);
   const std::uint64_t flow_value =
       c.solver.field_precision == solver::FieldPrecision::real_single ? sizeof(float) : sizeof(double);
-  t.output_bytes_estimate = mesh_size.cgns_bytes +
+  t.output_bytes_estimate = mesh_size.cgns_bytes + solution_metadata_bytes +
                             (7 * flow_value + 5 * sizeof(double)) * static_cast<std::uint64_t>(mesh_size.cells) +
                             56 * static_cast<std::uint64_t>(mesh_size.wall_faces) +
                             history_bytes(c, c.solver.max_steps);
@@ -106,12 +122,13 @@ Task steady_task(const Case& c, const StageFolders& folders) {
                                                       " or iteration " + std::to_string(nk.after)
                                                 : std::string());
     }
-    const solver::SteadyReport r = solver::solve_steady(in, stdout);
-    if (!r.resume_note.empty()) std::printf("steady: %s\n", r.resume_note.c_str());
+    const solver::SteadyReport r = solver::solve_steady(in, ctx.out);
+    if (!r.resume_note.empty()) std::fprintf(ctx.out, "steady: %s\n", r.resume_note.c_str());
     write_convergence(ctx.task.dir, r.converged, r.reason);
-    std::printf("steady: %s (%s%s)\n", (ctx.task.dir / solver::solution_file).c_str(), r.converged ? "" : "NOT converged: ",
+    record_residual_history(ctx, ctx.task.label);
+    std::fprintf(ctx.out, "steady: %s (%s%s)\n", (ctx.task.dir / solver::solution_file).c_str(), r.converged ? "" : "NOT converged: ",
                 r.reason.c_str());
-    std::fflush(stdout);
+    std::fflush(ctx.out);
   };
   return t;
 }

@@ -39,6 +39,10 @@ void write_convergence(const std::filesystem::path& dir, bool converged, const s
 /// Reads `dir`'s convergence.json: false (and the reason) when it says not converged or is
 /// missing or unreadable.
 bool read_convergence(const std::filesystem::path& dir, std::string* reason = nullptr);
+/// The residual history of a solve task (residuals.csv, written by the solve) into its
+/// manifest, with its convergence plot (residuals.gp, and residuals.png when gnuplot is
+/// installed). A plot that fails is said on the task's output, never fails the solve.
+void record_residual_history(const TaskContext& ctx, const std::string& title);
 
 /// "cg_x=<x>": the moment reference in the parameters of the tasks whose loads depend on it.
 std::string cg_parameter(const Case& c);
@@ -63,6 +67,10 @@ struct MeshSizeEstimate {
   std::uint64_t cgns_bytes = 0;  // mesh.cgns: also the first part of every solution file
 };
 MeshSizeEstimate estimate_mesh_size(const Case& c);
+/// Bytes of the CGNS nodes that every solution file carries whatever its mesh, measured on
+/// the level-0 Basic Finner: the ReferenceState and FlowEquationSet of the volume base and
+/// the wall base's ReferenceState (dynstab/solver/cgns_nodes.hpp).
+inline constexpr std::uint64_t solution_metadata_bytes = 57000;
 /// Measured CPU cost per cell of one iteration on one core of the 2-core machine the
 /// benchmarks run on (level-1 Basic Finner, docs/performance.md): what the tasks' CPU bounds
 /// for --dry-run and --max-cpu-hours are made of.

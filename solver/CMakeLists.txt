@@ -11,8 +11,10 @@ add_library(dynstab_solver
   src/loads.cpp
   src/config.cpp
   src/output.cpp
+  src/cgns_nodes.cpp
   src/steady.cpp
-  src/state_file.cpp)
+  src/state_file.cpp
+  src/residual_history.cpp)
 add_library(dynstab::solver ALIAS dynstab_solver)
 target_include_directories(dynstab_solver PUBLIC include)
 target_link_libraries(dynstab_solver

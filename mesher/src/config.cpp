@@ -49,6 +49,10 @@ MeshConfig MeshConfig::from_section(Section s) {
   c.azimuthal_cells = static_cast<int>(s.integer("azimuthal_cells", c.azimuthal_cells, Bounds::closed(8, 4096)));
   c.fin_thickness_cells = static_cast<int>(s.integer("fin_thickness_cells", c.fin_thickness_cells, Bounds::closed(1, 64)));
   c.polymesh = s.boolean("polymesh", c.polymesh);
+  c.polymesh_format = s.choice("polymesh_format", c.polymesh_format,
+                               {{"ascii", mesh::FoamFormat::ascii}, {"binary", mesh::FoamFormat::binary}});
+  if (s.has("polymesh_format") && !c.polymesh)
+    s.fail("polymesh_format", "polymesh = true as well (the format of the OpenFOAM export)");
   s.finish();
   return c;
 }
@@ -119,6 +123,9 @@ std::string MeshConfig::canonical() const {
   put("azimuthal_cells", azimuthal_cells);
   put("fin_thickness_cells", fin_thickness_cells);
   s += std::string("polymesh=") + (polymesh ? "true" : "false") + "\n";
+  // Absent for ASCII, so that older hashes hold.
+  if (polymesh_format != mesh::FoamFormat::ascii)
+    s += "polymesh_format=" + std::string(mesh::foam_format_name(polymesh_format)) + "\n";
   return s;
 }
 

@@ -1,4 +1,4 @@
-// The mesh stage: geometry.json → mesh.cgns, mesh_quality.json (and constant/polyMesh).
+// The mesh stage: geometry.json → mesh.cgns, mesh_quality.json (and the OpenFOAM case).
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -61,7 +61,7 @@ MeshStageReport run_mesh_stage(const std::filesystem::path& geometry_dir, const 
 
   std::filesystem::create_directories(out_dir);
   mesh::write_cgns(out_dir / mesh::mesh_file, b.mesh);
-  if (config.polymesh) mesh::write_polymesh(out_dir / "constant" / "polyMesh", b.mesh);
+  if (config.polymesh) mesh::write_foam_case(out_dir, b.mesh, config.polymesh_format);
 
   json q = json::parse(mesh::quality_json(r.quality));
   json blocks = json::object();
@@ -83,6 +83,7 @@ MeshStageReport run_mesh_stage(const std::filesystem::path& geometry_dir, const 
       const std::size_t end = text.find('\n', a), eq = text.find('=', a);
       const std::string key = text.substr(a, eq - a), value = text.substr(eq + 1, end - eq - 1);
       if (value == "true" || value == "false") parameters[key] = value == "true";
+      else if (key == "polymesh_format") parameters[key] = value;
       else if (key == "level" || key == "azimuthal_cells" || key == "fin_thickness_cells") parameters[key] = std::stoi(value);
       else parameters[key] = std::stod(value);
       a = end + 1;

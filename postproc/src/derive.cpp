@@ -143,8 +143,12 @@ DeriveResult derive(const DeriveInputs& in, const DeriveConfig& config, const fs
       const auto rows = harmonic_rows(info, cm, cn);
       res.rows.insert(res.rows.end(), rows.begin(), rows.end());
       write(folder / (h.name + "_periods.csv"), periods_csv(h.name, cm, cn));
+      // The loop's reference slope: the reference the table gives the Cm_alpha row.
+      const auto cm_alpha = std::find_if(rows.begin(), rows.end(), [](const DerivativeRow& r) {
+        return r.quantity == Quantity::Cm_alpha && r.method == Method::harmonic_lsq;
+      });
       add_files(plot_hysteresis(folder / (h.name + "_hysteresis_Cm"), h.history, "Cm", h.motion, config.harmonic,
-                                config.plots));
+                                config.plots, nearest_reference(*cm_alpha, in.references)));
 
       // CG transfer of the total (one run about the case's CG; transfer.cpp).
       for (auto method : {Method::harmonic_lsq, Method::harmonic_fourier}) {
@@ -156,6 +160,7 @@ DeriveResult derive(const DeriveInputs& in, const DeriveConfig& config, const fs
           res.transferred.push_back(make_row(at, Quantity::Cm_alpha, method, moved.Cm_alpha));
           res.transferred.push_back(make_row(at, Quantity::CN_alpha, method, moved.CN_alpha));
           res.transferred.push_back(make_row(at, Quantity::Cmq_plus_Cmalphadot, method, moved.Cm_damping));
+          res.transferred.push_back(make_row(at, Quantity::CNq_plus_CNalphadot, method, moved.CN_damping));
         }
       }
 
@@ -243,6 +248,7 @@ DeriveResult derive(const DeriveInputs& in, const DeriveConfig& config, const fs
       const auto a1 = roll_average(c.runs[0], "Cl", o);
       const double clp = c.runs.size() >= 2 ? crrm_damping(a1, roll_average(c.runs[1], "Cl", o)) : crrm_damping(a1);
       res.rows.push_back(make_row(info, Quantity::Clp, Method::crrm, clp));
+      add_files(plot_crrm(folder / (c.name + "_Cl"), c.runs, "Cl", o, config.plots));
       const auto families = c.runs[0].families();
       if (config.components && !families.empty()) {
         auto shares = crrm_components(c.runs[0], c.runs.size() >= 2 ? &c.runs[1] : nullptr,
@@ -266,11 +272,14 @@ DeriveResult derive(const DeriveInputs& in, const DeriveConfig& config, const fs
       res.rows.push_back(make_row(info, Quantity::Cm_alpha, Method::cg_transfer, moved.Cm_alpha));
       res.rows.push_back(make_row(info, Quantity::CN_alpha, Method::cg_transfer, moved.CN_alpha));
       res.rows.push_back(make_row(info, Quantity::Cmq_plus_Cmalphadot, Method::cg_transfer, moved.Cm_damping));
+      res.rows.push_back(make_row(info, Quantity::CNq_plus_CNalphadot, Method::cg_transfer, moved.CN_damping));
       return 0;
     });
   }
 
-  // 6. Tables and the Fig. 4.20 plot.
+  // 6. Tables (each row beside its nearest published value) and the Fig. 4.20 plot.
+  add_references(res.rows, in.references);
+  add_references(res.transferred, in.references);
   if (!cg_points.empty()) add_files(plot_vs_cg(folder / "cg_components_damping", Quantity::Cmq_plus_Cmalphadot, cg_points, config.plots));
   if (!res.transferred.empty()) write(folder / "cg_transfer.csv", format_derivatives_csv(res.transferred));
   if (!res.components.empty()) {
@@ -286,15 +295,16 @@ DeriveResult derive(const DeriveInputs& in, const DeriveConfig& config, const fs
 std::string format_derivatives_text(std::span<const DerivativeRow> rows) {
   std::string out;
   char line[256];
-  std::snprintf(line, sizeof line, "%-24s %-17s %14s %6s %7s %6s %9s\n", "quantity", "method", "value", "mach",
-                "alpha", "cg", "wall_s");
+  std::snprintf(line, sizeof line, "%-24s %-17s %14s %-6s %10s %6s %7s %6s %9s\n", "quantity", "method", "value", "unit",
+                "reference", "mach", "alpha", "cg", "wall_s");
   out += line;
   for (const auto& r : rows) {
-    char wall[32] = "-";
+    char wall[32] = "-", reference[32] = "-";
     if (std::isfinite(r.wall_s)) std::snprintf(wall, sizeof wall, "%.1f", r.wall_s);
-    std::snprintf(line, sizeof line, "%-24s %-17s %14.6g %6.3g %7.3g %6.3g %9s\n",
-                  std::string(to_string(r.quantity)).c_str(), std::string(to_string(r.method)).c_str(), r.value, r.mach,
-                  r.alpha_deg, r.cg_xD, wall);
+    if (std::isfinite(r.reference_value)) std::snprintf(reference, sizeof reference, "%.5g", r.reference_value);
+    std::snprintf(line, sizeof line, "%-24s %-17s %14.6g %-6s %10s %6.3g %7.3g %6.3g %9s\n",
+                  std::string(to_string(r.quantity)).c_str(), std::string(to_string(r.method)).c_str(), r.value,
+                  std::string(unit_of(r.quantity)).c_str(), reference, r.mach, r.alpha_deg, r.cg_xD, wall);
     out += line;
   }
   return out;
@@ -304,7 +314,7 @@ std::vector<fs::path> plot_sweep(const fs::path& folder, std::span<const Derivat
                                  std::span<const ReferencePoint> references, bool png) {
   std::vector<fs::path> files;
   for (auto q : {Quantity::CA, Quantity::CN, Quantity::Cm, Quantity::Cm_alpha, Quantity::CN_alpha,
-                 Quantity::Cmq_plus_Cmalphadot, Quantity::Clp}) {
+                 Quantity::Cmq_plus_Cmalphadot, Quantity::CNq_plus_CNalphadot, Quantity::Clp}) {
     if (std::none_of(rows.begin(), rows.end(), [&](const DerivativeRow& r) { return r.quantity == q; })) continue;
     auto f = plot_vs_mach(folder / (std::string(to_string(q)) + "_vs_mach"), rows, q, references, png);
     files.insert(files.end(), f.begin(), f.end());

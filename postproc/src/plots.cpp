@@ -1,5 +1,6 @@
 // Plots: a tidy CSV of the plotted values, a gnuplot script that reads it, and the PNG the
 // script makes (gnuplot from Debian's gnuplot-nox, run in the script's folder).
+#include <fstream>
 #include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -8,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -55,6 +57,20 @@ std::string short_number(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.6g", v);
   return buf;
+}
+
+/// The derivatives a harmonic fit of a coefficient column gives (Eq. 3.8), as titles name
+/// them: "Cm_alpha" and "Cmq + Cm_alphadot" for Cm, the same for CN, and for a
+/// component's column ("fins.Cm") those of its coefficient with the component.
+struct FitNames {
+  std::string static_derivative;
+  std::string damping;
+};
+FitNames fit_names(std::string_view column) {
+  const std::size_t dot = column.rfind('.');
+  const std::string c(dot == std::string_view::npos ? column : column.substr(dot + 1));
+  const std::string of = dot == std::string_view::npos ? "" : " of " + std::string(column.substr(0, dot));
+  return {c + "_alpha" + of, c + "q + " + c + "_alphadot" + of};
 }
 
 /// The first `n` blank-separated words of `s`.
@@ -172,7 +188,8 @@ void run_gnuplot(const fs::path& script) {
 }
 
 std::vector<fs::path> plot_hysteresis(const fs::path& stem, const LoadHistory& history, std::string_view coefficient,
-                                      const HarmonicMotion& motion, const HarmonicOptions& options, bool png) {
+                                      const HarmonicMotion& motion, const HarmonicOptions& options, bool png,
+                                      const ReferencePoint* reference) {
   const HarmonicResult fit = fit_harmonic(history, coefficient, motion, options);
   const auto& t = history.column("time");
   const auto& a = history.column("alpha_deg");
@@ -195,24 +212,50 @@ std::vector<fs::path> plot_hysteresis(const fs::path& stem, const LoadHistory& h
     }
   }
 
-  // 2. One loop per period (paper Figs. 4.6, 4.8).
+  // 2. One loop per period (paper Figs. 4.6, 4.8), the fitted derivatives in the title: the
+  // damping is the loop's opening (A2, Eq. 3.8), the static derivative its slope (A1).
+  const FitNames names = fit_names(coefficient);
+  const std::string per_rad = " [1/rad]: LSQ ";
+  const std::string per_q = " [1/rad of q* = qD/(2V)]: LSQ ";
   std::ostringstream gp;
   gp << preamble(stem, "Hysteresis loops " + std::string(coefficient) + "(alpha), one per period");
-  gp << "set xlabel 'alpha [deg]'\nset ylabel " << gp_string(coefficient) << "\n";
-  gp << "set title " << gp_string(std::string(coefficient) + "(alpha): k = " + detail::format_number(motion.reduced_frequency) +
-                                  ", M = " + detail::format_number(motion.mach) + ", damping LSQ " +
-                                  short_number(fit.all.lsq.damping) + ", Fourier " +
-                                  short_number(fit.all.fourier.damping))
+  gp << "set terminal pngcairo size 960,800 enhanced font ',11'\nset output outfile\n"
+     << "set key below left Left reverse noenhanced\n";
+  gp << "set xlabel 'alpha [deg]'\nset ylabel " << gp_string(std::string(coefficient) + " [1]") << " noenhanced\n";
+  gp << "set title "
+     << gp_string(std::string(coefficient) + "(alpha): k = " + detail::format_number(motion.reduced_frequency) +
+                  ", M = " + detail::format_number(motion.mach) + ", amplitude " +
+                  detail::format_number(motion.amplitude_deg) + " deg")
+     << " . \"\\n\" . "
+     << gp_string(names.damping + per_q + short_number(fit.all.lsq.damping) + ", Fourier " +
+                  short_number(fit.all.fourier.damping))
+     << " . \"\\n\" . "
+     << gp_string(names.static_derivative + per_rad + short_number(fit.all.lsq.static_derivative) + ", Fourier " +
+                  short_number(fit.all.fourier.static_derivative))
      << " noenhanced\n";
+  // The slope lines through the loop's centre (alpha0, A0); the x axis is in degrees.
+  gp << "alpha0 = " << detail::format_number(motion.alpha0_deg) << "\nmean = " << detail::format_number(fit.all.lsq.mean)
+     << "\nfitted_slope(a) = mean + " << detail::format_number(fit.all.lsq.static_derivative) << " * (a - alpha0) * "
+     << detail::format_number(deg) << "\n";
+  if (reference) {
+    gp << "reference_slope(a) = mean + " << detail::format_number(reference->value) << " * (a - alpha0) * "
+       << detail::format_number(deg) << "\n";
+  }
   gp << "plot \\\n";
   const std::string data = gp_string(with_suffix(stem, ".csv").filename().string());
-  for (std::size_t s = 0; s < shown.size(); ++s) {
-    const int j = shown[s];
+  for (const int j : shown) {
     const bool used = j >= used_first && j < used_end;
     gp << "  " << data << " skip 1 using 4:(column(1) == " << j + 1 << " ? column(5) : NaN) with lines lw 2"
        << (used ? "" : " dt 2") << " title " << gp_string("period " + std::to_string(j + 1) + (used ? "" : " (skipped)"))
-       << (s + 1 < shown.size() ? ", \\\n" : "\n");
+       << ", \\\n";
   }
+  gp << "  fitted_slope(x) with lines dt 3 lw 2 lc rgb '#404040' title "
+     << gp_string("fitted " + names.static_derivative + " " + short_number(fit.all.lsq.static_derivative) + " 1/rad (LSQ)");
+  if (reference) {
+    gp << ", \\\n  reference_slope(x) with lines dt 2 lw 2 lc rgb '#b05000' title "
+       << gp_string("reference " + short_number(reference->value) + " 1/rad: " + reference_citation(*reference));
+  }
+  gp << "\n";
   return detail::emit_plot(stem, csv, gp.str(), png);
 }
 
@@ -250,6 +293,77 @@ std::vector<fs::path> plot_cprm(const fs::path& stem, std::span<const LoadHistor
     gp << "  " << data << " skip 1 using 3:(column(1) == " << r + 1 << " ? column(5) : NaN) with lines dt 2 lc " << r + 1
        << " title " << gp_string("tangent, " + q) << (r + 1 < points.size() ? ", \\\n" : "\n");
   }
+  return detail::emit_plot(stem, csv, gp.str(), png);
+}
+
+std::vector<fs::path> plot_crrm(const fs::path& stem, std::span<const LoadHistory> runs, std::string_view coefficient,
+                                const RollOptions& options, bool png) {
+  if (runs.empty()) throw InputError("CRRM plot: no runs");
+  // The averages and Clp as the derivation takes them: Eq. 3.16 from the first two runs,
+  // Eq. 3.17 from one.
+  std::vector<RollAverage> averages;
+  double c_lo = std::numeric_limits<double>::infinity(), c_hi = -c_lo;
+  std::string csv = "run,p_star,phi_deg," + detail::csv_field(coefficient) + ",in_window\n";
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    const RollAverage a = roll_average(runs[r], coefficient, options);
+    averages.push_back(a);
+    const double lo = std::min(a.phi_begin_deg, a.phi_end_deg), hi = std::max(a.phi_begin_deg, a.phi_end_deg);
+    const auto& phi = runs[r].column("phi_deg");
+    const auto& c = runs[r].column(coefficient);
+    for (std::size_t i = 0; i < phi.size(); ++i) {
+      const bool in_window = phi[i] >= lo - 1e-9 && phi[i] <= hi + 1e-9;
+      csv += std::to_string(r + 1) + ',' + detail::format_number(a.p_star) + ',' + detail::format_number(phi[i]) + ',' +
+             detail::format_number(c[i]) + ',' + (in_window ? "1" : "0") + '\n';
+      c_lo = std::min(c_lo, c[i]);
+      c_hi = std::max(c_hi, c[i]);
+    }
+  }
+  const bool two = averages.size() >= 2;
+  const double clp = two ? crrm_damping(averages[0], averages[1]) : crrm_damping(averages[0]);
+  const double c0 = two ? averages[0].mean - clp * averages[0].p_star : 0.0;  // Cl0 = 0 by roll symmetry (Eq. 3.17)
+  double p_lo = 0.0, p_hi = 0.0;
+  for (const auto& a : averages) p_lo = std::min(p_lo, a.p_star), p_hi = std::max(p_hi, a.p_star);
+
+  std::string rates;
+  for (std::size_t r = 0; r < averages.size() && r < 2; ++r) rates += (r ? ", " : "") + short_number(averages[r].p_star);
+  const std::string c(coefficient);
+  std::ostringstream gp;
+  gp << preamble(stem, "Roll damping of a CRRM motion: " + c + "(phi) and its averages against p* (paper Eqs. 3.16, 3.17)");
+  gp << "set terminal pngcairo size 1200,600 enhanced font ',11'\nset output outfile\n"
+     << "set key below left Left reverse noenhanced\n";
+  gp << "$averages << EOD\n";
+  for (std::size_t r = 0; r < averages.size(); ++r)
+    gp << r + 1 << ',' << detail::format_number(averages[r].p_star) << ',' << detail::format_number(averages[r].mean) << '\n';
+  gp << "EOD\n";
+  gp << "set multiplot layout 1,2 title "
+     << gp_string(c + "p = " + short_number(clp) + " [1/rad of p* = pD/(2V)], " +
+                  (two ? "Eq. 3.16 from p* = " : "Eq. 3.17 from p* = ") + rates)
+     << " noenhanced\n";
+  const std::string data = gp_string(with_suffix(stem, ".csv").filename().string());
+  gp << "set title 'each run, and its average over the window' noenhanced\n";
+  // A rotating-frame run is flat: give the axis a height gnuplot's autoscale would not.
+  const double pad = std::max({0.1 * (c_hi - c_lo), 0.02 * std::max(std::abs(c_lo), std::abs(c_hi)), 1e-12});
+  gp << "set yrange [" << detail::format_number(c_lo - pad) << ":" << detail::format_number(c_hi + pad) << "]\n";
+  gp << "set xlabel 'roll angle phi [deg]'\nset ylabel " << gp_string(c + " [1]") << " noenhanced\nplot \\\n";
+  for (std::size_t r = 0; r < averages.size(); ++r) {
+    const std::string run = std::to_string(r + 1);
+    const std::string label = "p* = " + short_number(averages[r].p_star);
+    gp << "  " << data << " skip 1 using 3:(column(1) == " << run << " ? column(4) : NaN) with lines lw 2 lc " << run
+       << " title " << gp_string(label) << ", \\\n";
+    gp << "  " << data << " skip 1 using 3:(column(1) == " << run << " && column(5) == 1 ? "
+       << detail::format_number(averages[r].mean) << " : NaN) with lines dt 2 lw 2 lc " << run << " title "
+       << gp_string("average " + short_number(averages[r].mean) + ", " + label)
+       << (r + 1 < averages.size() ? ", \\\n" : "\n");
+  }
+  gp << "set title " << gp_string("averages against p*: the line " + short_number(c0) + " + " + c + "p p*") << " noenhanced\n";
+  const double margin = 0.15 * (p_hi - p_lo);
+  gp << "set autoscale y\nset xrange [" << detail::format_number(p_lo - margin) << ":" << detail::format_number(p_hi + margin) << "]\n";
+  gp << "set xlabel 'p* = pD/(2V)'\nset ylabel " << gp_string("average " + c + " [1]") << " noenhanced\n";
+  gp << "clp_line(p) = " << detail::format_number(c0) << " + " << detail::format_number(clp) << " * p\n";
+  gp << "plot $averages using 2:3 with points pt 7 ps 1.5 lc rgb '#000000' title 'averages', \\\n"
+     << "  clp_line(x) with lines lw 2 lc rgb '#b05000' title "
+     << gp_string(c + "p " + short_number(clp) + " 1/rad") << "\n";
+  gp << "unset multiplot\n";
   return detail::emit_plot(stem, csv, gp.str(), png);
 }
 
@@ -328,6 +442,52 @@ std::vector<fs::path> plot_vs_cg(const fs::path& stem, Quantity quantity, std::s
   }
   return plot_lines(stem, std::string(to_string(quantity)) + " against the CG station (paper Fig. 4.20)", "cg_xD",
                     std::string(to_string(quantity)), std::move(series), png);
+}
+
+std::vector<fs::path> plot_convergence(const fs::path& stem, const fs::path& residuals_csv, const std::string& title,
+                                       bool png) {
+  std::ifstream in(residuals_csv);
+  if (!in) throw IoError(residuals_csv.string() + ": cannot open");
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string csv = text.str();
+  const std::string expected = "iteration,density,x_momentum,y_momentum,z_momentum,energy,cfl,load_change\n";
+  if (csv.compare(0, expected.size(), expected) != 0)
+    throw IoError(residuals_csv.string() + ": not a residual history (its header is not " + expected + ")");
+  if (std::count(csv.begin(), csv.end(), '\n') < 2) throw InputError(residuals_csv.string() + ": no iteration to plot");
+  // The load change is empty until the convergence window is full: a short run has none,
+  // and gnuplot refuses an axis without any point.
+  bool any_load_change = false;
+  std::istringstream rows(csv);
+  std::string row;
+  std::getline(rows, row);
+  while (!any_load_change && std::getline(rows, row)) {
+    const std::size_t last = row.rfind(',');
+    any_load_change = last != std::string::npos && last + 1 < row.size();
+  }
+  const std::string data = gp_string(with_suffix(stem, ".csv").filename().string());
+  std::ostringstream gp;
+  gp << preamble(stem, "Convergence: residuals per equation and the load change");
+  gp << "set title " << gp_string(title) << " noenhanced\n";
+  gp << "set xlabel 'iteration'\nset ylabel 'L2 residual / largest of the first five iterations'\n";
+  gp << "set logscale y\nset format y '10^{%L}'\nset key below\n";
+  if (any_load_change)
+    gp << "set y2label 'largest load-coefficient change over the window'\nset logscale y2\nset format y2 '10^{%L}'\n"
+          "set ytics nomirror\nset y2tics\n";
+  // Each column's normaliser: its largest value over the first five rows (1 when the
+  // column is empty).
+  const char* names[] = {"density", "x_momentum", "y_momentum", "z_momentum", "energy"};
+  for (int c = 0; c < 5; ++c) {
+    gp << "r" << c << " = 1.0\nstats " << data << " skip 1 every ::0::4 using " << c + 2 << " name 'S" << c
+       << "' nooutput\nif (exists('S" << c << "_max') && S" << c << "_max > 0) r" << c << " = S" << c << "_max\n";
+  }
+  gp << "plot \\\n";
+  for (int c = 0; c < 5; ++c)
+    gp << "  " << data << " skip 1 using 1:(column(" << c + 2 << ")/r" << c << ") with lines lw 2 title '" << names[c]
+       << "'" << (c < 4 || any_load_change ? ", \\\n" : "\n");
+  if (any_load_change)
+    gp << "  " << data << " skip 1 using 1:8 axes x1y2 with lines lw 1 dt 2 lc 'black' title 'load change (right)'\n";
+  return detail::emit_plot(stem, csv, gp.str(), png);
 }
 
 }  // namespace dynstab::postproc

@@ -32,6 +32,7 @@ std::vector<DerivativeRow> harmonic_rows(const RunInfo& run, const HarmonicResul
     rows.push_back(make_row(run, Quantity::Cm_alpha, method, m.static_derivative));
     rows.push_back(make_row(run, Quantity::CN_alpha, method, n.static_derivative));
     rows.push_back(make_row(run, Quantity::Cmq_plus_Cmalphadot, method, m.damping));
+    rows.push_back(make_row(run, Quantity::CNq_plus_CNalphadot, method, n.damping));
   }
   return rows;
 }

@@ -47,6 +47,9 @@ std::string csv_field(std::string_view s);
 /// Shortest round-trip text of a double.
 std::string format_number(double v);
 
+/// The leading number of a reference's α or CG text ("0 (small-yaw)" -> 0); NaN if none.
+double leading_number(const std::string& s);
+
 /// A gnuplot single-quoted string ('it''s').
 std::string gp_string(std::string_view s);
 

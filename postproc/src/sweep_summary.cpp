@@ -21,20 +21,10 @@ namespace {
 using detail::csv_field;
 using detail::gp_string;
 using detail::format_number;
+using detail::leading_number;
 
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 constexpr const char* mesh_key = "mesh.level";
-
-bool is_moment(Quantity q) {
-  return q == Quantity::Cm || q == Quantity::Cm_alpha || q == Quantity::Cmq_plus_Cmalphadot;
-}
-
-/// The leading number of a reference's α text ("0 (small-yaw)" -> 0); NaN if none.
-double leading_number(const std::string& s) {
-  char* end = nullptr;
-  const double v = std::strtod(s.c_str(), &end);
-  return end == s.c_str() ? nan : v;
-}
 
 std::string number_or_empty(double v) { return std::isfinite(v) ? format_number(v) : std::string(); }
 
@@ -83,6 +73,7 @@ std::string quantity_label(Quantity q) {
     case Quantity::CN_alpha: return "CN_alpha [1/rad]";
     case Quantity::Cmq_plus_Cmalphadot: return "Cmq + Cm_alphadot about the CG [1/rad of q* = qD/(2V)]";
     case Quantity::Clp: return "Clp [1/rad of p* = pD/(2V)]";
+    case Quantity::CNq_plus_CNalphadot: return "CNq + CN_alphadot about the CG [1/rad of q* = qD/(2V)]";
   }
   return std::string(to_string(q));
 }
@@ -139,37 +130,6 @@ void add_mesh_error_bars(const SweepSummary& s, std::vector<SummaryRow>& rows) {
 
 }  // namespace
 
-std::string_view unit_of(Quantity quantity) {
-  switch (quantity) {
-    case Quantity::CA:
-    case Quantity::CN:
-    case Quantity::Cm: return "1";
-    default: return "1/rad";
-  }
-}
-
-const ReferencePoint* nearest_reference(const DerivativeRow& row, std::span<const ReferencePoint> references) {
-  const ReferencePoint* best = nullptr;
-  auto rank = [&](const ReferencePoint& r) {
-    // Table IX (one multi-fit per Mach group) before single shots, then the nearest Mach.
-    const bool group = r.table_fig.rfind("Table IX", 0) == 0;
-    return std::make_pair(group ? 0 : 1, std::abs(r.mach - row.mach));
-  };
-  for (const auto& r : references) {
-    if (r.quantity != row.quantity || std::abs(r.mach - row.mach) > 0.1) continue;
-    if (r.quantity_label.find("linear theory") != std::string::npos) continue;
-    const double alpha = leading_number(r.alpha);
-    if (std::isfinite(alpha) && std::abs(alpha - row.alpha_deg) > 0.5) continue;
-    if (!std::isfinite(alpha) && std::abs(row.alpha_deg) > 0.5) continue;
-    if (is_moment(r.quantity)) {
-      const double cg = leading_number(r.cg);
-      if (!std::isfinite(cg) || std::abs(cg - row.cg_xD) > 0.05) continue;
-    }
-    if (!best || rank(r) < rank(*best)) best = &r;
-  }
-  return best;
-}
-
 std::vector<SummaryRow> summary_rows(const SweepSummary& s, std::span<const ReferencePoint> references) {
   // Every (quantity, method) any member has, in first-seen order, for the gaps.
   std::vector<std::pair<Quantity, Method>> seen;
@@ -202,7 +162,7 @@ std::vector<SummaryRow> summary_rows(const SweepSummary& s, std::span<const Refe
       r.unit = std::string(unit_of(d.quantity));
       if (const ReferencePoint* ref = nearest_reference(d, references)) {
         r.reference_value = ref->value;
-        r.reference_source = detail::reference_label(*ref) + ", M " + format_number(ref->mach);
+        r.reference_source = reference_citation(*ref);
         if (ref->value != 0.0) r.difference_pct = 100.0 * (d.value - ref->value) / std::abs(ref->value);
       }
       rows.push_back(std::move(r));
@@ -471,7 +431,7 @@ std::vector<fs::path> plot_quantity(const fs::path& folder, const SweepSummary& 
     std::vector<Point> band;  // free-flight multi-fits, ± the single shots' rms scatter
     for (const auto& r : references) {
       if (r.quantity != q || r.quantity_label.find("linear theory") != std::string::npos) continue;
-      if (is_moment(q) && !(std::abs(leading_number(r.cg) - cg) <= 0.05)) continue;
+      if (depends_on_cg(q) && !(std::abs(leading_number(r.cg) - cg) <= 0.05)) continue;
       const double alpha = leading_number(r.alpha);
       if (std::isfinite(alpha) && std::abs(alpha) > 0.5) continue;
       refs[detail::reference_label(r)].push_back({r.mach, r.value, nan});

@@ -3,6 +3,7 @@
 #include <array>
 #include <charconv>
 #include <cmath>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
@@ -14,7 +15,7 @@
 namespace dynstab::postproc {
 namespace {
 
-constexpr std::array<std::pair<Quantity, std::string_view>, 7> quantity_names = {{
+constexpr std::array<std::pair<Quantity, std::string_view>, 8> quantity_names = {{
     {Quantity::CA, "CA"},
     {Quantity::CN, "CN"},
     {Quantity::Cm, "Cm"},
@@ -22,6 +23,21 @@ constexpr std::array<std::pair<Quantity, std::string_view>, 7> quantity_names = 
     {Quantity::CN_alpha, "CN_alpha"},
     {Quantity::Cmq_plus_Cmalphadot, "Cmq_plus_Cmalphadot"},
     {Quantity::Clp, "Clp"},
+    {Quantity::CNq_plus_CNalphadot, "CNq_plus_CNalphadot"},
+}};
+// Missile DATCOM's output columns (Blake, Missile DATCOM User's Manual, AFRL-VA-WP-TR-1998-3009):
+// body axes about XCG, derivatives per radian with DERIV RAD, rates q LREF/(2V) and
+// p LATREF/(2V). DATCOM prints CMQ and CMAD (CNQ and CNAD) apart; a forced pitch measures
+// their sum (Eq. 3.8).
+constexpr std::array<std::pair<Quantity, std::string_view>, 8> datcom_names = {{
+    {Quantity::CA, "CA"},
+    {Quantity::CN, "CN"},
+    {Quantity::Cm, "CM"},
+    {Quantity::Cm_alpha, "CMA"},
+    {Quantity::CN_alpha, "CNA"},
+    {Quantity::Cmq_plus_Cmalphadot, "CMQ+CMAD"},
+    {Quantity::Clp, "CLLP"},
+    {Quantity::CNq_plus_CNalphadot, "CNQ+CNAD"},
 }};
 constexpr std::array<std::pair<Method, std::string_view>, 6> method_names = {{
     {Method::static_run, "static"},
@@ -42,8 +58,21 @@ std::string choices(const Table& table) {
   return out;
 }
 
-constexpr std::array<std::string_view, 11> table_columns = {
-    "case", "mach", "alpha_deg", "cg_xD", "quantity", "method", "value", "mesh_level", "cells", "wall_s", "converged"};
+// The columns tables have had since the converged mark, then the self-describing ones;
+// a table with only the first (older dynstab, a result store) still reads.
+constexpr std::size_t core_columns = 11;
+constexpr std::array<std::string_view, 15> table_columns = {
+    "case",   "mach",      "alpha_deg", "cg_xD", "quantity",        "method",           "value",      "mesh_level",
+    "cells",  "wall_s",    "converged", "unit",  "reference_value", "reference_source", "datcom_name"};
+
+std::string header_text(std::size_t n_columns) {
+  std::string out;
+  for (std::size_t i = 0; i < n_columns; ++i) {
+    if (i) out += ',';
+    out += table_columns[i];
+  }
+  return out;
+}
 
 bool parse_double(std::string_view s, double& v) {
   const char* e = s.data() + s.size();
@@ -78,6 +107,27 @@ std::string_view to_string(Method method) {
   return "?";
 }
 
+std::string_view unit_of(Quantity quantity) {
+  switch (quantity) {
+    case Quantity::CA:
+    case Quantity::CN:
+    case Quantity::Cm: return "1";
+    default: return "1/rad";
+  }
+}
+
+std::string_view datcom_name(Quantity quantity) {
+  for (const auto& [q, n] : datcom_names) {
+    if (q == quantity) return n;
+  }
+  return "?";
+}
+
+bool depends_on_cg(Quantity q) {
+  return q == Quantity::Cm || q == Quantity::Cm_alpha || q == Quantity::Cmq_plus_Cmalphadot ||
+         q == Quantity::CNq_plus_CNalphadot;
+}
+
 Quantity parse_quantity(std::string_view name) {
   for (const auto& [q, n] : quantity_names) {
     if (n == name) return q;
@@ -93,12 +143,7 @@ Method parse_method(std::string_view name) {
 }
 
 std::string format_derivatives_csv(std::span<const DerivativeRow> rows) {
-  std::string out;
-  for (std::size_t i = 0; i < table_columns.size(); ++i) {
-    if (i) out += ',';
-    out += table_columns[i];
-  }
-  out += '\n';
+  std::string out = header_text(table_columns.size()) + '\n';
   for (const auto& r : rows) {
     out += detail::csv_field(r.case_name) + ',' + detail::format_number(r.mach) + ',' +
            detail::format_number(r.alpha_deg) + ',' + detail::format_number(r.cg_xD) + ',' +
@@ -106,7 +151,9 @@ std::string format_derivatives_csv(std::span<const DerivativeRow> rows) {
            detail::format_number(r.value) + ',' + (r.mesh_level >= 0 ? std::to_string(r.mesh_level) : "") + ',' +
            (r.cells >= 0 ? std::to_string(r.cells) : "") + ',' +
            (std::isfinite(r.wall_s) ? detail::format_number(r.wall_s) : "") + ',' + (r.converged ? "true" : "false") +
-           '\n';
+           ',' + std::string(unit_of(r.quantity)) + ',' +
+           (std::isfinite(r.reference_value) ? detail::format_number(r.reference_value) : "") + ',' +
+           detail::csv_field(r.reference_source) + ',' + std::string(datcom_name(r.quantity)) + '\n';
   }
   return out;
 }
@@ -126,6 +173,12 @@ std::string format_derivatives_json(std::span<const DerivativeRow> rows) {
     j["cells"] = r.cells >= 0 ? nlohmann::ordered_json(r.cells) : nlohmann::ordered_json();
     j["wall_s"] = std::isfinite(r.wall_s) ? nlohmann::ordered_json(r.wall_s) : nlohmann::ordered_json();
     j["converged"] = r.converged;
+    j["unit"] = std::string(unit_of(r.quantity));
+    j["reference_value"] =
+        std::isfinite(r.reference_value) ? nlohmann::ordered_json(r.reference_value) : nlohmann::ordered_json();
+    j["reference_source"] =
+        r.reference_source.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(r.reference_source);
+    j["datcom_name"] = std::string(datcom_name(r.quantity));
     arr.push_back(std::move(j));
   }
   return arr.dump(2) + "\n";
@@ -144,8 +197,11 @@ std::vector<DerivativeRow> parse_derivatives_csv(std::string_view text, const st
   } catch (const std::invalid_argument&) {
     throw fail(1, "unclosed quote");
   }
-  if (header.size() != table_columns.size() || !std::equal(header.begin(), header.end(), table_columns.begin())) {
-    throw fail(1, "header must be case,mach,alpha_deg,cg_xD,quantity,method,value,mesh_level,cells,wall_s,converged");
+  const std::size_t n_columns = header.size();
+  if ((n_columns != core_columns && n_columns != table_columns.size()) ||
+      !std::equal(header.begin(), header.end(), table_columns.begin())) {
+    throw fail(1, "header must be " + header_text(table_columns.size()) + " (or its first " +
+                      std::to_string(core_columns) + " columns)");
   }
   std::vector<DerivativeRow> rows;
   for (std::size_t l = 1; l < lines.size(); ++l) {
@@ -157,8 +213,8 @@ std::vector<DerivativeRow> parse_derivatives_csv(std::string_view text, const st
     } catch (const std::invalid_argument&) {
       throw fail(line_no, "unclosed quote");
     }
-    if (f.size() != table_columns.size()) {
-      throw fail(line_no, "has " + std::to_string(f.size()) + " fields, expected " + std::to_string(table_columns.size()));
+    if (f.size() != n_columns) {
+      throw fail(line_no, "has " + std::to_string(f.size()) + " fields, expected " + std::to_string(n_columns));
     }
     DerivativeRow r;
     r.case_name = f[0];
@@ -190,6 +246,11 @@ std::vector<DerivativeRow> parse_derivatives_csv(std::string_view text, const st
     if (!f[9].empty()) number(9, r.wall_s);
     if (f[10] != "true" && f[10] != "false") throw fail(line_no, "column 11 (converged): '" + f[10] + "' is not true or false");
     r.converged = f[10] == "true";
+    // unit and datcom_name follow from the quantity; the reference is what the table says.
+    if (n_columns > core_columns) {
+      if (!f[12].empty()) number(12, r.reference_value);
+      r.reference_source = f[13];
+    }
     rows.push_back(std::move(r));
   }
   return rows;
@@ -268,6 +329,40 @@ std::vector<ReferencePoint> builtin_references() {
     out.insert(out.end(), part.begin(), part.end());
   }
   return out;
+}
+
+const ReferencePoint* nearest_reference(const DerivativeRow& row, std::span<const ReferencePoint> references) {
+  const ReferencePoint* best = nullptr;
+  auto rank = [&](const ReferencePoint& r) {
+    // Table IX (one multi-fit per Mach group) before single shots, then the nearest Mach.
+    const bool group = r.table_fig.rfind("Table IX", 0) == 0;
+    return std::make_pair(group ? 0 : 1, std::abs(r.mach - row.mach));
+  };
+  for (const auto& r : references) {
+    if (r.quantity != row.quantity || std::abs(r.mach - row.mach) > 0.1) continue;
+    if (r.quantity_label.find("linear theory") != std::string::npos) continue;
+    const double alpha = detail::leading_number(r.alpha);
+    if (std::isfinite(alpha) && std::abs(alpha - row.alpha_deg) > 0.5) continue;
+    if (!std::isfinite(alpha) && std::abs(row.alpha_deg) > 0.5) continue;
+    if (depends_on_cg(r.quantity)) {
+      const double cg = detail::leading_number(r.cg);
+      if (!std::isfinite(cg) || std::abs(cg - row.cg_xD) > 0.05) continue;
+    }
+    if (!best || rank(r) < rank(*best)) best = &r;
+  }
+  return best;
+}
+
+std::string reference_citation(const ReferencePoint& reference) {
+  return detail::reference_label(reference) + ", M " + detail::format_number(reference.mach);
+}
+
+void add_references(std::span<DerivativeRow> rows, std::span<const ReferencePoint> references) {
+  for (auto& row : rows) {
+    const ReferencePoint* ref = nearest_reference(row, references);
+    row.reference_value = ref ? ref->value : std::numeric_limits<double>::quiet_NaN();
+    row.reference_source = ref ? reference_citation(*ref) : std::string();
+  }
 }
 
 std::vector<ReferencePoint> read_references(const std::filesystem::path& folder) {

@@ -26,37 +26,6 @@ std::string fmt(double v) {
   return b;
 }
 
-void write_fields(const Cgns& f, int base, int zone, const char* sol_name, const std::vector<CellField>& fields,
-                  bool dimensional, FieldPrecision precision = FieldPrecision::real_double) {
-  int sol = 0;
-  f.check(cg_sol_write(f.fn(), base, zone, sol_name, CGNS_ENUMV(CellCenter), &sol), std::string("write ") + sol_name);
-  f.check(cg_goto(f.fn(), base, "Zone_t", zone, "FlowSolution_t", sol, "end"), std::string("go to ") + sol_name);
-  if (dimensional) {
-    f.check(cg_dataclass_write(::CGNS_ENUMV(Dimensional)), "write DataClass");
-    f.check(cg_units_write(CGNS_ENUMV(Kilogram), CGNS_ENUMV(Meter), CGNS_ENUMV(Second), CGNS_ENUMV(Kelvin),
-                           CGNS_ENUMV(Radian)),
-            "write DimensionalUnits");
-  } else {
-    f.check(cg_dataclass_write(CGNS_ENUMV(NormalizedByUnknownDimensional)), "write DataClass");
-  }
-  const bool single = precision == FieldPrecision::real_single;
-  std::vector<float> rounded;
-  for (const CellField& c : fields) {
-    int fi = 0;
-    if (single) rounded.assign(c.values.begin(), c.values.end());
-    f.check(cg_field_write(f.fn(), base, zone, sol, single ? CGNS_ENUMV(RealSingle) : CGNS_ENUMV(RealDouble),
-                           c.name.c_str(), single ? static_cast<const void*>(rounded.data()) : c.values.data(), &fi),
-            "write field " + c.name);
-    f.check(cg_goto(f.fn(), base, "Zone_t", zone, "FlowSolution_t", sol, "DataArray_t", fi, "end"),
-            "go to field " + c.name);
-    if (c.dimensional) {
-      f.check(cg_exponents_write(CGNS_ENUMV(RealSingle), c.exponents.data()), "write exponents of " + c.name);
-    } else {
-      f.check(cg_dataclass_write(CGNS_ENUMV(NondimensionalParameter)), "write DataClass of " + c.name);
-    }
-  }
-}
-
 }  // namespace
 
 std::vector<CellField> flow_fields(const FvMesh& m, const State& u, const FreeStream& fs, const Dimensional& dim,
@@ -102,7 +71,7 @@ std::vector<double> wall_pressure_coefficient(const FvMesh& m, const State& u, c
 
 void write_solution(const fs::path& path, const mesh::UnstructuredMesh& mesh, const FvMesh& fv, const State& u,
                     const FreeStream& free_stream, const Dimensional& dim, const RigidFrame& frame,
-                    const SolutionInfo& info, FieldPrecision flow_precision) {
+                    const SolutionInfo& info, FieldPrecision flow_precision, const ResidualHistory* convergence) {
   if (mesh.n_cells() != fv.n_cells || mesh.patches.size() != fv.patches.size())
     throw IoError(path.string() + ": the mesh given is not the one the solver mesh was built from");
   AtomicOutput out(path);
@@ -114,7 +83,8 @@ void write_solution(const fs::path& path, const mesh::UnstructuredMesh& mesh, co
     const int zone = f.zone(base, mesh::cgns_zone_name, size);
 
     // 1. Flow solution (dimensional) and the restart state (non-dimensional, mesh order).
-    write_fields(f, base, zone, flow_solution_name, flow_fields(fv, u, free_stream, dim, frame), true, flow_precision);
+    write_cell_fields(f, base, zone, flow_solution_name, flow_fields(fv, u, free_stream, dim, frame), true,
+                      flow_precision);
     std::vector<CellField> cons(5);
     const char* names[5] = {"Density", "MomentumX", "MomentumY", "MomentumZ", "EnergyStagnationDensity"};
     const std::array<float, 5> ex[5] = {{1, -3, 0, 0, 0}, {1, -2, -1, 0, 0}, {1, -2, -1, 0, 0}, {1, -2, -1, 0, 0},
@@ -128,85 +98,34 @@ void write_solution(const fs::path& path, const mesh::UnstructuredMesh& mesh, co
       for (index_t c = 0; c < fv.n_cells; ++c)
         dst[static_cast<std::size_t>(fv.cell_from_mesh[static_cast<std::size_t>(c)])] = src[static_cast<std::size_t>(c)];
     }
-    write_fields(f, base, zone, restart_solution_name, cons, false);
+    write_cell_fields(f, base, zone, restart_solution_name, cons, false);
     f.check(cg_goto(f.fn(), base, "end"), "go to base");
     const std::string text = "step=" + std::to_string(info.step) + " time=" + fmt(info.time) + " mach=" +
                              fmt(info.mach) + " alpha_deg=" + fmt(info.alpha_deg) + " phi_deg=" +
                              fmt(info.phi_deg) + " gamma=" + fmt(info.gamma);
     f.check(cg_descriptor_write(descriptor_name, text.c_str()), "write descriptor");
 
-    // 2. The wall surface with Cp, as a 2-D base: one section per wall patch (quads, then
-    //    triangles as <family>_TRI_3), nodes renumbered.
-    const std::vector<double> cp_faces = wall_pressure_coefficient(fv, u, free_stream);
-    std::vector<index_t> node_map(static_cast<std::size_t>(mesh.n_nodes()), -1);
-    std::vector<double> wx, wy, wz;
-    struct Sec {
-      std::string name;
-      bool quad;
-      std::vector<cgsize_t> conn;
-    };
-    std::vector<Sec> secs;
-    std::vector<double> cp, pressure;
-    std::size_t k_face = 0;
-    for (const mesh::Patch& p : mesh.patches) {
-      if (p.kind != mesh::PatchKind::wall) continue;
-      const std::size_t first = k_face;
-      for (int npe : {4, 3}) {
-        Sec s{npe == 4 ? p.family : p.family + "_TRI_3", npe == 4, {}};
-        for (index_t k = 0; k < p.n_faces(); ++k) {
-          const index_t b = p.face_offsets[static_cast<std::size_t>(k)], e = p.face_offsets[static_cast<std::size_t>(k) + 1];
-          if (e - b != npe) continue;
-          for (index_t j = b; j < e; ++j) {
-            const index_t nd = p.face_nodes[static_cast<std::size_t>(j)];
-            index_t& w = node_map[static_cast<std::size_t>(nd)];
-            if (w < 0) {
-              w = static_cast<index_t>(wx.size());
-              wx.push_back(mesh.x[static_cast<std::size_t>(nd)]);
-              wy.push_back(mesh.y[static_cast<std::size_t>(nd)]);
-              wz.push_back(mesh.z[static_cast<std::size_t>(nd)]);
-            }
-            s.conn.push_back(w + 1);
-          }
-          const double c = cp_faces[first + static_cast<std::size_t>(k)];
-          cp.push_back(c);
-          pressure.push_back((c * free_stream.dynamic_pressure() + free_stream.pressure()) * dim.pressure_scale());
-        }
-        if (!s.conn.empty()) secs.push_back(std::move(s));
-      }
-      k_face += static_cast<std::size_t>(p.n_faces());
-    }
-    if (!cp.empty()) {
-      int wb = 0, wzone = 0, idx = 0;
-      f.check(cg_base_write(f.fn(), wall_base_name, 2, 3, &wb), "write wall base");
-      cgsize_t wsize[3] = {static_cast<cgsize_t>(wx.size()), static_cast<cgsize_t>(cp.size()), 0};
-      f.check(cg_zone_write(f.fn(), wb, wall_zone_name, wsize, CGNS_ENUMV(Unstructured), &wzone), "write wall zone");
-      f.check(cg_goto(f.fn(), wb, "end"), "go to wall base");
-      f.check(cg_dataclass_write(CGNS_ENUMV(NormalizedByUnknownDimensional)), "write wall DataClass");
-      const float length[5] = {0, 1, 0, 0, 0};  // lengths in D
-      const std::pair<const char*, const std::vector<double>*> wcoords[3] = {
-          {"CoordinateX", &wx}, {"CoordinateY", &wy}, {"CoordinateZ", &wz}};
-      for (const auto& [name, values] : wcoords) {
-        f.check(cg_coord_write(f.fn(), wb, wzone, CGNS_ENUMV(RealDouble), name, values->data(), &idx),
-                std::string("write wall ") + name);
-        f.check(cg_goto(f.fn(), wb, "Zone_t", wzone, "GridCoordinates", 0, name, 0, "end"), "go to wall coordinate");
-        f.check(cg_exponents_write(CGNS_ENUMV(RealSingle), length), "write wall coordinate exponents");
-      }
-      cgsize_t next = 1;
-      for (const Sec& s : secs) {
-        const cgsize_t n_el = static_cast<cgsize_t>(s.conn.size() / (s.quad ? 4 : 3));
-        f.check(cg_section_write(f.fn(), wb, wzone, s.name.c_str(), s.quad ? CGNS_ENUMV(QUAD_4) : CGNS_ENUMV(TRI_3),
-                                 next, next + n_el - 1, 0, s.conn.data(), &idx),
-                "write wall section " + s.name);
-        next += n_el;
-      }
+    // 2. What the fields refer to (velocity in body axes, SI) and how the solve converged.
+    const FlowReference reference = FlowReference::in_body_axes(free_stream, dim, frame.R);
+    write_reference_state(f, base, reference);
+    write_flow_equation_set(f, base, reference);
+    if (convergence) write_convergence_history(f, base, *convergence);
+
+    // 3. The wall surface with Cp and p, as a 2-D base.
+    const WallSurface wall = wall_surface(mesh);
+    if (wall.n_elements() > 0) {
+      const int wall_base = write_wall_base(f, wall_base_name, wall_zone_name, wall, mesh);
+      write_reference_state(f, wall_base, reference);
       std::vector<CellField> wf(2);
-      wf[0].name = "CoefPressure";
-      wf[0].values = cp;
+      wf[0].name = pressure_coefficient_name;
+      wf[0].values = wall.in_element_order(wall_pressure_coefficient(fv, u, free_stream));
       wf[0].dimensional = false;
       wf[1].name = "Pressure";
-      wf[1].values = pressure;
+      wf[1].values.reserve(wf[0].values.size());
+      for (const double c : wf[0].values)
+        wf[1].values.push_back((c * free_stream.dynamic_pressure() + free_stream.pressure()) * dim.pressure_scale());
       wf[1].exponents = {1, -1, -2, 0, 0};
-      write_fields(f, wb, wzone, flow_solution_name, wf, true);
+      write_cell_fields(f, wall_base, 1, flow_solution_name, wf, true);
     }
     f.close();
   }

@@ -76,6 +76,7 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
   const std::filesystem::path sol_path = in.out_dir / solution_file;
   const std::filesystem::path csv_path = in.out_dir / loads::history_file;
   const std::filesystem::path checkpoint_path = in.out_dir / steady_checkpoint_file;
+  const std::filesystem::path residuals_path = in.out_dir / residual_history_file;
   const bool checkpoints = !in.checkpoint_tag.empty();
   const bool use_update = cfg.steady_method == SteadyMethod::implicit;
   if (use_update && !in.update)
@@ -92,6 +93,15 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
   State u;
   State u_frozen;       // the state the limiter was frozen at (its ψ are recorded there)
   double r0 = 0.0;      // the density residual the drop is measured from
+  ResidualHistory residuals;
+  // A continued run keeps the rows before its first step (the step it continues from is
+  // evaluated again, and recorded again, by the loop).
+  auto read_residuals = [&]() {
+    std::error_code ec;
+    if (!std::filesystem::exists(residuals_path, ec)) return;
+    residuals = ResidualHistory::read_csv(residuals_path);
+    residuals.truncate_after(info.step - 1);
+  };
   long first_step = 0;  // the step the run started from (the loads window counts from it)
   LoadHistory history = LoadHistory::for_mesh(fv);
   auto read_history = [&]() {
@@ -150,6 +160,7 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
     }
     if (use_update && in.update.restore) in.update.restore(*resume);
     rep.resumed_from_step = info.step;
+    read_residuals();
     if (log) std::fprintf(log, "solve: resumed from its checkpoint %s at step %ld\n", checkpoint_path.c_str(), info.step);
   } else if (cfg.restart) {
     SolutionInfo saved;
@@ -158,6 +169,7 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
     info.time = saved.time;
     first_step = info.step;
     read_history();
+    read_residuals();
     if (log) std::fprintf(log, "solve: restart from %s at step %ld\n", sol_path.c_str(), info.step);
   } else {
     u = uniform_state(fv.n_cells, fs.inertial(), fs.gas);
@@ -170,12 +182,14 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
   std::vector<double> dt_local;
   const RhsFunction rhs = [&](const State& s, double, State& d) { residual.evaluate(s, frame, d); };
   auto save = [&]() {
-    write_solution(sol_path, *in.mesh, fv, u, fs, dim, frame, info, in.solver.field_precision);
+    write_solution(sol_path, *in.mesh, fv, u, fs, dim, frame, info, in.solver.field_precision, &residuals);
     history.write(csv_path);
+    residuals.write_csv(residuals_path);
   };
   auto last_checkpoint = Clock::now();
-  auto save_checkpoint = [&]() {  // the history first: a checkpoint never outruns it
+  auto save_checkpoint = [&]() {  // the histories first: a checkpoint never outruns them
     history.write(csv_path);
+    residuals.write_csv(residuals_path);
     const bool frozen = residual.limiter_frozen() && !residual.limiter_recording();
     SteadyUpdate::Fields fields{{"fingerprint", fingerprint},
                                 {"step", std::to_string(info.step)},
@@ -228,8 +242,10 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
                        std::to_string(info.step) + ") is saved in " + sol_path.string() +
                        " (set [solver] restart = true to continue from it, e.g. with a smaller cfl)");
     }
-    const double rn = residual_norms(dudt)[0];
+    const std::array<double, 5> norms = residual_norms(dudt);
+    const double rn = norms[0];
     if (r0 == 0.0) r0 = rn > 0.0 ? rn : 1.0;
+
     rep.residual_ratio = rn / r0;
     const auto& rows = history.rows();
     rep.load_change = 0.0;
@@ -245,6 +261,14 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
         rep.load_change = std::max(rep.load_change, hi - lo);
       }
     }
+    ResidualRow row;
+    row.iteration = info.step;
+    for (std::size_t k = 0; k < norms.size(); ++k) row.residual[k] = norms[k];
+    if (!use_update) row.cfl = cfg.cfl;
+    else if (in.update.cfl) row.cfl = in.update.cfl();
+    if (full_window) row.load_change = rep.load_change;
+    residuals.append(row);
+
     // Converged when every criterion that is on holds: the residual has fallen enough and
     // the loads have stopped moving.
     const bool residual_ok = cfg.residual_drop <= 0.0 || rep.residual_ratio <= cfg.residual_drop;

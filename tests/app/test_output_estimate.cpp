@@ -79,8 +79,10 @@ roll_angle_deg = 2.0
 }
 
 // The default case stays well inside a disk's budget, and its estimates say so before it
-// runs. References: the files of `dynstab run cases/quickstart.toml -j 2` with this
-// version (level 1, 341 856 cells), in bytes.
+// runs. References: the files of `dynstab run cases/quickstart.toml -j 2` (level 1, 341 856
+// cells), in bytes; the motions' files and the steady solution.cgns (58 342 bytes more since
+// its reference state) measured with this version, on the same case with fewer iterations:
+// their sizes do not depend on the iteration count.
 TEST(OutputEstimate, TheQuickstartCaseEstimatesItsLevel1FilesAndStaysUnder200MB) {
   const Case c = load_case(fs::path(DYNSTAB_SOURCE_DIR) / "cases" / "quickstart.toml",
                            fs::path(DYNSTAB_BINARY_DIR) / "tests_out" / "app" / "OutputEstimateQuickstart");
@@ -89,9 +91,9 @@ TEST(OutputEstimate, TheQuickstartCaseEstimatesItsLevel1FilesAndStaysUnder200MB)
       // label: bytes written, tolerance
       {"geometry", {14702421, 0.01}},
       {"mesh (level 1)", {19825600, 0.01}},
-      {"steady (M 1.89, alpha 0, phi 0)", {43900664, 0.03}},  // forces.csv counted at max_steps rows
-      {"motion harmonic_pitch", {84785837, 0.01}},
-      {"motion crrm", {29488587, 0.01}},
+      {"steady (M 1.89, alpha 0, phi 0)", {43959006, 0.03}},  // forces.csv counted at max_steps rows
+      {"motion harmonic_pitch", {86064988, 0.01}},
+      {"motion crrm", {30048184, 0.01}},
   };
   std::uint64_t total = 0;
   for (const Task& t : p.tasks()) {

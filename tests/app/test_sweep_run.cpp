@@ -126,6 +126,24 @@ TEST(SweepRun, WritesTheSummaryOfItsMembersAndTakesThemFromTheStoreOnAFreshFolde
     EXPECT_TRUE(is_png(runs / "summary_Cmq_plus_Cmalphadot.png"));
     EXPECT_TRUE(is_png(runs / "summary_Clp.png"));
   }
+  // Every solve's residual history, its plot and its log; under -j 2 each progress line of
+  // a solve names its task.
+  for (const std::string member : {"small_sweep-mach1.5", "small_sweep-mach2.5"}) {
+    for (const std::string solve : {"steady", "motion_harmonic_pitch", "motion_crrm"}) {
+      const fs::path folder = runs / member / solve;
+      const auto rows = lines_of(read_file(folder / "residuals.csv"));
+      ASSERT_GE(rows.size(), 2u) << folder;
+      EXPECT_EQ(rows[0], "iteration,density,x_momentum,y_momentum,z_momentum,energy,cfl,load_change");
+      if (pp::gnuplot_available()) EXPECT_TRUE(is_png(folder / "residuals.png")) << folder;
+      const std::string stage = solve == "steady" ? "steady" : "motion";
+      EXPECT_FALSE(read_file(folder / (stage + ".log")).empty()) << folder;
+      const std::string tag = "[" + member.substr(std::string("small_sweep-").size()) + "/" + solve + "] ";
+      EXPECT_NE(log.find(tag), std::string::npos) << tag;
+    }
+  }
+  for (const auto& line : lines_of(log))
+    if (line.find("  iteration ") != std::string::npos || line.find("  step ") != std::string::npos)
+      EXPECT_EQ(line.rfind("[mach", 0), 0u) << "a progress line without its task: " << line;
   // The store holds each member's small results and nothing large.
   for (const std::string member : {"small_sweep-mach1.5", "small_sweep-mach2.5"}) {
     EXPECT_TRUE(fs::exists(dir / "store" / member / "derivatives.csv"));

@@ -27,9 +27,9 @@ int main(int argc, char** argv) {
   lap("make mesh");
   const MeshFaces faces = build_faces(mesh);
   lap("build_faces");
-  const MeshGeometry geometry = compute_geometry(mesh, faces);
+  const MeshGeometry geometry = compute_geometry(mesh, faces);  // the solver's metrics
   lap("compute_geometry");
-  const MeshQuality q = compute_quality(mesh, faces, geometry);
+  const MeshQuality q = compute_quality(mesh, faces);
   lap("compute_quality");
   check_cells(mesh, q);
   print_quality(std::cout, q);

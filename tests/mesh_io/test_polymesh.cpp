@@ -1,5 +1,6 @@
 // OpenFOAM polyMesh export: the files are read back by an independent little parser and
-// checked for consistent counts, OpenFOAM's ordering rules and closed, positive cells.
+// checked for consistent counts, OpenFOAM's ordering rules and closed, positive cells; the
+// binary files against OpenFOAM's own conversion; the case against checkMesh.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -9,7 +10,9 @@
 
 #include "dynstab/atomic_file.hpp"
 #include "dynstab/mesh_metrics.hpp"
+#include "dynstab/mesh_quality.hpp"
 #include "dynstab/polymesh.hpp"
+#include "checkmesh.hpp"
 #include "test_meshes.hpp"
 #include "test_support.hpp"
 
@@ -36,6 +39,13 @@ std::string header_entry(const fs::path& file, const std::string& key) {
   if (k == std::string::npos) return {};
   const auto b = s.find_first_not_of(' ', k + 4 + key.size());
   return s.substr(b, s.find(';', b) - b);
+}
+
+// The whole header line of `key` (its value may hold ';', as arch does).
+std::string header_line(const fs::path& file, const std::string& key) {
+  const std::string s = read_file(file);
+  const auto k = s.find("    " + key + " ");
+  return k == std::string::npos ? std::string{} : s.substr(k, s.find('\n', k) - k);
 }
 
 // "N ( a b c ... )" with the brackets of faces and points read as separators.
@@ -200,36 +210,114 @@ TEST(PolyMesh, RewritingReplacesTheFolderAndLeavesNoTemporaries) {
   EXPECT_EQ(n_entries, 1);
 }
 
-// checkMesh from Debian's openfoam package, where it is installed (not a dependency).
-TEST(PolyMesh, OpenFoamCheckMeshAcceptsTheExport) {
-  const char* bashrc_glob = "/usr/share/openfoam/etc/bashrc";
-  if (!fs::exists(bashrc_glob)) GTEST_SKIP() << "OpenFOAM (Debian openfoam) not installed";
-  const auto root = test::scratch_dir();
-  write_polymesh(root / "constant" / "polyMesh", test::ring_mesh(12, 3, 4, 1.0, 2.0, true));
-  fs::create_directories(root / "system");
-  {
-    std::ofstream os(root / "system" / "controlDict");
-    os << "FoamFile { version 2.0; format ascii; class dictionary; object controlDict; }\n"
-          "application none; startFrom startTime; startTime 0; stopAt endTime; endTime 1;\n"
-          "deltaT 1; writeControl timeStep; writeInterval 1;\n";
+// The lists of an OpenFOAM binary file after its header: each one's raw entries (n × bytes).
+std::vector<std::string> binary_lists(const fs::path& file, std::size_t entry_bytes) {
+  const std::string s = read_file(file);
+  std::size_t at = s.find("//", s.find('}', s.find("FoamFile")));
+  at = s.find('\n', at);
+  std::vector<std::string> lists;
+  while (true) {
+    at = s.find_first_not_of(" \n", at);
+    if (at == std::string::npos || s[at] < '0' || s[at] > '9') break;
+    std::size_t len = 0;
+    const std::size_t n = std::stoul(s.substr(at), &len);
+    at = s.find_first_not_of(" \n", at + len);
+    if (n == 0) {
+      lists.emplace_back();
+      continue;
+    }
+    EXPECT_EQ(s.at(at), '(') << file;
+    lists.push_back(s.substr(at + 1, n * entry_bytes));
+    at += 1 + n * entry_bytes;
+    EXPECT_EQ(s.at(at), ')') << file;
+    ++at;
   }
-  // checkMesh (OpenFOAM v1912) reads both dictionaries even though it solves nothing.
-  {
-    std::ofstream os(root / "system" / "fvSchemes");
-    os << "FoamFile { version 2.0; format ascii; class dictionary; object fvSchemes; }\n"
-          "ddtSchemes { default Euler; } gradSchemes { default Gauss linear; }\n"
-          "divSchemes { default none; } laplacianSchemes { default Gauss linear corrected; }\n"
-          "interpolationSchemes { default linear; } snGradSchemes { default corrected; }\n";
-  }
-  {
-    std::ofstream os(root / "system" / "fvSolution");
-    os << "FoamFile { version 2.0; format ascii; class dictionary; object fvSolution; }\n";
-  }
-  const auto r = test::run_command("bash -c 'export WM_PROJECT_DIR=/usr/share/openfoam; . " +
-                                   std::string(bashrc_glob) + " >/dev/null 2>&1; checkMesh -case " +
-                                   root.string() + "'");
-  EXPECT_NE(r.output.find("Mesh OK."), std::string::npos) << r.output;
+  return lists;
 }
+
+// The words and numbers of a text file after its header, comments and layout dropped.
+std::vector<std::string> tokens_of(const fs::path& file) {
+  std::string t = body_of(file);
+  for (char& c : t)
+    if (c == '(' || c == ')' || c == '{' || c == '}' || c == ';') c = ' ';
+  std::istringstream is(t);
+  std::vector<std::string> v;
+  for (std::string w; is >> w;) v.push_back(w);
+  return v;
+}
+
+std::string openfoam_env() { return "env WM_PROJECT_DIR=/usr/share/openfoam "; }
+
+// OpenFOAM's own binary writer as the reference: foamFormatConvert rewrites the ASCII export
+// in the format of the case's controlDict (binary: write_foam_system's), and the result must
+// be the binary export, list by list and byte by byte. The ring has prisms (triangles among
+// the faces); the single cube has no internal face (an empty neighbour list: its size alone).
+TEST(PolyMesh, BinaryExportIsWhatOpenFoamWritesFromTheAsciiOne) {
+  ASSERT_TRUE(test::have_program("foamFormatConvert")) << "install Debian's openfoam package";
+  const auto root = test::scratch_dir();
+  const std::pair<const char*, UnstructuredMesh> meshes[] = {
+      {"ring", test::ring_mesh(12, 3, 4, 1.0, 2.0, true)}, {"cube", test::box_mesh(1, 1, 1)}};
+  for (const auto& [mesh_name, m] : meshes) {
+    SCOPED_TRACE(mesh_name);
+    const fs::path converted = root / mesh_name / "converted", binary = root / mesh_name / "binary";
+    write_foam_case(converted, m, FoamFormat::binary);
+    write_polymesh(converted / foam_polymesh_dir, m, FoamFormat::ascii);
+    EXPECT_EQ(header_entry(converted / foam_polymesh_dir / "owner", "format"), "ascii");
+    const auto r = test::run_command(openfoam_env() + "foamFormatConvert -constant -case " + converted.string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    write_foam_case(binary, m, FoamFormat::binary);
+    const std::pair<const char*, std::size_t> lists[] = {
+        {"points", 3 * sizeof(double)}, {"faces", sizeof(index_t)}, {"owner", sizeof(index_t)},
+        {"neighbour", sizeof(index_t)}};
+    for (const auto& [name, entry_bytes] : lists) {
+      const fs::path ours = binary / foam_polymesh_dir / name, theirs = converted / foam_polymesh_dir / name;
+      for (const char* key : {"format", "class", "arch", "note"})
+        EXPECT_EQ(header_line(ours, key), header_line(theirs, key)) << name << " " << key;
+      const auto a = binary_lists(ours, entry_bytes), b = binary_lists(theirs, entry_bytes);
+      EXPECT_EQ(a.size(), std::string_view(name) == "faces" ? 2u : 1u) << name;
+      EXPECT_TRUE(a == b) << name;
+    }
+    EXPECT_EQ(header_entry(binary / foam_polymesh_dir / "faces", "class"), "faceCompactList");
+    EXPECT_EQ(header_entry(binary / foam_polymesh_dir / "points", "format"), "binary");
+    const fs::path boundary = fs::path(foam_polymesh_dir) / "boundary";
+    EXPECT_EQ(tokens_of(binary / boundary), tokens_of(converted / boundary));
+    EXPECT_EQ(header_entry(binary / boundary, "format"), "ascii");  // as OpenFOAM keeps it
+    const auto check = test::run_checkmesh(binary);
+    EXPECT_TRUE(check.mesh_ok) << check.output;
+  }
+}
+
+// checkMesh (OpenFOAM v1912) on the exported case as written: the system/ dictionaries are
+// enough for it to run, it accepts the mesh in either format and prints the quality report's
+// figures.
+class PolyMeshCheckMesh : public ::testing::TestWithParam<FoamFormat> {};
+
+TEST_P(PolyMeshCheckMesh, AcceptsTheRingWithPrismsAndPrintsTheReportsFigures) {
+  const auto root = test::scratch_dir();
+  const auto m = test::ring_mesh(12, 3, 4, 1.0, 2.0, true);
+  write_foam_case(root, m, GetParam());
+  for (const char* f : foam_system_files) EXPECT_TRUE(fs::exists(root / foam_system_dir / f)) << f;
+  EXPECT_EQ(header_entry(root / foam_polymesh_dir / "owner", "format"), foam_format_name(GetParam()));
+  const auto r = test::run_checkmesh(root);
+  EXPECT_TRUE(r.mesh_ok) << r.output;
+  test::expect_report_matches_checkmesh(compute_quality(m), r);
+}
+
+// Random node displacements warp every quad, so checkMesh's face centres (area-magnitude
+// weights) and cell centres (face pyramids) differ from mesh_metrics' (projected weights,
+// tetrahedra): the report must use checkMesh's to print its figures.
+TEST_P(PolyMeshCheckMesh, PrintsTheReportsFiguresOnWarpedFaces) {
+  const auto root = test::scratch_dir();
+  const auto m = test::distorted_box_mesh(5, 4, 3, 0.2, 5);
+  write_foam_case(root, m, GetParam());
+  const auto r = test::run_checkmesh(root);
+  EXPECT_TRUE(r.mesh_ok) << r.output;
+  test::expect_report_matches_checkmesh(compute_quality(m), r);
+}
+
+INSTANTIATE_TEST_SUITE_P(Formats, PolyMeshCheckMesh,
+                         ::testing::Values(FoamFormat::ascii, FoamFormat::binary),
+                         [](const auto& format) { return std::string(foam_format_name(format.param)); });
 
 }  // namespace
 }  // namespace dynstab::mesh

@@ -370,5 +370,28 @@ TEST(Mesher, ParametersThatCannotMakeAMeshAreRejectedByName) {
   EXPECT_EQ(rejection("[mesh]\nlevel = 0\n"), "");
 }
 
+TEST(Mesher, ThePolyMeshFormatIsAsciiOrBinaryAndOnlyWithPolyMesh) {
+  const auto mesh_table = [](const std::string& toml) {
+    return MeshConfig::from_section(CaseFile::parse(toml, "case.toml").section("mesh"));
+  };
+  EXPECT_EQ(MeshConfig{}.polymesh_format, mesh::FoamFormat::ascii);
+  const MeshConfig binary = mesh_table("[mesh]\npolymesh = true\npolymesh_format = \"binary\"\n");
+  EXPECT_EQ(binary.polymesh_format, mesh::FoamFormat::binary);
+  EXPECT_NE(binary.canonical().find("polymesh_format=binary\n"), std::string::npos);
+  // ASCII, the default, leaves the canonical text (and so every existing mesh hash) as it was.
+  const MeshConfig ascii = mesh_table("[mesh]\npolymesh = true\npolymesh_format = \"ascii\"\n");
+  EXPECT_EQ(ascii.canonical(), mesh_table("[mesh]\npolymesh = true\n").canonical());
+  EXPECT_EQ(ascii.canonical().find("polymesh_format"), std::string::npos);
+  for (const char* toml : {"[mesh]\npolymesh = true\npolymesh_format = \"BINARY\"\n",
+                           "[mesh]\npolymesh = true\npolymesh_format = 1\n",
+                           "[mesh]\npolymesh_format = \"binary\"\n",
+                           "[mesh]\npolymesh = false\npolymesh_format = \"ascii\"\n"}) {
+    const std::string msg = rejection(toml);
+    EXPECT_NE(msg.find("case.toml: mesh.polymesh_format"), std::string::npos) << toml << " gave: " << msg;
+  }
+  EXPECT_NE(rejection("[mesh]\npolymesh = true\npolymesh_format = \"hdf5\"\n").find("\"ascii\", \"binary\""),
+            std::string::npos);
+}
+
 }  // namespace
 }  // namespace dynstab::mesher

@@ -1,5 +1,6 @@
 // The mesh stage's files: mesh.cgns read back, accepted by cgnscheck and by VTK's
-// vtkCGNSReader (ParaView) with every cell and patch; mesh_quality.json; constant/polyMesh.
+// vtkCGNSReader (ParaView) with every cell and patch; mesh_quality.json; the OpenFOAM case,
+// whose checkMesh report is the quality report's.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -8,6 +9,7 @@
 #include "dynstab/atomic_file.hpp"
 #include "dynstab/mesh.hpp"
 #include "dynstab/mesher.hpp"
+#include "checkmesh.hpp"
 #include "geometry_fixture.hpp"
 #include "test_support.hpp"
 
@@ -17,8 +19,8 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-fs::path stage_dir() {
-  const fs::path d = fs::path(DYNSTAB_BINARY_DIR) / "tests_out" / "mesher" / "stage";
+fs::path stage_dir(const std::string& name = "stage") {
+  const fs::path d = fs::path(DYNSTAB_BINARY_DIR) / "tests_out" / "mesher" / name;
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
@@ -69,9 +71,44 @@ TEST(MeshStage, WritesAMeshThatCgnscheckAndVtkReadWithEveryCellAndPatch) {
   EXPECT_LT(std::abs(q["mesher"]["fluid_volume_relative_error"].get<double>()), 5e-3);
   EXPECT_GT(q["min_scaled_jacobian"].get<double>(), 0.0);
 
-  // OpenFOAM polyMesh on request.
-  for (const char* f : {"points", "faces", "owner", "neighbour", "boundary"})
-    EXPECT_TRUE(fs::exists(out / "constant" / "polyMesh" / f)) << f;
+  // The OpenFOAM case on request, which checkMesh runs on as written and reports as the
+  // quality report does. The default level 0 fails one of its checks: 92 prisms on the axis
+  // of the far wake (centroids at x = 74 D; 32 D long, 0.22 D in radius) have aspect ratios
+  // up to 2202, above its threshold of 1000.
+  for (const char* f : mesh::foam_polymesh_files) EXPECT_TRUE(fs::exists(out / mesh::foam_polymesh_dir / f)) << f;
+  for (const char* f : mesh::foam_system_files) EXPECT_TRUE(fs::exists(out / mesh::foam_system_dir / f)) << f;
+  const auto check = mesh::test::run_checkmesh(out);
+  mesh::test::expect_report_matches_checkmesh(r.quality, check);
+  EXPECT_DOUBLE_EQ(q["mean_non_orthogonality_deg"].get<double>(), r.quality.mean_non_orthogonality);
+  EXPECT_DOUBLE_EQ(q["max_skewness"].get<double>(), r.quality.max_skewness);
+  EXPECT_GT(r.quality.max_aspect_ratio, 1000.0);
+  EXPECT_TRUE(check.high_aspect_ratio) << check.output;
+  EXPECT_EQ(check.failed_checks, 1) << check.output;
+}
+
+// Capping the wake spacing (wake_max_spacing = 1.3 D, 3.9 D at level 0) shortens those prisms
+// to aspect ratios of 305: checkMesh passes the level-0 mesh in either format, with the
+// report's figures.
+TEST(MeshStage, WritesAnOpenFoamCaseThatCheckMeshPassesInEitherFormat) {
+  test::basic_finner_report();  // geometry.json
+  MeshConfig c;
+  c.level = 0;
+  c.wake_max_spacing = 1.3;
+  c.polymesh = true;
+  for (const mesh::FoamFormat format : {mesh::FoamFormat::ascii, mesh::FoamFormat::binary}) {
+    c.polymesh_format = format;
+    const fs::path out = stage_dir(std::string("openfoam_") + std::string(mesh::foam_format_name(format)));
+    const MeshStageReport r = run_mesh_stage(test::geometry_dir(), c, out);
+    EXPECT_NE(read_file(out / mesh::foam_polymesh_dir / "owner").find(
+                  "format      " + std::string(mesh::foam_format_name(format)) + ";"),
+              std::string::npos);
+    EXPECT_NE(read_file(out / mesh::foam_system_dir / "controlDict").find(
+                  "writeFormat     " + std::string(mesh::foam_format_name(format)) + ";"),
+              std::string::npos);
+    const auto check = mesh::test::run_checkmesh(out);
+    EXPECT_TRUE(check.mesh_ok) << mesh::foam_format_name(format) << "\n" << check.output;
+    mesh::test::expect_report_matches_checkmesh(r.quality, check);
+  }
 }
 
 }  // namespace

@@ -29,10 +29,11 @@ if(TARGET dynstab::mesher)
     LIBS dynstab::motion dynstab::mesher)
 endif()
 
-# `dynstab solve` with motions, end to end (level-0 Basic Finner, a few steps per run).
+# `dynstab solve` with motions, end to end (level-0 Basic Finner, a few steps per run), and
+# scripts/paraview_view.py on such a run.
 if(TARGET dynstab)
   dynstab_add_test(test_motion_command LABELS pipeline
-    SOURCES test_motion_command.cpp
+    SOURCES test_motion_command.cpp test_paraview_script.cpp
     LIBS dynstab::solver)
   add_dependencies(test_motion_command dynstab)
 endif()

@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Opens a CGNS time series with VTK's vtkCGNSReader (ParaView's CGNS reader) and prints,
 per time step, what the reader sees: the time, the cell count, the bounds of the points and
-the mean of each cell array (per component). Usage: read_series.py FILE. The C++ test compares."""
+the mean of each cell array (per component). Usage: read_series.py FILE [BASE]: the
+reader's default base (the first), or only BASE. The C++ test compares."""
 import sys
 
 import vtk
@@ -15,10 +16,13 @@ def blocks(data):
         yield data
 
 
-def main(path):
+def main(path, base=None):
     reader = vtk.vtkCGNSReader()
     reader.SetFileName(path)
     reader.UpdateInformation()
+    if base is not None:
+        reader.DisableAllBases()
+        reader.SetBaseArrayStatus(base, 1)
     reader.EnableAllCellArrays()
     reader.EnableAllPointArrays()
     info = reader.GetOutputInformation(0)
@@ -43,4 +47,4 @@ def main(path):
 
 
 if __name__ == "__main__":
-    main(sys.argv[1])
+    main(*sys.argv[1:3])

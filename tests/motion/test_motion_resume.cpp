@@ -24,14 +24,21 @@ struct Stop : std::runtime_error {
   Stop() : std::runtime_error("stopped by the test") {}
 };
 
-std::string series_as_read(const fs::path& file) {  // what ParaView's reader sees
-  FILE* p = popen(("/usr/bin/python3 " + std::string(DYNSTAB_SOURCE_DIR) + "/tests/motion/read_series.py " +
-                   file.string() + " 2>&1").c_str(), "r");
-  if (!p) return "popen failed";
-  char buf[512];
+// What ParaView's reader sees of the series: the volume's frames, then the wall base's
+// (the first line stays the volume's "steps N").
+std::string series_as_read(const fs::path& file) {
   std::string text;
-  while (fgets(buf, sizeof buf, p)) text += buf;
-  return pclose(p) == 0 ? text : "read_series failed: " + text;
+  for (const std::string& base : {std::string(), " " + std::string(solver::wall_base_name)}) {
+    FILE* p = popen(("/usr/bin/python3 " + std::string(DYNSTAB_SOURCE_DIR) + "/tests/motion/read_series.py " +
+                     file.string() + base + " 2>&1").c_str(), "r");
+    if (!p) return "popen failed";
+    char buf[512];
+    std::string part;
+    while (fgets(buf, sizeof buf, p)) part += buf;
+    if (pclose(p) != 0) return "read_series failed: " + part;
+    text += part;
+  }
+  return text;
 }
 
 class ResumedRun : public ::testing::TestWithParam<implicit::Method> {

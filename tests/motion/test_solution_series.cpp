@@ -376,4 +376,85 @@ TEST(SolutionSeries, ResumesOnlyInThePrecisionItWasWrittenIn) {
   EXPECT_EQ(c.grid_pointers[0], "GridCoordinates");
 }
 
+// Frames in the solver's units come with a ReferenceState in the solver's units: the free
+// stream ρ∞ = 1, c∞ = 1, p∞ = 1/γ, T∞ = 1, V = M along x (inertial axes), D = 1, q∞ = M²/2,
+// S = π/4 (docs/design.md §4), and R = 1/γ in the gas model; a frame in other units than
+// the reference's, or wall fields of the wrong size, are refused. cgnscheck -w3 accepts it.
+TEST(SolutionSeries, InTheSolversUnitsItsReferenceStateIsTheNondimensionalFreeStream) {
+  const auto mesh = dynstab::motion::test::warped_box(4, 1.0, 0.2, dynstab::mesh::PatchKind::wall, "body");
+  const fs::path dir = fs::path(DYNSTAB_BINARY_DIR) / "tests_tmp" / "motion_series";
+  fs::create_directories(dir);
+  const fs::path file = dir / "nondimensional.cgns";
+  fs::remove(file);
+  const double mach = 2.5, gamma = 1.4;
+  const auto reference = dynstab::solver::FlowReference::in_inertial_axes(
+      dynstab::solver::FreeStream{mach, dynstab::solver::Gas{gamma}}, std::nullopt);
+  std::vector<double> rho(static_cast<std::size_t>(mesh.n_cells()), 1.0);
+  std::vector<double> cp(6 * 4 * 4, 0.25), short_cp(5, 0.0);  // six sides of 4 × 4 wall faces
+  const CellField fields[] = {{"Density", rho, std::array<float, 5>{1, -3, 0, 0, 0}}};
+  const CellField wall[] = {{"CoefPressure", cp}}, bad_wall[] = {{"CoefPressure", short_cp}};
+  {
+    SolutionSeries series(file, mesh, false, FieldPrecision::real_double, reference);
+    EXPECT_THROW(series.add_frame(0, 0.0, Placement{}, fields, dynstab::motion::FieldUnits::si, wall),
+                 dynstab::InputError);
+    EXPECT_THROW(series.add_frame(0, 0.0, Placement{}, fields, dynstab::motion::FieldUnits::solver, bad_wall),
+                 dynstab::InputError);
+    series.add_frame(0, 0.0, Placement{}, fields, dynstab::motion::FieldUnits::solver, wall);
+    series.add_frame(3, 0.5, placement_of_frame(1), fields, dynstab::motion::FieldUnits::solver, wall);
+    series.close();
+  }
+  int fn = 0;
+  ASSERT_EQ(cg_open(file.c_str(), CG_MODE_READ, &fn), CG_OK) << cg_get_error();
+  const auto scalars = [&](const char* path) {
+    std::map<std::string, double> v;
+    EXPECT_EQ(cg_gopath(fn, path), CG_OK) << path;
+    int n = 0;
+    cg_narrays(&n);
+    for (int a = 1; a <= n; ++a) {
+      char name[33];
+      CGNS_ENUMT(DataType_t) type;
+      int dim = 0;
+      cgsize_t len = 0;
+      cg_array_info(a, name, &type, &dim, &len);
+      cg_array_read_as(a, CGNS_ENUMV(RealDouble), &v[name]);
+    }
+    return v;
+  };
+  const std::map<std::string, double> expected{
+      {"Mach", mach},          {"Density", 1.0},           {"Pressure", 1.0 / gamma},
+      {"Temperature", 1.0},    {"VelocitySound", 1.0},     {"VelocityMagnitude", mach},
+      {"VelocityX", mach},     {"VelocityY", 0.0},         {"VelocityZ", 0.0},
+      {"LengthReference", 1.0}, {"Coef_Length", 1.0},      {"Coef_Area", std::numbers::pi / 4},
+      {"Coef_PressureDynamic", 0.5 * mach * mach}};
+  for (const char* path : {"/dynstab/ReferenceState", "/wall/ReferenceState"}) {
+    const auto state = scalars(path);
+    ASSERT_EQ(state.size(), expected.size()) << path;
+    for (const auto& [name, value] : expected) EXPECT_NEAR(state.at(name), value, 1e-15) << path << "/" << name;
+    ASSERT_EQ(cg_gopath(fn, path), CG_OK);
+    CGNS_ENUMT(DataClass_t) dc;
+    cg_dataclass_read(&dc);
+    EXPECT_EQ(dc, CGNS_ENUMV(NormalizedByUnknownDimensional)) << path;
+  }
+  const auto gas = scalars("/dynstab/FlowEquationSet/GasModel");
+  EXPECT_EQ(gas.at("SpecificHeatRatio"), gamma);
+  EXPECT_NEAR(gas.at("IdealGasConstant"), 1.0 / gamma, 1e-15);  // p∞ = ρ∞ R T∞
+  // The wall base has both frames (its own coordinates, then moved ones) with their Cp.
+  int n_sols = 0, n_grids = 0;
+  cg_nsols(fn, 2, 1, &n_sols);
+  cg_ngrids(fn, 2, 1, &n_grids);
+  EXPECT_EQ(n_sols, 2);
+  EXPECT_EQ(n_grids, 2);
+  std::vector<double> cp_read(cp.size());
+  const cgsize_t one = 1, n_faces = static_cast<cgsize_t>(cp.size());
+  EXPECT_EQ(cg_field_read(fn, 2, 1, 2, "CoefPressure", CGNS_ENUMV(RealDouble), &one, &n_faces, cp_read.data()), CG_OK);
+  EXPECT_EQ(cp_read, cp);
+  cg_close(fn);
+
+  int status = 0;
+  const std::string check = run("cgnscheck -w3 " + file.string() + " 2>&1", status);
+  EXPECT_EQ(status, 0) << check;
+  EXPECT_EQ(check.find("WARNING"), std::string::npos) << check;
+  EXPECT_EQ(check.find("ERROR"), std::string::npos) << check;
+}
+
 }  // namespace

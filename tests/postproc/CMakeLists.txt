@@ -1,6 +1,6 @@
 # Post-processing tests: synthetic load histories with known coefficients (fast, unit).
 dynstab_add_test(test_postproc LABELS unit TIMEOUT 120
-  SOURCES test_load_history.cpp test_harmonic.cpp test_rates.cpp test_transfer.cpp test_table.cpp test_components.cpp test_derive.cpp test_grid_convergence.cpp test_sweep_summary.cpp
+  SOURCES test_load_history.cpp test_harmonic.cpp test_rates.cpp test_transfer.cpp test_table.cpp test_components.cpp test_derive.cpp test_grid_convergence.cpp test_sweep_summary.cpp test_convergence_plot.cpp
   LIBS dynstab::postproc nlohmann_json::nlohmann_json)
 
 # Example plots on synthetic data for docs/postproc.md (not a test).

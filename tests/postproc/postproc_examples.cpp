@@ -2,6 +2,7 @@
 // Table IX values at M 1.832 plus noise and a start-up transient) into a folder, to show
 // what `dynstab derive` draws: postproc_examples <folder>. Not a test; docs/postproc.md
 // shows its output.
+#include <cmath>
 #include <cstdio>
 #include <exception>
 #include <limits>
@@ -37,8 +38,12 @@ int main(int argc, char** argv) {
     auto& cm = hist.column("Cm");
     for (std::size_t i = 0; i < t.size(); ++i) cm[i] += 0.15 * std::exp(-t[i] / 3.0);
     synth::add_noise(hist, "Cm", 0.004, 7u);
-    pp::plot_hysteresis(dir / "example_hysteresis_Cm", hist, "Cm", h);
+    const auto refs = pp::builtin_references();
     const auto fit = pp::fit_harmonic(hist, "Cm", h);
+    // The loop's reference slope: the Cm_alpha the table would cite beside this run's.
+    const auto cm_alpha = pp::make_row({"example", 1.89, 0.0, 5.5}, pp::Quantity::Cm_alpha, pp::Method::harmonic_lsq,
+                                       fit.all.lsq.static_derivative);
+    pp::plot_hysteresis(dir / "example_hysteresis_Cm", hist, "Cm", h, {}, true, pp::nearest_reference(cm_alpha, refs));
     std::printf("harmonic: Cmq+Cmalphadot LSQ %.2f Fourier %.2f (model %.2f), per period:", fit.all.lsq.damping,
                 fit.all.fourier.damping, m.Cm_q + m.Cm_alphadot);
     for (const auto& p : fit.periods) std::printf(" %.2f/%.2f", p.lsq.damping, p.fourier.damping);
@@ -56,6 +61,24 @@ int main(int argc, char** argv) {
     }
     pp::plot_cprm(dir / "example_cprm_Cm", runs, "Cm", 0.5);
 
+    // CRRM through one revolution at p* = 0.005, 0.01 (Eq. 3.16) with Clp = −22.4, a
+    // start-up transient and the four fins' passage ripple.
+    std::vector<pp::LoadHistory> rolls;
+    for (double p : {0.005, 0.01}) {
+      auto r = pp::make_load_history({}, 721);
+      const double duration = 360.0 * synth::deg / (2.0 * 1.89 * p);
+      for (std::size_t i = 0; i < r.n_rows(); ++i) {
+        const double phi = 0.5 * static_cast<double>(i);
+        r.column("time")[i] = duration * phi / 360.0;
+        r.column("phi_deg")[i] = phi;
+        r.column("p_star")[i] = p;
+        r.column("Cl")[i] = -22.4 * p + 0.004 * p / 0.01 * std::sin(4.0 * phi * synth::deg) +
+                            0.05 * p / 0.01 * std::exp(-phi / 20.0);
+      }
+      rolls.push_back(std::move(r));
+    }
+    pp::plot_crrm(dir / "example_crrm_Cl", rolls, "Cl", pp::RollOptions{pp::RollWindow::fin_passages, 4, 1, 0.0});
+
     // Derivative against Mach with the references: a made-up dynstab series.
     std::vector<pp::DerivativeRow> rows;
     const double machs[] = {1.5, 1.89, 2.5, 3.0};
@@ -64,7 +87,6 @@ int main(int argc, char** argv) {
       rows.push_back(pp::make_row({"example", machs[i], 0.0, 5.5}, pp::Quantity::Cmq_plus_Cmalphadot,
                                   pp::Method::harmonic_lsq, values[i]));
     }
-    const auto refs = pp::builtin_references();
     pp::plot_vs_mach(dir / "example_damping_vs_mach", rows, pp::Quantity::Cmq_plus_Cmalphadot, refs);
     // The derive stage on the harmonic run split into patches (fins 85 % of the damping
     // about 5.5 D), moved to the CG stations of paper Table 4.13.

@@ -143,12 +143,14 @@ TEST(Components, HarmonicRowsCarryTheRunAndBothMethods) {
   h.mach = 1.89;
   synth::LinearModel m;
   m.Cm_q = -378.0;
+  m.CN_q = 90.0;
+  m.CN_alphadot = 30.0;
   const auto hist = synth::pitch_history(m, synth::harmonic_pitch(5.5, 1.89, 0.0, 1.0, 0.1), h.period() / 500.0, 1501);
   const auto cm = pp::fit_harmonic(hist, "Cm", h);
   const auto cn = pp::fit_harmonic(hist, "CN", h);
   const pp::RunInfo run{"quickstart", 1.89, 0.0, 5.5, 1, 300000, 42.0};
   const auto rows = pp::harmonic_rows(run, cm, cn);
-  ASSERT_EQ(rows.size(), 6u);
+  ASSERT_EQ(rows.size(), 8u);
   for (const auto& r : rows) {
     EXPECT_EQ(r.case_name, "quickstart");
     EXPECT_EQ(r.cells, 300000);
@@ -159,7 +161,15 @@ TEST(Components, HarmonicRowsCarryTheRunAndBothMethods) {
     if (r.quantity == pp::Quantity::CN_alpha) {
       EXPECT_NEAR(r.value, m.CN_alpha, 1e-6);
     }
+    // The normal-force damping of the model, CNq + CNα̇ = 120 (Eq. 3.8 on CN), to the
+    // accuracy of the damping sum above (1e-3 of 378).
+    if (r.quantity == pp::Quantity::CNq_plus_CNalphadot) {
+      EXPECT_NEAR(r.value, m.CN_q + m.CN_alphadot, 1e-3);
+    }
   }
   EXPECT_EQ(rows[0].method, pp::Method::harmonic_lsq);
-  EXPECT_EQ(rows[5].method, pp::Method::harmonic_fourier);
+  EXPECT_EQ(rows[3].quantity, pp::Quantity::CNq_plus_CNalphadot);
+  EXPECT_EQ(rows[3].value, cn.all.lsq.damping);  // the fit's value, not another computation
+  EXPECT_EQ(rows[7].method, pp::Method::harmonic_fourier);
+  EXPECT_EQ(rows[7].value, cn.all.fourier.damping);
 }

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 
 #include "dynstab/atomic_file.hpp"
 #include "dynstab/case_file.hpp"
@@ -54,12 +55,35 @@ fs::path scratch() {
   return dir;
 }
 
-double find(const std::vector<pp::DerivativeRow>& rows, pp::Quantity q, pp::Method m, double cg = NAN) {
+const pp::DerivativeRow* find_row(const std::vector<pp::DerivativeRow>& rows, pp::Quantity q, pp::Method m,
+                                  double cg = NAN) {
   for (const auto& r : rows) {
-    if (r.quantity == q && r.method == m && (std::isnan(cg) || std::abs(r.cg_xD - cg) < 1e-12)) return r.value;
+    if (r.quantity == q && r.method == m && (std::isnan(cg) || std::abs(r.cg_xD - cg) < 1e-12)) return &r;
   }
   ADD_FAILURE() << "no row " << pp::to_string(q) << " " << pp::to_string(m);
-  return NAN;
+  return nullptr;
+}
+
+double find(const std::vector<pp::DerivativeRow>& rows, pp::Quantity q, pp::Method m, double cg = NAN) {
+  const pp::DerivativeRow* r = find_row(rows, q, m, cg);
+  return r ? r->value : NAN;
+}
+
+/// The number printed right after `marker` in a plot script (a title, a line's slope).
+double number_after(const std::string& text, const std::string& marker) {
+  const auto at = text.find(marker);
+  if (at == std::string::npos) {
+    ADD_FAILURE() << "no '" << marker << "' in\n" << text;
+    return NAN;
+  }
+  return std::strtod(text.c_str() + at + marker.size(), nullptr);
+}
+
+bool is_nonempty_png(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  char magic[8] = {};
+  in.read(magic, 8);
+  return in.gcount() == 8 && std::string(magic + 1, 3) == "PNG" && fs::file_size(p) > 1000;
 }
 
 }  // namespace
@@ -129,11 +153,40 @@ TEST(Derive, AppliesEveryMethodAndWritesTheTablesAndPlots) {
     }
   }
 
+  // The normal-force damping of the model, CNq + CNα̇ = 120, by both fits (Eq. 3.8 on CN).
+  EXPECT_NEAR(find(res.rows, pp::Quantity::CNq_plus_CNalphadot, pp::Method::harmonic_lsq), m.CN_q + m.CN_alphadot,
+              1e-6 * 120);
+  EXPECT_NEAR(find(res.rows, pp::Quantity::CNq_plus_CNalphadot, pp::Method::harmonic_fourier), m.CN_q + m.CN_alphadot,
+              1e-5 * 120);
+
   // CG transfer: the table's rows equal transfer_pitch of the fitted derivatives.
   const pp::PitchDerivatives about{5.5, m.CN_alpha, m.Cm_alpha, m.CN_q + m.CN_alphadot, damping};
   for (double x : config.cg_stations) {
     EXPECT_NEAR(find(res.transferred, pp::Quantity::Cmq_plus_Cmalphadot, pp::Method::harmonic_lsq, x),
                 pp::transfer_pitch(about, x).Cm_damping, 1e-5 * 378);
+    EXPECT_NEAR(find(res.transferred, pp::Quantity::CNq_plus_CNalphadot, pp::Method::harmonic_lsq, x),
+                pp::transfer_pitch(about, x).CN_damping, 1e-5 * 120);
+  }
+
+  // Each row beside the nearest published value (data/reference/): at M 1.89 and CG 5.5 D,
+  // the free-flight Table IX group at M 1.832 (Cmq + Cmα̇ −377.7, Cmα −27.976, Clp −22.4);
+  // none for the static Cm or for CNq + CNα̇: empty, not 0.
+  const pp::DerivativeRow* pitch = find_row(res.rows, pp::Quantity::Cmq_plus_Cmalphadot, pp::Method::harmonic_lsq);
+  const pp::DerivativeRow* slope = find_row(res.rows, pp::Quantity::Cm_alpha, pp::Method::harmonic_lsq);
+  const pp::DerivativeRow* roll = find_row(res.rows, pp::Quantity::Clp, pp::Method::crrm);
+  const pp::DerivativeRow* moment = find_row(res.rows, pp::Quantity::Cm, pp::Method::static_run);
+  const pp::DerivativeRow* normal = find_row(res.rows, pp::Quantity::CNq_plus_CNalphadot, pp::Method::harmonic_lsq);
+  ASSERT_TRUE(pitch && slope && roll && moment && normal);
+  EXPECT_EQ(pitch->reference_value, -377.7);
+  EXPECT_EQ(slope->reference_value, -27.976);
+  EXPECT_EQ(roll->reference_value, -22.4);
+  for (const auto* r : {pitch, slope, roll}) {
+    EXPECT_NE(r->reference_source.find("Dupuis&Hathaway 1997, Table IX"), std::string::npos) << r->reference_source;
+    EXPECT_NE(r->reference_source.find("M 1.832"), std::string::npos) << r->reference_source;
+  }
+  for (const auto* r : {moment, normal}) {
+    EXPECT_TRUE(std::isnan(r->reference_value)) << pp::to_string(r->quantity);
+    EXPECT_EQ(r->reference_source, "");
   }
 
   // Components: fins carry 80 % of every derivative.
@@ -146,14 +199,41 @@ TEST(Derive, AppliesEveryMethodAndWritesTheTablesAndPlots) {
   EXPECT_NEAR(fins, 0.8 * total, 1e-9 * 378);
 
   for (const char* f : {"derivatives.csv", "derivatives.json", "derivative_components.csv", "cg_transfer.csv",
-                        "harmonic_periods.csv", "harmonic_hysteresis_Cm.csv", "cprm_Cm.csv", "cg_components_damping.csv"}) {
+                        "harmonic_periods.csv", "harmonic_hysteresis_Cm.csv", "cprm_Cm.csv", "crrm_Cl.csv",
+                        "cg_components_damping.csv"}) {
     EXPECT_TRUE(fs::exists(dir / f)) << f;
   }
   if (config.plots) {
-    EXPECT_TRUE(fs::exists(dir / "cg_components_damping.png"));
+    for (const char* f : {"cg_components_damping.png", "harmonic_hysteresis_Cm.png", "cprm_Cm.png", "crrm_Cl.png"})
+      EXPECT_TRUE(is_nonempty_png(dir / f)) << f;
   }
+  // The numbers the plots print are the table's (to the 6 digits printed), and the loop's
+  // reference slope is the Cm_alpha row's reference.
+  const std::string loop = dynstab::read_file(dir / "harmonic_hysteresis_Cm.gp");
+  const double lsq_pitch = find(res.rows, pp::Quantity::Cmq_plus_Cmalphadot, pp::Method::harmonic_lsq);
+  const double fourier_pitch = find(res.rows, pp::Quantity::Cmq_plus_Cmalphadot, pp::Method::harmonic_fourier);
+  EXPECT_NEAR(number_after(loop, "Cmq + Cm_alphadot [1/rad of q* = qD/(2V)]: LSQ "), lsq_pitch, 5e-6 * 378);
+  EXPECT_NEAR(number_after(loop.substr(loop.find("Cmq + Cm_alphadot")), ", Fourier "), fourier_pitch, 5e-6 * 378);
+  EXPECT_NEAR(number_after(loop, "Cm_alpha [1/rad]: LSQ "), slope->value, 5e-6 * 28);
+  EXPECT_EQ(number_after(loop, "reference_slope(a) = mean + "), slope->reference_value);
+  EXPECT_EQ(number_after(loop, "fitted_slope(a) = mean + "), slope->value);  // written in full
+  const std::string roll_plot = dynstab::read_file(dir / "crrm_Cl.gp");
+  EXPECT_NEAR(number_after(roll_plot, "Clp = "), roll->value, 5e-6 * 22.4);
+  EXPECT_NE(roll_plot.find("[1/rad of p* = pD/(2V)], Eq. 3.16 from p* = 0.005, 0.01"), std::string::npos) << roll_plot;
+  // The line's intercept Cl0 is 0 for this model (to round-off), its slope the table's Clp.
+  const std::string line = roll_plot.substr(roll_plot.find("clp_line(p) = "));
+  EXPECT_NEAR(number_after(line, "clp_line(p) = "), 0.0, 1e-12);
+  EXPECT_EQ(number_after(line, " + "), roll->value);
+
   const auto back = pp::parse_derivatives_csv(dynstab::read_file(dir / "derivatives.csv"), "derivatives.csv");
   EXPECT_EQ(back.size(), res.rows.size());
+  for (std::size_t i = 0; i < back.size() && i < res.rows.size(); ++i) {
+    EXPECT_EQ(back[i].value, res.rows[i].value) << i;
+    EXPECT_TRUE(back[i].reference_value == res.rows[i].reference_value ||
+                (std::isnan(back[i].reference_value) && std::isnan(res.rows[i].reference_value)))
+        << i;
+    EXPECT_EQ(back[i].reference_source, res.rows[i].reference_source) << i;
+  }
   const std::string periods = dynstab::read_file(dir / "harmonic_periods.csv");
   EXPECT_NE(periods.find("harmonic,Cm,2,"), std::string::npos) << periods;
   EXPECT_NE(periods.find("harmonic,CN,all,"), std::string::npos);

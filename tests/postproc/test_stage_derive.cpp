@@ -55,7 +55,7 @@ TEST(StageDerive, TaskReadsTheHistoriesAndWritesTheTable) {
                               .parameters);  // a motion parameter changes the task's hash
   t.action(app::TaskContext{t, 1, "", {}, nullptr, {}, {}});
   const auto rows = pp::parse_derivatives_csv(read_file(t.dir / "derivatives.csv"), "derivatives.csv");
-  ASSERT_EQ(rows.size(), 6u);
+  ASSERT_EQ(rows.size(), 8u);  // Cmα, CNα, Cmq + Cmα̇, CNq + CNα̇ by LSQ and Fourier
   for (const auto& r : rows) {
     EXPECT_EQ(r.case_name, "t");
     EXPECT_EQ(r.cg_xD, c.geometry.cg_x);

@@ -162,6 +162,7 @@ TEST(SweepSummary, UnitsArePerRadianForDerivativesAndOneForCoefficients) {
   EXPECT_EQ(pp::unit_of(Quantity::CN_alpha), "1/rad");
   EXPECT_EQ(pp::unit_of(Quantity::Cmq_plus_Cmalphadot), "1/rad");
   EXPECT_EQ(pp::unit_of(Quantity::Clp), "1/rad");
+  EXPECT_EQ(pp::unit_of(Quantity::CNq_plus_CNalphadot), "1/rad");
 }
 
 TEST(SweepSummary, AMemberWithoutResultsIsAGapNotAZero) {

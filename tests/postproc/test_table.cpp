@@ -45,6 +45,8 @@ std::vector<pp::DerivativeRow> sample_rows() {
   b.cells = -1;
   b.wall_s = std::numeric_limits<double>::quiet_NaN();
   b.converged = false;  // a roll solve that stopped at its iteration limit
+  a.reference_value = -377.7;
+  a.reference_source = "Dupuis&Hathaway 1997, Table IX (experiment_free_flight, CG 5.5), M 1.832";
   return {a, b};
 }
 
@@ -62,12 +64,16 @@ TEST(DerivativeTable, WritesCsvAndJsonWithTheTidyColumns) {
   const auto rows = sample_rows();
   pp::write_derivatives(dir, rows);
   const std::string csv = dynstab::read_file(dir / "derivatives.csv");
+  // The columns of earlier tables first, in their order, then unit, reference and DATCOM name.
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
-            "case,mach,alpha_deg,cg_xD,quantity,method,value,mesh_level,cells,wall_s,converged");
-  EXPECT_NE(csv.find("\"quickstart, level 1\",1.89,0,5.5,Cmq_plus_Cmalphadot,harmonic_lsq,-377.7123456789012,1,312345,1234.5,true"),
+            "case,mach,alpha_deg,cg_xD,quantity,method,value,mesh_level,cells,wall_s,converged,unit,reference_value,"
+            "reference_source,datcom_name");
+  EXPECT_NE(csv.find("\"quickstart, level 1\",1.89,0,5.5,Cmq_plus_Cmalphadot,harmonic_lsq,-377.7123456789012,1,312345,1234.5,true,"
+                     "1/rad,-377.7,\"Dupuis&Hathaway 1997, Table IX (experiment_free_flight, CG 5.5), M 1.832\",CMQ+CMAD\n"),
             std::string::npos)
       << csv;
-  EXPECT_NE(csv.find(",Clp,crrm,-22.4,,,,false\n"), std::string::npos) << csv;
+  // No reference: both reference columns empty, not 0.
+  EXPECT_NE(csv.find(",Clp,crrm,-22.4,,,,false,1/rad,,,CLLP\n"), std::string::npos) << csv;
 
   const auto back = pp::parse_derivatives_csv(csv, "derivatives.csv");
   ASSERT_EQ(back.size(), 2u);
@@ -78,6 +84,10 @@ TEST(DerivativeTable, WritesCsvAndJsonWithTheTidyColumns) {
   EXPECT_TRUE(std::isnan(back[1].wall_s));
   EXPECT_TRUE(back[0].converged);
   EXPECT_FALSE(back[1].converged);  // marked, kept: the summary shows it as not converged
+  EXPECT_EQ(back[0].reference_value, -377.7);
+  EXPECT_EQ(back[0].reference_source, rows[0].reference_source);
+  EXPECT_TRUE(std::isnan(back[1].reference_value));
+  EXPECT_TRUE(back[1].reference_source.empty());
 
   const auto json = nlohmann::json::parse(dynstab::read_file(dir / "derivatives.json"));
   ASSERT_EQ(json.size(), 2u);
@@ -88,12 +98,64 @@ TEST(DerivativeTable, WritesCsvAndJsonWithTheTidyColumns) {
   EXPECT_TRUE(json[1]["wall_s"].is_null());
   EXPECT_TRUE(json[1]["mesh_level"].is_null());
   EXPECT_EQ(json[1]["converged"], false);
+  EXPECT_EQ(json[0]["unit"], "1/rad");
+  EXPECT_EQ(json[0]["reference_value"], -377.7);
+  EXPECT_EQ(json[0]["datcom_name"], "CMQ+CMAD");
+  EXPECT_TRUE(json[1]["reference_value"].is_null());
+  EXPECT_TRUE(json[1]["reference_source"].is_null());
+  EXPECT_EQ(json[0]["reference_source"], rows[0].reference_source);
   fs::remove_all(dir);
+}
+
+TEST(DerivativeTable, ReadsTablesWrittenBeforeTheUnitAndReferenceColumns) {
+  // A result store keeps tables of earlier versions: their rows read with no reference.
+  const std::string old_table = "case,mach,alpha_deg,cg_xD,quantity,method,value,mesh_level,cells,wall_s,converged\n"
+                                "a,1.89,0,5.5,Cmq_plus_Cmalphadot,harmonic_lsq,-377.7123456789012,1,312345,1234.5,true\n";
+  const auto rows = pp::parse_derivatives_csv(old_table, "store/a/derivatives.csv");
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].value, -377.7123456789012);
+  EXPECT_TRUE(std::isnan(rows[0].reference_value));
+  // Rewritten, the old columns are the same text, the new ones follow.
+  const std::string old_row = "a,1.89,0,5.5,Cmq_plus_Cmalphadot,harmonic_lsq,-377.7123456789012,1,312345,1234.5,true";
+  const std::string again = pp::format_derivatives_csv(rows);
+  EXPECT_EQ(again.substr(again.find('\n') + 1), old_row + ",1/rad,,,CMQ+CMAD\n");
+  // A header that is neither is refused, naming the expected columns.
+  try {
+    pp::parse_derivatives_csv("case,mach,alpha_deg,cg_xD,quantity,method,value,mesh_level,cells,wall_s,converged,unit\n",
+                              "t.csv");
+    FAIL();
+  } catch (const dynstab::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("t.csv:1: header must be case,"), std::string::npos) << e.what();
+  }
+}
+
+TEST(DerivativeTable, UnitsAndMissileDatcomNamesOfEveryQuantity) {
+  // README, "Missile DATCOM names": DATCOM prints CMQ and CMAD (CNQ and CNAD) apart, so
+  // the forced-pitch sums are named as sums; per radian with DERIV RAD.
+  const std::pair<pp::Quantity, std::pair<const char*, const char*>> expected[] = {
+      {pp::Quantity::CA, {"1", "CA"}},
+      {pp::Quantity::CN, {"1", "CN"}},
+      {pp::Quantity::Cm, {"1", "CM"}},
+      {pp::Quantity::Cm_alpha, {"1/rad", "CMA"}},
+      {pp::Quantity::CN_alpha, {"1/rad", "CNA"}},
+      {pp::Quantity::Cmq_plus_Cmalphadot, {"1/rad", "CMQ+CMAD"}},
+      {pp::Quantity::CNq_plus_CNalphadot, {"1/rad", "CNQ+CNAD"}},
+      {pp::Quantity::Clp, {"1/rad", "CLLP"}},
+  };
+  for (const auto& [q, names] : expected) {
+    EXPECT_EQ(pp::unit_of(q), names.first) << pp::to_string(q);
+    EXPECT_EQ(pp::datcom_name(q), names.second) << pp::to_string(q);
+  }
+  // The moment reference matters for the moments and for the normal-force damping.
+  EXPECT_TRUE(pp::depends_on_cg(pp::Quantity::CNq_plus_CNalphadot));
+  EXPECT_TRUE(pp::depends_on_cg(pp::Quantity::Cm_alpha));
+  EXPECT_FALSE(pp::depends_on_cg(pp::Quantity::CN_alpha));
+  EXPECT_FALSE(pp::depends_on_cg(pp::Quantity::Clp));
 }
 
 TEST(DerivativeTable, NamesEveryQuantityAndMethodAndRejectsOthers) {
   for (auto q : {pp::Quantity::CA, pp::Quantity::CN, pp::Quantity::Cm, pp::Quantity::Cm_alpha, pp::Quantity::CN_alpha,
-                 pp::Quantity::Cmq_plus_Cmalphadot, pp::Quantity::Clp}) {
+                 pp::Quantity::Cmq_plus_Cmalphadot, pp::Quantity::CNq_plus_CNalphadot, pp::Quantity::Clp}) {
     EXPECT_EQ(pp::parse_quantity(pp::to_string(q)), q);
   }
   for (auto m : {pp::Method::static_run, pp::Method::harmonic_lsq, pp::Method::harmonic_fourier, pp::Method::cprm,

@@ -321,6 +321,20 @@ TEST(SolveSteady, StopsWhenBothCriteriaHoldAndOnlyThen) {
   // The history really was steady over the window.
   const LoadHistory h = LoadHistory::read(dir / "forces.csv");
   EXPECT_EQ(h.rows().back().step, residual_only.steps);
+  // residuals.csv: a row per evaluated step, its density norms giving the reported drop (to
+  // the file's 10 digits), the explicit Courant number, and no load change before the window.
+  const ResidualHistory r = ResidualHistory::read_csv(dir / residual_history_file);
+  ASSERT_EQ(static_cast<long>(r.rows.size()), residual_only.steps + 1);
+  EXPECT_EQ(r.rows.front().iteration, 0);
+  EXPECT_EQ(r.rows.back().iteration, residual_only.steps);
+  EXPECT_NEAR(*r.rows.back().residual[0] / *r.rows.front().residual[0], residual_only.residual_ratio,
+              1e-9 * residual_only.residual_ratio);
+  for (const auto& row : r.rows) {
+    ASSERT_TRUE(row.cfl.has_value());
+    EXPECT_EQ(*row.cfl, in.solver.cfl);
+    for (const auto& v : row.residual) ASSERT_TRUE(v.has_value() && *v >= 0.0);
+    EXPECT_EQ(row.load_change.has_value(), row.iteration >= static_cast<long>(in.solver.load_window)) << row.iteration;
+  }
 }
 
 TEST(SolveSteady, StopsAtABadStateNamingCellAndStepWithTheLastGoodStateSaved) {
@@ -394,6 +408,7 @@ TEST(SolveSteady, AStoppedSolveWithACheckpointTagResumesByItselfToTheSameStatesA
   const SteadyReport whole = solve_steady(in, nullptr);
   const State u_whole = read_solution(dir / "solution.cgns", fv);
   const std::string loads_whole = read_file(dir / "forces.csv");
+  const std::string residuals_whole = read_file(dir / residual_history_file);
   EXPECT_FALSE(fs::exists(dir / steady_checkpoint_file));  // none after a run that ended
 
   long calls = 0;
@@ -407,6 +422,7 @@ TEST(SolveSteady, AStoppedSolveWithACheckpointTagResumesByItselfToTheSameStatesA
   const State u = read_solution(dir / "solution.cgns", fv);
   for (int v = 0; v < State::n_vars; ++v) EXPECT_EQ(*u.vars()[v], *u_whole.vars()[v]) << v;  // bitwise
   EXPECT_EQ(read_file(dir / "forces.csv"), loads_whole);
+  EXPECT_EQ(read_file(dir / residual_history_file), residuals_whole);  // no row lost or repeated
   EXPECT_FALSE(fs::exists(dir / steady_checkpoint_file));
 
   // A checkpoint of other inputs is not used: the run starts afresh and says why.
@@ -528,5 +544,201 @@ TEST(SolutionFile, RoundTripsTheStateBitwiseAndOpensInCgnscheckAndVtk) {
   EXPECT_NEAR(dim.pressure_scale() / 1.4, 50000.0, 1e-9);
 }
 
+// The arrays of CGNS node `path` ("/base/node/..."), read with the CGNS API: their values
+// (as double), DataClass (DataClassNull when none) and DimensionalExponents (none: empty).
+struct NodeArrays {
+  std::map<std::string, std::vector<double>> values;
+  std::map<std::string, CGNS_ENUMT(DataClass_t)> data_class;
+  std::map<std::string, std::vector<float>> exponents;
+};
+
+NodeArrays read_arrays(int fn, const std::string& path) {
+  NodeArrays out;
+  EXPECT_EQ(cg_gopath(fn, path.c_str()), CG_OK) << path << ": " << cg_get_error();
+  int n = 0;
+  cg_narrays(&n);
+  std::vector<std::string> names;
+  for (int a = 1; a <= n; ++a) {
+    char name[33];
+    CGNS_ENUMT(DataType_t) type;
+    int dim = 0;
+    cgsize_t len = 0;
+    cg_array_info(a, name, &type, &dim, &len);
+    std::vector<double> v(static_cast<std::size_t>(len));
+    EXPECT_EQ(cg_array_read_as(a, CGNS_ENUMV(RealDouble), v.data()), CG_OK) << path << "/" << name;
+    out.values[name] = v;
+    names.emplace_back(name);
+  }
+  for (const std::string& name : names) {
+    EXPECT_EQ(cg_gopath(fn, (path + "/" + name).c_str()), CG_OK) << cg_get_error();
+    CGNS_ENUMT(DataClass_t) dc = CGNS_ENUMV(DataClassNull);
+    cg_dataclass_read(&dc);
+    out.data_class[name] = dc;
+    CGNS_ENUMT(DataType_t) type;
+    if (cg_exponents_info(&type) == CG_OK) {
+      std::vector<float> e(5);
+      cg_exponents_read(e.data());
+      out.exponents[name] = e;
+    }
+  }
+  return out;
+}
+
+// solution.cgns says what its fields are: ReferenceState with the case's free stream in SI
+// (the FlowSolution's units) and the coefficients' reference length D and area πD²/4,
+// FlowEquationSet (3-D Euler, ideal gas of the case's γ), and the steady solve's residual
+// history as GlobalConvergenceHistory; `cgnscheck -w3` finds no warning. References: the
+// free stream from its definition (ρ∞ = p∞/(R T∞), c∞ = √(γ R T∞), V = M c∞ along the body
+// axes' (cos α, 0, sin α), q∞ = ½ γ p∞ M²), the history as given.
+TEST(SolutionFile, SaysWhatItsFieldsAreAndHowTheSolveConverged) {
+  const fs::path dir = scratch();
+  const mesh::UnstructuredMesh um = wedge_mesh(12, 6, 10 * deg);
+  const FvMesh fv = build_fv_mesh(um);
+  const double mach = 2.0, gamma = 1.3, alpha = 5 * deg;
+  const FreeStream fs{mach, Gas{gamma}};
+  const State u = uniform_state(fv.n_cells, fs.inertial(), fs.gas);
+  const Dimensional dim{50000.0, 250.0, gamma, 287.05, 0.03};
+  const RigidFrame frame = RigidFrame::attitude(alpha, 0, Eigen::Vector3d(1, 0, 0));
+  // Four iterations: no y-momentum residual at all (a column the method does not have) and
+  // no load change before the third (the window is not full).
+  ResidualHistory history;
+  for (long k = 1; k <= 4; ++k) {
+    ResidualRow r;
+    r.iteration = 10 + k;
+    r.residual = {std::pow(0.5, k), 0.1 * k, std::nullopt, 0.2 * k, 0.3 * k};
+    r.cfl = 5.0 * k;
+    if (k >= 3) r.load_change = 1e-3 / k;
+    history.append(r);
+  }
+  const fs::path file = dir / "solution.cgns";
+  write_solution(file, um, fv, u, fs, dim, frame, SolutionInfo{4, 0.0, mach, 5.0, 0.0, gamma},
+                 FieldPrecision::real_single, &history);
+
+  int fn = 0;
+  ASSERT_EQ(cg_open(file.c_str(), CG_MODE_READ, &fn), CG_OK) << cg_get_error();
+  const double rho = 50000.0 / (287.05 * 250.0), c = std::sqrt(gamma * 287.05 * 250.0), v = mach * c;
+  const double d = 0.03;  // D, m: the reference length is 1 D
+  const std::map<std::string, double> expected{
+      {"Mach", mach},
+      {"Density", rho},
+      {"Pressure", 50000.0},
+      {"Temperature", 250.0},
+      {"VelocitySound", c},
+      {"VelocityMagnitude", v},
+      {"VelocityX", v * std::cos(alpha)},
+      {"VelocityY", 0.0},
+      {"VelocityZ", v * std::sin(alpha)},
+      {"LengthReference", d},
+      {"Coef_Length", d},
+      {"Coef_Area", std::numbers::pi * d * d / 4},
+      {"Coef_PressureDynamic", 0.5 * gamma * 50000.0 * mach * mach},
+  };
+  for (const char* base : {"/dynstab/ReferenceState", "/wall/ReferenceState"}) {
+    const NodeArrays state = read_arrays(fn, base);
+    ASSERT_EQ(state.values.size(), expected.size()) << base;
+    for (const auto& [name, value] : expected) {
+      ASSERT_EQ(state.values.count(name), 1u) << base << "/" << name;
+      EXPECT_NEAR(state.values.at(name)[0], value, 1e-12 * std::max(1.0, std::abs(value))) << base << "/" << name;
+    }
+    EXPECT_EQ(state.data_class.at("Mach"), CGNS_ENUMV(NondimensionalParameter));
+    EXPECT_EQ(state.exponents.at("Density"), (std::vector<float>{1, -3, 0, 0, 0}));
+    EXPECT_EQ(state.exponents.at("Coef_Area"), (std::vector<float>{0, 2, 0, 0, 0}));
+    ASSERT_EQ(cg_gopath(fn, base), CG_OK);
+    CGNS_ENUMT(DataClass_t) dc;
+    ASSERT_EQ(cg_dataclass_read(&dc), CG_OK);
+    EXPECT_EQ(dc, ::CGNS_ENUMV(Dimensional)) << base;  // as the FlowSolution
+    char* text = nullptr;
+    ASSERT_EQ(cg_gopath(fn, fs::path(base).parent_path().c_str()), CG_OK);
+    ASSERT_EQ(cg_state_read(&text), CG_OK);
+    EXPECT_NE(std::string(text).find("rho_inf = 1, c_inf = 1"), std::string::npos) << text;
+    EXPECT_NE(std::string(text).find("body axes"), std::string::npos) << text;
+    cg_free(text);
+  }
+
+  ASSERT_EQ(cg_gopath(fn, "/dynstab"), CG_OK);
+  int equation_dimension = 0, governing = 0, gas = 0, viscosity = 0, conductivity = 0, closure = 0, turbulence = 0;
+  ASSERT_EQ(cg_equationset_read(&equation_dimension, &governing, &gas, &viscosity, &conductivity, &closure, &turbulence),
+            CG_OK);
+  EXPECT_EQ(equation_dimension, 3);
+  EXPECT_EQ(governing + gas, 2);
+  EXPECT_EQ(viscosity + conductivity + closure + turbulence, 0);
+  ASSERT_EQ(cg_gopath(fn, "/dynstab/FlowEquationSet"), CG_OK);
+  CGNS_ENUMT(GoverningEquationsType_t) equations;
+  ASSERT_EQ(cg_governing_read(&equations), CG_OK);
+  EXPECT_EQ(equations, CGNS_ENUMV(Euler));
+  CGNS_ENUMT(ModelType_t) model;
+  ASSERT_EQ(cg_model_read("GasModel_t", &model), CG_OK);
+  EXPECT_EQ(model, CGNS_ENUMV(Ideal));
+  const NodeArrays gas_model = read_arrays(fn, "/dynstab/FlowEquationSet/GasModel");
+  EXPECT_EQ(gas_model.values.at("SpecificHeatRatio"), std::vector<double>{gamma});
+  EXPECT_EQ(gas_model.values.at("IdealGasConstant"), std::vector<double>{287.05});
+
+  ASSERT_EQ(cg_gopath(fn, "/dynstab"), CG_OK);
+  int iterations = 0;
+  char* norms = nullptr;
+  ASSERT_EQ(cg_convergence_read(&iterations, &norms), CG_OK);
+  EXPECT_EQ(iterations, 4);
+  EXPECT_NE(std::string(norms).find("RSDMassRMS"), std::string::npos) << norms;
+  cg_free(norms);
+  const NodeArrays conv = read_arrays(fn, "/dynstab/GlobalConvergenceHistory");
+  std::vector<std::string> names;
+  for (const auto& [name, values] : conv.values) names.push_back(name);
+  EXPECT_EQ(names, (std::vector<std::string>{"CHGLoadCoefficientsMax", "RSDEnergyRMS", "RSDMassRMS", "RSDMomentumXRMS",
+                                             "RSDMomentumZRMS"}));  // no y momentum: not written
+  for (std::size_t k = 0; k < 4; ++k) {
+    const ResidualRow& r = history.rows[k];
+    EXPECT_EQ(conv.values.at("RSDMassRMS")[k], *r.residual[0]);
+    EXPECT_EQ(conv.values.at("RSDMomentumXRMS")[k], *r.residual[1]);
+    EXPECT_EQ(conv.values.at("RSDMomentumZRMS")[k], *r.residual[3]);
+    EXPECT_EQ(conv.values.at("RSDEnergyRMS")[k], *r.residual[4]);
+    if (r.load_change) {
+      EXPECT_EQ(conv.values.at("CHGLoadCoefficientsMax")[k], *r.load_change);
+    } else {
+      EXPECT_TRUE(std::isnan(conv.values.at("CHGLoadCoefficientsMax")[k])) << k;  // no value there: NaN
+    }
+  }
+  const NodeArrays per_iteration = read_arrays(fn, "/dynstab/GlobalConvergenceHistory/IterationData");
+  EXPECT_EQ(per_iteration.values.at("IterationValues"), (std::vector<double>{11, 12, 13, 14}));
+  EXPECT_EQ(per_iteration.values.at("CourantNumber"), (std::vector<double>{5, 10, 15, 20}));
+  cg_close(fn);
+
+  int status = 0;
+  const std::string check = run("cgnscheck -w3 " + file.string() + " 2>&1", status);
+  EXPECT_EQ(status, 0) << check;
+  EXPECT_EQ(check.find("WARNING"), std::string::npos) << check;
+  EXPECT_EQ(check.find("ERROR"), std::string::npos) << check;
+  EXPECT_NE(check.find("checking reference state"), std::string::npos) << check;
+  EXPECT_NE(check.find("checking equation set"), std::string::npos) << check;
+
+  // Without a history there is none in the file.
+  write_solution(file, um, fv, u, fs, dim, frame, SolutionInfo{4, 0.0, mach, 5.0, 0.0, gamma});
+  ASSERT_EQ(cg_open(file.c_str(), CG_MODE_READ, &fn), CG_OK);
+  ASSERT_EQ(cg_gopath(fn, "/dynstab"), CG_OK);
+  EXPECT_EQ(cg_convergence_read(&iterations, &norms), CG_NODE_NOT_FOUND);
+  cg_close(fn);
+}
+
 }  // namespace
+// A steady solve's solution.cgns carries its residuals.csv as GlobalConvergenceHistory.
+TEST(SolveSteady, ItsSolutionFileHoldsTheResidualHistoryOfResidualsCsv) {
+  const fs::path dir = scratch();
+  const mesh::UnstructuredMesh um = wedge_mesh(30, 18, 10 * deg);
+  const FvMesh fv = build_fv_mesh(um);
+  const SteadyReport rep = solve_steady(forty_wedge_steps(um, fv, dir), nullptr);
+  const ResidualHistory r = ResidualHistory::read_csv(dir / residual_history_file);
+  ASSERT_EQ(static_cast<long>(r.rows.size()), rep.steps + 1);
+  int fn = 0;
+  ASSERT_EQ(cg_open((dir / "solution.cgns").c_str(), CG_MODE_READ, &fn), CG_OK) << cg_get_error();
+  ASSERT_EQ(cg_gopath(fn, "/dynstab"), CG_OK);
+  int iterations = 0;
+  char* norms = nullptr;
+  ASSERT_EQ(cg_convergence_read(&iterations, &norms), CG_OK);
+  cg_free(norms);
+  EXPECT_EQ(iterations, static_cast<int>(r.rows.size()));
+  const NodeArrays conv = read_arrays(fn, "/dynstab/GlobalConvergenceHistory");
+  for (std::size_t k = 0; k < r.rows.size(); ++k)  // to the CSV's 10 digits
+    EXPECT_NEAR(conv.values.at("RSDMassRMS")[k], *r.rows[k].residual[0], 1e-9 * *r.rows[k].residual[0]) << k;
+  cg_close(fn);
+}
+
 }  // namespace dynstab::solver

@@ -34,6 +34,7 @@
 #include "dynstab/geometry.hpp"
 #include "dynstab/mesh.hpp"
 #include "dynstab/mesh_quality.hpp"
+#include "dynstab/polymesh.hpp"
 
 namespace dynstab::mesher {
 
@@ -61,7 +62,8 @@ struct MeshConfig {
   double wake_max_spacing = 0.0;      // largest cell along x in the wake (0: no cap, growth to the outlet)
   int azimuthal_cells = 144;          // at least this many cells around the axis
   int fin_thickness_cells = 3;        // cells across each fin's gap
-  bool polymesh = false;              // also write constant/polyMesh
+  bool polymesh = false;              // also write the OpenFOAM case: constant/polyMesh, system/
+  mesh::FoamFormat polymesh_format = mesh::FoamFormat::ascii;  // its files' format
 
   /// Reads and validates the [mesh] table; errors name the file and key.
   static MeshConfig from_section(Section section);
@@ -128,7 +130,8 @@ struct MeshStageReport {
 
 /// The mesh stage: reads geometry.json in `geometry_dir`, builds the mesh, checks every cell
 /// (CheckError naming block and index), and writes mesh.cgns, mesh_quality.json and (if
-/// config.polymesh) constant/polyMesh into `out_dir`, atomically.
+/// config.polymesh) the OpenFOAM case, constant/polyMesh and system/, into `out_dir`,
+/// atomically.
 MeshStageReport run_mesh_stage(const std::filesystem::path& geometry_dir, const MeshConfig& config,
                                const std::filesystem::path& out_dir);
 

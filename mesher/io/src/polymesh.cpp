@@ -1,14 +1,18 @@
-// OpenFOAM polyMesh export (polymesh.hpp): ASCII points, faces, owner, neighbour, boundary.
+// OpenFOAM export (polymesh.hpp): points, faces, owner, neighbour, boundary in ASCII or
+// binary, and the system/ dictionaries of the case.
 #include "dynstab/polymesh.hpp"
 
 #include <unistd.h>
 
 #include <atomic>
+#include <bit>
 #include <charconv>
 #include <fstream>
+#include <span>
 #include <string>
 #include <system_error>
 
+#include "dynstab/atomic_file.hpp"
 #include "dynstab/errors.hpp"
 #include "dynstab/mesh_metrics.hpp"
 
@@ -18,14 +22,26 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string foam_header(const char* cls, const char* object, const std::string& note = {}) {
+// The FoamFile header; `note` (owner, neighbour) carries the counts OpenFOAM reads first.
+std::string foam_header(FoamFormat format, const char* cls, const char* object,
+                        const std::string& note = {}) {
   std::string s =
       "/*--------------------------------*- C++ -*----------------------------------*\\\n"
-      "  Written by dynstab (OpenFOAM polyMesh, ASCII)\n"
-      "\\*---------------------------------------------------------------------------*/\n"
-      "FoamFile\n{\n    version     2.0;\n    format      ascii;\n    class       ";
+      "  Written by dynstab (OpenFOAM polyMesh, ";
+  s += format == FoamFormat::ascii ? "ASCII" : "binary";
+  s += ")\n"
+       "\\*---------------------------------------------------------------------------*/\n"
+       "FoamFile\n{\n    version     2.0;\n    format      ";
+  s += foam_format_name(format);
+  s += ";\n    class       ";
   s += cls;
   s += ";\n";
+  if (format == FoamFormat::binary) {
+    s += "    arch        \"";
+    s += std::endian::native == std::endian::little ? "LSB" : "MSB";
+    s += ";label=" + std::to_string(8 * sizeof(index_t)) + ";scalar=" +
+         std::to_string(8 * sizeof(double)) + "\";\n";
+  }
   if (!note.empty()) s += "    note        \"" + note + "\";\n";
   s += "    location    \"constant/polyMesh\";\n    object      ";
   s += object;
@@ -34,24 +50,31 @@ std::string foam_header(const char* cls, const char* object, const std::string& 
   return s;
 }
 
-// A text file written through a buffer flushed every few MiB (the faces file of a 2.5 M
-// cell mesh is ~250 MB: never held whole in memory).
-class TextFile {
+// A file written through a buffer flushed every few MiB (the faces file of a 2.5 M cell
+// mesh is ~250 MB: never held whole in memory).
+class FoamFileWriter {
  public:
-  explicit TextFile(fs::path path) : path_(std::move(path)), os_(path_, std::ios::binary) {
+  explicit FoamFileWriter(fs::path path) : path_(std::move(path)), os_(path_, std::ios::binary) {
     if (!os_) throw IoError(path_.string() + ": cannot open for writing");
     buf_.reserve(chunk + 64);
   }
-  TextFile& operator<<(std::string_view s) {
+  FoamFileWriter& operator<<(std::string_view s) {
     buf_ += s;
     return maybe_flush();
   }
-  TextFile& operator<<(char c) {
+  FoamFileWriter& operator<<(char c) {
     buf_ += c;
     return maybe_flush();
   }
-  TextFile& operator<<(double v) { return put(v); }
-  TextFile& operator<<(index_t v) { return put(v); }
+  FoamFileWriter& operator<<(double v) { return put(v); }
+  FoamFileWriter& operator<<(index_t v) { return put(v); }
+  /// The bytes of `v` as they are in memory (binary lists).
+  template <class T>
+  FoamFileWriter& raw(const T& v) {
+    const auto* bytes = reinterpret_cast<const char*>(&v);
+    buf_.append(bytes, sizeof(T));
+    return maybe_flush();
+  }
   void close() {
     flush();
     os_.close();
@@ -61,13 +84,13 @@ class TextFile {
  private:
   static constexpr std::size_t chunk = std::size_t{1} << 22;
   template <class T>
-  TextFile& put(T v) {
+  FoamFileWriter& put(T v) {
     char tmp[32];
     const auto r = std::to_chars(tmp, tmp + sizeof tmp, v);  // doubles: shortest round trip
     buf_.append(tmp, r.ptr);
     return maybe_flush();
   }
-  TextFile& maybe_flush() {
+  FoamFileWriter& maybe_flush() {
     if (buf_.size() >= chunk) flush();
     return *this;
   }
@@ -81,12 +104,37 @@ class TextFile {
   std::string buf_;
 };
 
-void write_label_list(const fs::path& path, const char* object,
-                      const std::vector<index_t>& v, const std::string& note) {
-  TextFile out(path);
-  out << foam_header("labelList", object, note) << static_cast<index_t>(v.size()) << "\n(\n";
-  for (index_t x : v) out << x << '\n';
-  out << ")\n";
+// A list of n entries as OpenFOAM writes it: ASCII "n\n(\n" then one entry per line (each
+// put by `entry_text`) and ")\n"; binary "n\n(" then the raw entries (`entry_bytes`) and
+// ")\n", or only "n\n" when n = 0.
+template <class EntryText, class EntryBytes>
+void write_list(FoamFileWriter& out, FoamFormat format, index_t n, EntryText&& entry_text,
+                EntryBytes&& entry_bytes) {
+  out << n << '\n';
+  if (format == FoamFormat::ascii) {
+    out << "(\n";
+    for (index_t i = 0; i < n; ++i) {
+      entry_text(i);
+      out << '\n';
+    }
+    out << ")\n";
+  } else if (n > 0) {
+    out << '(';
+    for (index_t i = 0; i < n; ++i) entry_bytes(i);
+    out << ")\n";
+  }
+}
+
+void write_label_list(FoamFileWriter& out, FoamFormat format, std::span<const index_t> v) {
+  write_list(out, format, static_cast<index_t>(v.size()), [&](index_t i) { out << v[i]; },
+             [&](index_t i) { out.raw(v[i]); });
+}
+
+void write_label_list_file(const fs::path& path, FoamFormat format, const char* object,
+                           const std::vector<index_t>& v, const std::string& note) {
+  FoamFileWriter out(path);
+  out << foam_header(format, "labelList", object, note);
+  write_label_list(out, format, v);
   out.close();
 }
 
@@ -111,14 +159,31 @@ struct TempFolder {
   }
 };
 
+// The header of a system/ dictionary (always text).
+std::string dictionary_header(const char* object) {
+  return std::string(
+             "/*--------------------------------*- C++ -*----------------------------------*\\\n"
+             "  Written by dynstab (OpenFOAM case dictionaries)\n"
+             "\\*---------------------------------------------------------------------------*/\n"
+             "FoamFile\n{\n    version     2.0;\n    format      ascii;\n    class       dictionary;\n"
+             "    location    \"system\";\n    object      ") +
+         object +
+         ";\n}\n"
+         "// * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //\n\n";
+}
+
 }  // namespace
 
-void write_polymesh(const fs::path& folder, const UnstructuredMesh& mesh) {
-  write_polymesh(folder, mesh, build_faces(mesh));
+std::string_view foam_format_name(FoamFormat format) {
+  return format == FoamFormat::ascii ? "ascii" : "binary";
+}
+
+void write_polymesh(const fs::path& folder, const UnstructuredMesh& mesh, FoamFormat format) {
+  write_polymesh(folder, mesh, build_faces(mesh), format);
 }
 
 void write_polymesh(const fs::path& folder, const UnstructuredMesh& mesh,
-                    const MeshFaces& faces) {
+                    const MeshFaces& faces, FoamFormat format) {
   if (faces.patch_start.size() != mesh.patches.size() + 1 ||
       static_cast<std::size_t>(faces.n_faces()) != faces.owner.size())
     throw CheckError(folder.string() + ": the face list does not belong to this mesh");
@@ -136,33 +201,43 @@ void write_polymesh(const fs::path& folder, const UnstructuredMesh& mesh,
                            "  nFaces:" + std::to_string(n_faces) +
                            "  nInternalFaces:" + std::to_string(faces.n_internal());
   {
-    TextFile out(tmp.path / "points");
-    out << foam_header("vectorField", "points") << mesh.n_nodes() << "\n(\n";
-    for (index_t n = 0; n < mesh.n_nodes(); ++n)
-      out << '(' << mesh.x[n] << ' ' << mesh.y[n] << ' ' << mesh.z[n] << ")\n";
-    out << ")\n";
+    FoamFileWriter out(tmp.path / "points");
+    out << foam_header(format, "vectorField", "points");
+    write_list(
+        out, format, mesh.n_nodes(),
+        [&](index_t n) { out << '(' << mesh.x[n] << ' ' << mesh.y[n] << ' ' << mesh.z[n] << ')'; },
+        [&](index_t n) { out.raw(mesh.x[n]).raw(mesh.y[n]).raw(mesh.z[n]); });
     out.close();
   }
   {
-    TextFile out(tmp.path / "faces");
-    out << foam_header("faceList", "faces") << n_faces << "\n(\n";
-    for (index_t f = 0; f < n_faces; ++f) {
-      const auto nodes = faces.nodes(f);
-      out << static_cast<index_t>(nodes.size()) << '(';
-      for (std::size_t i = 0; i < nodes.size(); ++i) {
-        if (i > 0) out << ' ';
-        out << nodes[i];
-      }
-      out << ")\n";
+    FoamFileWriter out(tmp.path / "faces");
+    if (format == FoamFormat::ascii) {
+      out << foam_header(format, "faceList", "faces");
+      write_list(
+          out, format, n_faces,
+          [&](index_t f) {
+            const auto nodes = faces.nodes(f);
+            out << static_cast<index_t>(nodes.size()) << '(';
+            for (std::size_t i = 0; i < nodes.size(); ++i) {
+              if (i > 0) out << ' ';
+              out << nodes[i];
+            }
+            out << ')';
+          },
+          [](index_t) {});
+    } else {
+      // faceCompactList: where each face starts in the node list, then the node list.
+      out << foam_header(format, "faceCompactList", "faces");
+      write_label_list(out, format, faces.face_offsets);
+      write_label_list(out, format, faces.face_nodes);
     }
-    out << ")\n";
     out.close();
   }
-  write_label_list(tmp.path / "owner", "owner", faces.owner, note);
-  write_label_list(tmp.path / "neighbour", "neighbour", faces.neighbour, note);
+  write_label_list_file(tmp.path / "owner", format, "owner", faces.owner, note);
+  write_label_list_file(tmp.path / "neighbour", format, "neighbour", faces.neighbour, note);
   {
-    TextFile out(tmp.path / "boundary");
-    out << foam_header("polyBoundaryMesh", "boundary")
+    FoamFileWriter out(tmp.path / "boundary");
+    out << foam_header(FoamFormat::ascii, "polyBoundaryMesh", "boundary")
         << static_cast<index_t>(mesh.patches.size()) << "\n(\n";
     for (std::size_t p = 0; p < mesh.patches.size(); ++p) {
       const Patch& patch = mesh.patches[p];
@@ -193,6 +268,56 @@ void write_polymesh(const fs::path& folder, const UnstructuredMesh& mesh,
   }
   tmp.keep = true;
   if (!old.empty()) fs::remove_all(old, ec);
+}
+
+void write_foam_system(const fs::path& case_dir, FoamFormat format) {
+  const fs::path dir = case_dir / foam_system_dir;
+  // One time step of one unit: utilities need a time range; a solver run sets its own.
+  write_file_atomic(dir / "controlDict",
+                    dictionary_header("controlDict") +
+                        "application     rhoCentralFoam;\n"
+                        "startFrom       startTime;\n"
+                        "startTime       0;\n"
+                        "stopAt          endTime;\n"
+                        "endTime         1;\n"
+                        "deltaT          1;\n"
+                        "writeControl    timeStep;\n"
+                        "writeInterval   1;\n"
+                        "purgeWrite      0;\n"
+                        "writeFormat     " + std::string(foam_format_name(format)) + ";\n"
+                        "writePrecision  12;\n"
+                        "writeCompression off;\n"
+                        "timeFormat      general;\n"
+                        "timePrecision   6;\n"
+                        "runTimeModifiable false;\n");
+  write_file_atomic(dir / "fvSchemes",
+                    dictionary_header("fvSchemes") +
+                        "fluxScheme      Kurganov;\n"
+                        "ddtSchemes      { default Euler; }\n"
+                        "gradSchemes     { default Gauss linear; }\n"
+                        "divSchemes      { default none; div(tauMC) Gauss linear; }\n"
+                        "laplacianSchemes { default Gauss linear corrected; }\n"
+                        "interpolationSchemes\n{\n"
+                        "    default         linear;\n"
+                        "    reconstruct(rho) Minmod;\n"
+                        "    reconstruct(U)  MinmodV;\n"
+                        "    reconstruct(T)  Minmod;\n}\n"
+                        "snGradSchemes   { default corrected; }\n");
+  write_file_atomic(dir / "fvSolution",
+                    dictionary_header("fvSolution") +
+                        "solvers\n{\n"
+                        "    \"(rho|rhoU|rhoE)\" { solver diagonal; }\n"
+                        "    \"(U|e)\"\n    {\n"
+                        "        solver          smoothSolver;\n"
+                        "        smoother        GaussSeidel;\n"
+                        "        nSweeps         2;\n"
+                        "        tolerance       1e-09;\n"
+                        "        relTol          0.01;\n    }\n}\n");
+}
+
+void write_foam_case(const fs::path& case_dir, const UnstructuredMesh& mesh, FoamFormat format) {
+  write_polymesh(case_dir / foam_polymesh_dir, mesh, format);
+  write_foam_system(case_dir, format);
 }
 
 }  // namespace dynstab::mesh

@@ -276,7 +276,9 @@ PitchDerivatives transfer_pitch(const PitchDerivatives& about_a, double x_b);
 // The tidy derivative table (derivatives.csv, derivatives.json)
 // ---------------------------------------------------------------------------------------
 
-enum class Quantity { CA, CN, Cm, Cm_alpha, CN_alpha, Cmq_plus_Cmalphadot, Clp };
+/// CNq_plus_CNalphadot: the normal-force damping CNq + CNα̇ of the harmonic fit of CN
+/// (Eq. 3.8 on CN), the sum the CG transfer needs beside Cmq + Cmα̇.
+enum class Quantity { CA, CN, Cm, Cm_alpha, CN_alpha, Cmq_plus_Cmalphadot, Clp, CNq_plus_CNalphadot };
 /// cg_transfer: the harmonic LSQ derivatives of a run about another CG, moved to this
 /// row's CG by transfer_pitch (a sweep over the CG runs its motions once).
 enum class Method { static_run, harmonic_lsq, harmonic_fourier, cprm, crrm, cg_transfer };
@@ -284,12 +286,24 @@ std::string_view to_string(Quantity quantity);  // "CA", ..., "Cmq_plus_Cmalphad
 std::string_view to_string(Method method);      // "static", "harmonic_lsq", ...
 Quantity parse_quantity(std::string_view name);  // InputError listing the choices
 Method parse_method(std::string_view name);
+/// The unit of a quantity in the tables: derivatives are per radian ("1/rad"; the damping
+/// derivatives per radian of q* = qD/(2V) or p* = pD/(2V)), coefficients "1".
+std::string_view unit_of(Quantity quantity);
+/// The Missile DATCOM output name of a quantity (CA, CN, CM, CNA, CMA, CMQ+CMAD,
+/// CNQ+CNAD, CLLP): DATCOM prints Cmq and Cmα̇ apart, so a damping sum is named as the
+/// sum of its two columns (README, "Missile DATCOM names").
+std::string_view datcom_name(Quantity quantity);
+/// True for the quantities that change with the moment reference point: the pitching
+/// moment and its derivatives, and the normal-force damping ((CNq+CNα̇)_b = (CNq+CNα̇)_a
+/// − 2 d CNα, transfer_pitch).
+bool depends_on_cg(Quantity quantity);
 
 /// One row: columns case, mach, alpha_deg, cg_xD, quantity, method, value, mesh_level,
-/// cells, wall_s, converged. Unknown mesh_level (−1), cells (−1) and wall_s (NaN) are
-/// written empty in CSV and null in JSON. converged is false when a solve behind the value
-/// stopped at its iteration limit before its criteria held: the value is marked, not used
-/// as if it had converged.
+/// cells, wall_s, converged, then unit (unit_of), reference_value, reference_source (the
+/// nearest published value, add_references) and datcom_name. Unknown mesh_level (−1),
+/// cells (−1), wall_s and reference_value (NaN) are written empty in CSV and null in JSON.
+/// converged is false when a solve behind the value stopped at its iteration limit before
+/// its criteria held: the value is marked, not used as if it had converged.
 struct DerivativeRow {
   std::string case_name;
   double mach = 0.0;
@@ -302,11 +316,14 @@ struct DerivativeRow {
   std::int64_t cells = -1;
   double wall_s = std::numeric_limits<double>::quiet_NaN();
   bool converged = true;
+  double reference_value = std::numeric_limits<double>::quiet_NaN();  // NaN: no reference near enough
+  std::string reference_source;  // reference_citation of it, "" when none
 };
 
 std::string format_derivatives_csv(std::span<const DerivativeRow> rows);
 std::string format_derivatives_json(std::span<const DerivativeRow> rows);
-/// Parses derivatives.csv text (as written above); InputError "<source>:<line>: ...".
+/// Parses derivatives.csv text (as written above, or without the columns after
+/// converged, as tables before them were written); InputError "<source>:<line>: ...".
 std::vector<DerivativeRow> parse_derivatives_csv(std::string_view text, const std::string& source);
 /// Writes <folder>/derivatives.csv and <folder>/derivatives.json atomically.
 void write_derivatives(const std::filesystem::path& folder, std::span<const DerivativeRow> rows);
@@ -324,8 +341,9 @@ struct RunInfo {
   bool converged = true;  // every solve behind the row met its convergence criteria
 };
 DerivativeRow make_row(const RunInfo& run, Quantity quantity, Method method, double value);
-/// The six rows of one harmonic run: Cm_alpha, CN_alpha, Cmq_plus_Cmalphadot by
-/// harmonic_lsq and harmonic_fourier, from the fits of its Cm and CN.
+/// The eight rows of one harmonic run: Cm_alpha, CN_alpha, Cmq_plus_Cmalphadot,
+/// CNq_plus_CNalphadot by harmonic_lsq, then the same by harmonic_fourier, from the fits of
+/// its Cm and CN (Eq. 3.8; the values of <motion>_periods.csv's "all" rows).
 std::vector<DerivativeRow> harmonic_rows(const RunInfo& run, const HarmonicResult& cm, const HarmonicResult& cn);
 /// The derivatives about x_ref of one harmonic run's Cm and CN fits, for transfer_pitch;
 /// `method` harmonic_lsq or harmonic_fourier.
@@ -378,25 +396,49 @@ std::vector<ReferencePoint> read_references(const std::filesystem::path& folder)
 /// read_references on that folder, in file-name order).
 std::vector<ReferencePoint> builtin_references();
 
+/// The nearest reference to a computed value: same quantity, Mach within 0.1 (the
+/// free-flight Table IX multi-fit preferred to a single shot within that band), the same
+/// CG within 0.05 D where the quantity depends on it (depends_on_cg), α within 0.5°;
+/// linear-theory reductions are not used. Null when none.
+const ReferencePoint* nearest_reference(const DerivativeRow& row, std::span<const ReferencePoint> references);
+/// How the tables cite a reference: "<source>, <table> (<kind>, CG <cg>), M <mach>".
+std::string reference_citation(const ReferencePoint& reference);
+/// Sets reference_value and reference_source of every row to its nearest reference's
+/// (NaN and "" where there is none, never 0).
+void add_references(std::span<DerivativeRow> rows, std::span<const ReferencePoint> references);
+
 // ---------------------------------------------------------------------------------------
 // Plots (CSV + gnuplot script + PNG)
 // ---------------------------------------------------------------------------------------
 
-/// Writes <stem>.csv (period, time, alpha_deg, <coef>, one block of rows per used period),
-/// <stem>.gp and, if `png`, <stem>.png: the hysteresis loops C(α) of a harmonic run
-/// (paper Figs. 4.6, 4.8). Returns the files written.
+/// Writes <stem>.csv (period, used, time, alpha_deg, <coef>, one block of rows per whole
+/// period), <stem>.gp and, if `png`, <stem>.png: the hysteresis loops C(α) of a harmonic
+/// run (paper Figs. 4.6, 4.8), with the fitted slope line C = A0 + Cα (α − α0) and, given a
+/// `reference` (of the static derivative: Cm_alpha for Cm), its slope through the same
+/// point; the title gives the fitted derivatives per radian. Returns the files written.
 std::vector<std::filesystem::path> plot_hysteresis(const std::filesystem::path& stem,
                                                    const LoadHistory& history,
                                                    std::string_view coefficient,
                                                    const HarmonicMotion& motion,
                                                    const HarmonicOptions& options = {},
-                                                   bool png = true);
+                                                   bool png = true,
+                                                   const ReferencePoint* reference = nullptr);
 /// C(α) of CPRM runs with their tangents at the target (paper Fig. 4.10):
 /// <stem>.csv (run, q_star, alpha_deg, <coef>, tangent), .gp, .png.
 std::vector<std::filesystem::path> plot_cprm(const std::filesystem::path& stem,
                                              std::span<const LoadHistory> runs,
                                              std::string_view coefficient, double alpha_deg,
                                              const CprmOptions& options = {}, bool png = true);
+/// Roll damping of a CRRM motion (paper Eqs. 3.16, 3.17): left, C(φ) of each run with its
+/// average over the window roll_average uses; right, the averages against p* with the
+/// line C̄ = C0 + Clp p* (through both runs, or through 0 for one, Cl0 = 0 by roll
+/// symmetry). The title gives Clp per radian of p*. <stem>.csv (run, p_star, phi_deg,
+/// <coef>, in_window), .gp, .png. A rotating-frame run's loads are one per degree of
+/// roll and constant: its line is flat.
+std::vector<std::filesystem::path> plot_crrm(const std::filesystem::path& stem,
+                                             std::span<const LoadHistory> runs,
+                                             std::string_view coefficient, const RollOptions& options,
+                                             bool png = true);
 /// A derivative against Mach: every method of `rows` for `quantity` as one series, the
 /// references of that quantity overlaid (points, one series per kind and CG). Writes
 /// <stem>.csv (the plotted values), .gp, .png.
@@ -415,6 +457,16 @@ struct CgPoint {
 /// Writes <stem>.csv, .gp, .png.
 std::vector<std::filesystem::path> plot_vs_cg(const std::filesystem::path& stem, Quantity quantity,
                                               std::span<const CgPoint> points, bool png = true);
+
+/// The convergence of a steady or pseudo-time solve from its residuals.csv (written by the
+/// solver: iteration, the L2 norm of each equation's residual, CFL, load change): each
+/// residual divided by its largest value over the first five iterations (at α = 0 the first
+/// y and z momentum residuals are round-off), and the load change on the right axis, both
+/// on log scales. Writes <stem>.csv (the history as read: with the history's own stem,
+/// the same file), .gp, .png.
+std::vector<std::filesystem::path> plot_convergence(const std::filesystem::path& stem,
+                                                    const std::filesystem::path& residuals_csv,
+                                                    const std::string& title, bool png = true);
 
 /// Runs `gnuplot <script>` (in the script's folder). Throws IoError if gnuplot is not on
 /// PATH (install gnuplot-nox) or fails, with its error output.
@@ -480,6 +532,9 @@ struct DeriveInputs {
   std::vector<RateInput> cprm;
   std::vector<RateInput> crrm;
   int n_fins = 4;
+  /// What the rows' reference_value and reference_source, and the loops' reference slope,
+  /// come from: the compiled-in data/reference/ tables unless a caller says otherwise.
+  std::vector<ReferencePoint> references = builtin_references();
 };
 
 struct DeriveResult {
@@ -491,7 +546,7 @@ struct DeriveResult {
 
 /// Applies every method to the inputs and writes into `folder`: derivatives.csv/.json,
 /// derivative_components.csv, cg_transfer.csv (with cg_stations), <harmonic>_periods.csv
-/// (per-period values), and the plots (<harmonic>_hysteresis_Cm, <cprm>_Cm,
+/// (per-period values), and the plots (<harmonic>_hysteresis_Cm, <cprm>_Cm, <crrm>_Cl,
 /// cg_components_damping). Errors name the run. Every file is written atomically.
 DeriveResult derive(const DeriveInputs& inputs, const DeriveConfig& config, const std::filesystem::path& folder);
 

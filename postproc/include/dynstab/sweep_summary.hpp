@@ -49,7 +49,7 @@ struct SweepSummary {
 struct SummaryRow {
   std::size_t member = 0;  // index into SweepSummary::members
   DerivativeRow row;       // value NaN: the member has no result for it
-  std::string unit;        // "1/rad" or "1"
+  std::string unit;        // unit_of(row.quantity): "1/rad" or "1"
   double error_bar = std::numeric_limits<double>::quiet_NaN();  // ± half-width, same unit
   std::string error_kind;  // "GCI levels 0-1-2 (p 1.93)", "change from level 0", "not asymptotic (...)"
   double reference_value = std::numeric_limits<double>::quiet_NaN();
@@ -60,15 +60,6 @@ struct SummaryRow {
   double direct_value = std::numeric_limits<double>::quiet_NaN();
   double transfer_difference_pct = std::numeric_limits<double>::quiet_NaN();
 };
-
-/// The unit of a quantity in the tables: derivatives are per radian ("1/rad"; the damping
-/// derivatives per radian of q* = qD/(2V) or p* = pD/(2V)), coefficients "1".
-std::string_view unit_of(Quantity quantity);
-
-/// The nearest reference to a computed value: same quantity, Mach within 0.1 (the
-/// free-flight Table IX multi-fit preferred to a single shot within that band), the same
-/// CG for moments (within 0.05 D), α within 0.5°. Null when none.
-const ReferencePoint* nearest_reference(const DerivativeRow& row, std::span<const ReferencePoint> references);
 
 /// The tidy rows: every member's rows (and, for a member without results, one empty row
 /// for each quantity and method the others have), with references and, when "mesh.level"

@@ -309,6 +309,7 @@ solver::SteadyUpdate steady_update(const solver::FvMesh& mesh, solver::Gas gas, 
             {"update.iterations", std::to_string(counters->iterations)},
             {"update.newton_krylov", pseudo->newton_krylov() ? "on" : "off"}};
   };
+  update.cfl = [pseudo]() { return pseudo->cfl(); };
   update.restore = [pseudo, nk, counters](const solver::StateFile& checkpoint) {
     pseudo->set_cfl(std::stod(checkpoint.at("update.cfl")));
     counters->first = std::stod(checkpoint.at("update.first_residual"));

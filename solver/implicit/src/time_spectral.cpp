@@ -76,7 +76,8 @@ TimeSpectralResult solve_time_spectral(solver::Residual& residual, std::vector<s
   double r0 = s.residual_reference > 0.0 ? s.residual_reference : progress.first_residual;
   for (int k = progress.iteration + 1; k <= s.max_iterations; ++k) {
     const double cfl = it.cfl();
-    double cfl_next = s.pseudo.cfl_max, sumsq = 0.0;
+    double cfl_next = s.pseudo.cfl_max;
+    std::array<double, 5> sumsq{};  // per equation, over the instances
     for (int i = 0; i < n; ++i) {
       // r_i = R(U_i; frame(t_i)) − Σ_{m≠i} d_im U_m, the others at their latest states.
       const PseudoRhs rhs = [&](const solver::State& v, solver::State& r) {
@@ -95,13 +96,13 @@ TimeSpectralResult solve_time_spectral(solver::Residual& residual, std::vector<s
       it.set_cfl(cfl);
       const auto norms = it.iterate(instances[static_cast<std::size_t>(i)], frames[static_cast<std::size_t>(i)], rhs, a);
       cfl_next = std::min(cfl_next, it.cfl());
-      sumsq += norms[0] * norms[0];
+      for (std::size_t q = 0; q < norms.size(); ++q) sumsq[q] += norms[q] * norms[q];
     }
     it.set_cfl(cfl_next);
     SteadyIteration rec;
     rec.iteration = k;
     rec.cfl = cfl;
-    rec.residual[0] = std::sqrt(sumsq / n);
+    for (std::size_t q = 0; q < sumsq.size(); ++q) rec.residual[q] = std::sqrt(sumsq[q] / n);  // rms over instances
     if (k == 1) {
       progress.first_residual = rec.residual[0];
       r0 = s.residual_reference > 0.0 ? s.residual_reference : rec.residual[0];

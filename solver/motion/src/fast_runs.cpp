@@ -1,6 +1,7 @@
 // The fast motion-run methods (dynstab/motion_run.hpp): dual time, time-spectral
 // and rotating frame, each writing the same outputs as the explicit run.
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <numbers>
@@ -59,13 +60,21 @@ solver::Loads interpolate_loads(const std::vector<solver::Loads>& instances, dou
   return out;
 }
 
-implicit::SteadySettings iteration_settings(const RunSettings& s) {
+// The coefficients (CA, CY, CN, Cl, Cm, Cn) a run's derivatives are made of, which its loads
+// criterion watches: CN and Cm for a harmonic pitch (Eq. 3.8), Cl for a roll (Eq. 3.17). The
+// others are not used, and below Mach 1.2 CA and, at α = 0, the side loads keep moving by
+// 1e-5 long after these have settled (docs/performance.md "Subsonic convergence").
+constexpr std::array<bool, 6> pitch_loads{false, false, true, false, true, false};
+constexpr std::array<bool, 6> roll_loads{false, false, false, true, false, false};
+
+implicit::SteadySettings iteration_settings(const RunSettings& s, const std::array<bool, 6>& watched) {
   implicit::SteadySettings it;
   it.pseudo.lusgs = s.lusgs;
   it.max_iterations = s.max_iterations;
   it.residual_drop = s.residual_drop;
   it.loads_tolerance = s.loads_tolerance;
   it.loads_window = 20;
+  it.loads_watched = watched;
   return it;
 }
 
@@ -74,7 +83,7 @@ std::function<void(const implicit::SteadyIteration&)> forward(const std::functio
                                                               const RunSettings& s) {
   if (!cb) return {};
   return [&cb, &s](const implicit::SteadyIteration& it) {
-    cb({it.iteration, s.max_iterations, it.residual_drop, it.loads_change, it.coefficients});
+    cb({it.iteration, s.max_iterations, it.residual_drop, it.loads_change, it.coefficients, it.residual, it.cfl});
   };
 }
 
@@ -152,7 +161,7 @@ RunStats run_time_spectral(const Motion& motion, solver::Residual& residual, sol
   const double period = 2.0 * std::numbers::pi / omega;
   implicit::TimeSpectralSettings ts;
   ts.instances = s.instances;
-  ts.iterations = iteration_settings(s);
+  ts.iterations = iteration_settings(s, pitch_loads);
   RunStats stats;
   // A checkpoint of this very run holds the instances and the iterations' progress.
   IterationCheckpointer checkpoints(motion, s, outputs, residual.mesh().n_cells);
@@ -231,7 +240,7 @@ RunStats run_rotating_frame(const Motion& motion, solver::Residual& residual, so
     checkpoints.after_iteration(progress, solve_before + seconds_since(t_solve), levels, stats);
   };
   const implicit::SteadyResult res = implicit::solve_rotating_frame(
-      residual, u_body, a0.p_star, ref, iteration_settings(s), forward(on_iteration, s), resume);
+      residual, u_body, a0.p_star, ref, iteration_settings(s, roll_loads), forward(on_iteration, s), resume);
   stats.steps = res.iterations;
   stats.converged = res.converged;
   stats.step_s = solve_before + res.wall_s;

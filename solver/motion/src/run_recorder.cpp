@@ -143,8 +143,9 @@ Recorder::Recorder(const Motion& motion, solver::Residual& residual, const solve
     if (!outputs.mesh) throw InputError("motion " + motion.name() + ": writing solutions needs the mesh");
     series_ = resume_step >= 0
                   ? SolutionSeries::resume(outputs.solution_cgns, *outputs.mesh, resume_step, outputs.field_precision)
-                  : std::make_unique<SolutionSeries>(outputs.solution_cgns, *outputs.mesh, resumable,
-                                                     outputs.field_precision);
+                  : std::make_unique<SolutionSeries>(
+                        outputs.solution_cgns, *outputs.mesh, resumable, outputs.field_precision,
+                        solver::FlowReference::in_inertial_axes(residual.free_stream(), outputs.dimensional));
   }
 }
 
@@ -166,6 +167,10 @@ void Recorder::frame(long k, double t, const Attitude& a, const solver::State& u
   Placement pl;
   pl.R = a.R;
   pl.cg_body = ref_.cg_body;
+  // Cp on the wall faces, for the series' wall base (none without a wall).
+  const std::vector<double> cp = solver::wall_pressure_coefficient(mesh, u, residual_.free_stream());
+  const CellField cp_field[] = {{solver::pressure_coefficient_name, cp}};
+  const std::span<const CellField> wall = cp.empty() ? std::span<const CellField>() : cp_field;
   if (outputs_.dimensional) {
     const auto f = solver::flow_fields(mesh, u, residual_.free_stream(), *outputs_.dimensional,
                                        rigid_frame(a, ref_.cg_body), true);
@@ -173,11 +178,11 @@ void Recorder::frame(long k, double t, const Attitude& a, const solver::State& u
     for (const auto& field : f)
       views.push_back({field.name, field.values,
                        field.dimensional ? std::optional<std::array<float, 5>>(field.exponents) : std::nullopt});
-    series_->add_frame(static_cast<int>(k), t, pl, views, FieldUnits::si);
+    series_->add_frame(static_cast<int>(k), t, pl, views, FieldUnits::si, wall);
   } else {
     FrameFields fields;
     fields.fill(u, mesh, residual_.free_stream().gas);
-    series_->add_frame(static_cast<int>(k), t, pl, fields.views());
+    series_->add_frame(static_cast<int>(k), t, pl, fields.views(), FieldUnits::solver, wall);
   }
 }
 

@@ -11,10 +11,14 @@
 //                                 c∞ = 1): Density, MomentumX/Y/Z (inertial axes),
 //                                 EnergyStagnationDensity, RealDouble — read back bitwise on
 //                                 restart
+//     ReferenceState              the free stream in SI, D, πD²/4, q∞ (cgns_nodes.hpp)
+//     FlowEquationSet             3-D Euler, ideal gas of ratio γ (cgns_nodes.hpp)
+//     GlobalConvergenceHistory    the solve's ResidualHistory, when one is given (cgns_nodes.hpp)
 //     dynstab_solver (Descriptor) "step=… time=… mach=… alpha_deg=… phi_deg=… gamma=…"
 //   /wall (Base_t, cell dim 2)    one zone "wall" of the wall patches' faces (a section per
 //     wall/FlowSolution           patch, named by family), CellCenter: CoefPressure
 //                                 Cp = (p − p∞)/q∞ and Pressure [Pa]
+//     ReferenceState              as the first base's
 // VTK's CGNS reader (ParaView) shows the fluid zone with its patches and the wall zone
 // with Cp as two blocks.
 #pragma once
@@ -25,10 +29,12 @@
 
 #include "dynstab/load_history.hpp"
 #include "dynstab/mesh.hpp"
+#include "dynstab/solver/cgns_nodes.hpp"
 #include "dynstab/solver/field_precision.hpp"
 #include "dynstab/solver/fv_mesh.hpp"
 #include "dynstab/solver/gas.hpp"
 #include "dynstab/solver/loads.hpp"
+#include "dynstab/solver/residual_history.hpp"
 #include "dynstab/solver/rigid_frame.hpp"
 #include "dynstab/solver/state.hpp"
 
@@ -40,14 +46,7 @@ inline constexpr const char* restart_solution_name = "RestartState";
 inline constexpr const char* wall_base_name = "wall";
 inline constexpr const char* wall_zone_name = "wall";
 inline constexpr const char* descriptor_name = "dynstab_solver";
-
-/// One cell-centred output field, values in the input mesh's cell order.
-struct CellField {
-  std::string name;           // CGNS SIDS name: Density, VelocityX, Pressure, Mach, ...
-  std::vector<double> values;
-  std::array<float, 5> exponents{};  // SI exponents of mass, length, time, temperature, angle
-  bool dimensional = true;
-};
+inline constexpr const char* pressure_coefficient_name = "CoefPressure";  // wall zone field
 
 /// Density, VelocityX/Y/Z (body axes, or inertial with `inertial_velocity`), Pressure,
 /// Temperature (SI, scaled by `dim`) and Mach, in mesh cell order.
@@ -66,12 +65,14 @@ struct SolutionInfo {
   double mach = 0.0, alpha_deg = 0.0, phi_deg = 0.0, gamma = 1.4;
 };
 
-/// Writes solution.cgns (layout above) atomically, its FlowSolution in `flow_precision`.
-/// `mesh` is the mesh `fv` was built from. Throws IoError.
+/// Writes solution.cgns (layout above) atomically, its FlowSolution in `flow_precision`,
+/// with the GlobalConvergenceHistory of `convergence` when given. `mesh` is the mesh `fv`
+/// was built from. Throws IoError.
 void write_solution(const std::filesystem::path& path, const mesh::UnstructuredMesh& mesh,
                     const FvMesh& fv, const State& u, const FreeStream& fs, const Dimensional& dim,
                     const RigidFrame& frame, const SolutionInfo& info,
-                    FieldPrecision flow_precision = FieldPrecision::real_double);
+                    FieldPrecision flow_precision = FieldPrecision::real_double,
+                    const ResidualHistory* convergence = nullptr);
 
 /// Reads the RestartState of a solution written by write_solution for the same mesh, in
 /// the FvMesh's cell order. Throws IoError naming the file and what is missing or does not

@@ -9,6 +9,8 @@
 // which carries much of CA, still moves). Progress lines show both and an estimate of the time left. solution.cgns and
 // forces.csv are written every `output_interval` steps and at the end; a bad state stops
 // the run with the cell and the step, the last good state saved as solution.cgns.
+// residuals.csv (residual_history.hpp) is written with forces.csv: each equation's residual
+// relative to its first, the Courant number and the load change, one row per step.
 // With a checkpoint tag the run saves steady_checkpoint.bin (state_file.hpp: the state, the
 // step, the first residual, the update's own state such as its CFL ramp, and while the
 // limiter is frozen the state it was frozen at) every checkpoint interval and on a stop
@@ -29,6 +31,7 @@
 #include "dynstab/solver/fv_mesh.hpp"
 #include "dynstab/solver/loads.hpp"
 #include "dynstab/solver/residual.hpp"
+#include "dynstab/solver/residual_history.hpp"
 #include "dynstab/solver/rigid_frame.hpp"
 #include "dynstab/solver/state_file.hpp"
 
@@ -47,6 +50,8 @@ struct SteadyUpdate {
   /// (throws InputError when one is missing). Empty: the update has no state of its own.
   std::function<Fields()> save;
   std::function<void(const StateFile& checkpoint)> restore;
+  /// The Courant number of the next iteration (its CFL ramp), for the residual history.
+  std::function<double()> cfl;
   explicit operator bool() const { return static_cast<bool>(advance); }
 };
 

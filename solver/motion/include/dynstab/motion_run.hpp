@@ -33,6 +33,7 @@
 
 #include <Eigen/Core>
 #include <filesystem>
+#include <array>
 #include <functional>
 #include <optional>
 
@@ -133,6 +134,8 @@ struct IterationRecord {
   double residual_drop = 1.0;  // density residual / first
   double loads_change = 0.0;   // spread of the coefficients over the convergence window
   solver::Coefficients coefficients{};  // CA..Cn (time-spectral: of the first instance)
+  std::array<double, 5> residual{};     // L2 norm per equation (time-spectral: rms over the instances)
+  double cfl = 0.0;                     // Courant number of the iteration
 };
 
 struct RunStats {
