@@ -8,6 +8,13 @@ dynstab_add_test(test_sweep_run LABELS pipeline
   LIBS dynstab::postproc)
 add_dependencies(test_sweep_run dynstab)
 
+# One transonic point (level 0, M 0.95) through the default methods: converged, and on the
+# committed level-0 results.
+dynstab_add_test(test_transonic_level0 LABELS pipeline TIMEOUT 900
+  SOURCES test_transonic_level0.cpp
+  LIBS dynstab::postproc)
+add_dependencies(test_transonic_level0 dynstab)
+
 # Malformed case files (seeded): each refused with exit status 2, naming its file and key,
 # writing nothing; most in-process, a sample through the executable.
 dynstab_add_test(test_case_fuzz LABELS unit

@@ -134,7 +134,9 @@ TEST(SweepRun, WritesTheSummaryOfItsMembersAndTakesThemFromTheStoreOnAFreshFolde
       const auto rows = lines_of(read_file(folder / "residuals.csv"));
       ASSERT_GE(rows.size(), 2u) << folder;
       EXPECT_EQ(rows[0], "iteration,density,x_momentum,y_momentum,z_momentum,energy,cfl,load_change");
-      if (pp::gnuplot_available()) EXPECT_TRUE(is_png(folder / "residuals.png")) << folder;
+      if (pp::gnuplot_available()) {
+        EXPECT_TRUE(is_png(folder / "residuals.png")) << folder;
+      }
       const std::string stage = solve == "steady" ? "steady" : "motion";
       EXPECT_FALSE(read_file(folder / (stage + ".log")).empty()) << folder;
       const std::string tag = "[" + member.substr(std::string("small_sweep-").size()) + "/" + solve + "] ";

@@ -4,7 +4,7 @@ what a ParaView user would see: the volume blocks with their cell counts and the
 patch blocks with their names and face counts.
 
 Usage: vtk_cgns_probe.py FILE.cgns
-Run with Debian's /usr/bin/python3 and python3-vtk9 (scripts/setup installs both).
+Run with Debian's /usr/bin/python3 and the VTK of python3-paraview (scripts/setup installs both).
 """
 import json
 import sys

@@ -3,7 +3,7 @@
 the fraction of pixels unlike the first one (a corner: 0 for a blank picture), N the number
 of distinct colours.
 
-Usage: png_probe.py FILE.png   (Debian's /usr/bin/python3 with python3-vtk9). The C++ test compares."""
+Usage: png_probe.py FILE.png   (Debian's /usr/bin/python3 with the VTK of python3-paraview). The C++ test compares."""
 import sys
 
 from vtkmodules.util.numpy_support import vtk_to_numpy

@@ -191,6 +191,7 @@ class ResumedIterations : public ::testing::TestWithParam<implicit::Method> {
     settings_.method = cfg_.method;
     settings_.instances = cfg_.instances;
     settings_.max_iterations = 24;  // short of convergence: the loads window is full by then
+    settings_.residual_drop = 1e-12;  // (a roll's Cl alone may settle within its first window)
     std::string name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
     for (char& ch : name)
       if (ch == '/') ch = '_';

@@ -54,7 +54,9 @@ TEST(ConvergencePlot, DrawsTheResidualsWithOrWithoutALoadChange) {
   std::ofstream(d / "short.csv") << short_rows;
   pp::plot_convergence(d / "short", d / "short.csv", "motion", pp::gnuplot_available());
   EXPECT_EQ(dynstab::read_file(d / "short.gp").find("axes x1y2"), std::string::npos);
-  if (pp::gnuplot_available()) EXPECT_GT(fs::file_size(d / "short.png"), 1000u);
+  if (pp::gnuplot_available()) {
+    EXPECT_GT(fs::file_size(d / "short.png"), 1000u);
+  }
   // Not a residual history: refused, naming the file.
   std::ofstream(d / "forces.csv") << "step,time,CA\n1,0,0.5\n";
   EXPECT_THROW(pp::plot_convergence(d / "bad", d / "forces.csv", "x"), dynstab::IoError);

@@ -533,7 +533,7 @@ TEST(SolutionFile, RoundTripsTheStateBitwiseAndOpensInCgnscheckAndVtk) {
   if (!fs::exists("/usr/bin/python3")) GTEST_SKIP() << "no /usr/bin/python3";
   const std::string probe =
       run("/usr/bin/python3 " + std::string(DYNSTAB_SOURCE_DIR) + "/tests/solver/vtk_solution_probe.py " + file.string(), status);
-  if (status != 0 && probe.find("vtkmodules") != std::string::npos) GTEST_SKIP() << "python3-vtk9 missing";
+  if (status != 0 && probe.find("vtkmodules") != std::string::npos) GTEST_SKIP() << "vtkmodules missing (python3-paraview)";
   ASSERT_EQ(status, 0) << probe;
   for (const char* a : {"\"Density\"", "\"Velocity\"", "\"Pressure\"", "\"Temperature\"", "\"Mach\"", "\"CoefPressure\""})
     EXPECT_NE(probe.find(a), std::string::npos) << a << " in " << probe;

@@ -2,7 +2,7 @@
 """Open a solution.cgns with VTK's vtkCGNSReader (ParaView's reader) and print, as JSON, the
 blocks a ParaView user sees: name, cell count and the names and ranges of the cell arrays.
 
-Usage: vtk_solution_probe.py FILE.cgns   (Debian's /usr/bin/python3 with python3-vtk9)
+Usage: vtk_solution_probe.py FILE.cgns   (Debian's /usr/bin/python3 with the VTK of python3-paraview)
 """
 import json
 import sys
