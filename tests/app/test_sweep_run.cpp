@@ -143,9 +143,11 @@ TEST(SweepRun, WritesTheSummaryOfItsMembersAndTakesThemFromTheStoreOnAFreshFolde
       EXPECT_NE(log.find(tag), std::string::npos) << tag;
     }
   }
-  for (const auto& line : lines_of(log))
-    if (line.find("  iteration ") != std::string::npos || line.find("  step ") != std::string::npos)
+  for (const auto& line : lines_of(log)) {
+    if (line.find("  iteration ") != std::string::npos || line.find("  step ") != std::string::npos) {
       EXPECT_EQ(line.rfind("[mach", 0), 0u) << "a progress line without its task: " << line;
+    }
+  }
   // The store holds each member's small results and nothing large.
   for (const std::string member : {"small_sweep-mach1.5", "small_sweep-mach2.5"}) {
     EXPECT_TRUE(fs::exists(dir / "store" / member / "derivatives.csv"));
