@@ -9,3 +9,9 @@ dynstab_add_test(test_solver_stage LABELS pipeline
   SOURCES one_thread.cpp test_steady.cpp test_solve_command.cpp
   LIBS dynstab::solver)
 add_dependencies(test_solver_stage dynstab)
+# The conical nose against the Taylor–Maccoll solution (level-0 Basic Finner, two steady solves).
+if(TARGET dynstab::mesher AND TARGET dynstab::implicit)
+  dynstab_add_test(test_cone_pressure LABELS verification
+    SOURCES one_thread.cpp test_cone_pressure.cpp
+    LIBS dynstab::implicit dynstab::mesher)
+endif()
