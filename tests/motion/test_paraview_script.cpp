@@ -99,20 +99,23 @@ frames = 2
   // The steady solution: a PNG of the size asked for, not blank (the plane and the body in
   // their colour maps: many colours). On a heavily loaded machine Debian's pvbatch now and
   // then aborts at start with "bad X server connection" although the virtual X server
-  // accepts other clients: that is the environment, not the script, so it is tried three
-  // times and, failing so each time, the test is skipped saying so.
+  // accepts other clients: that is the environment, not the script, so it is tried four
+  // times, a few seconds apart, and, failing so each time, the test is skipped saying so.
+  bool x_refused = false;
   const auto view = [&](const std::string& arguments) {
     std::string output;
-    for (int attempt = 0; attempt < 3; ++attempt) {
+    for (int attempt = 0; attempt < 4; ++attempt) {
+      if (attempt > 0) run("sleep 3", status);
       output = run(script + arguments, status);
-      if (status == 0 || output.find("bad X server connection") == std::string::npos) break;
+      x_refused = status != 0 && output.find("bad X server connection") != std::string::npos;
+      if (!x_refused) break;
     }
     return output;
   };
+  const std::string x_skip = "pvbatch could not connect to the virtual X server four times (xvfb-run)";
   const fs::path steady_png = dir / "steady.png";
   const std::string steady = view(out.string() + " --size 640 320 --out " + steady_png.string());
-  if (status != 0 && steady.find("bad X server connection") != std::string::npos)
-    GTEST_SKIP() << "pvbatch could not connect to the virtual X server three times (xvfb-run)";
+  if (x_refused) GTEST_SKIP() << x_skip;
   ASSERT_EQ(status, 0) << steady;
   ASSERT_TRUE(fs::exists(steady_png)) << steady;
   const PngHeader h = png_header(steady_png);
@@ -135,6 +138,7 @@ frames = 2
   ASSERT_EQ(word, "steps") << series;
   const std::string frames =
       view(out.string() + " --motion crrm --every-frame --size 320 160 --out " + (dir / "crrm.png").string());
+  if (x_refused) GTEST_SKIP() << x_skip;
   ASSERT_EQ(status, 0) << frames;
   int pictures = 0;
   for (int k = 0; fs::exists(dir / ("crrm_00" + std::to_string(k) + ".png")); ++k) {
@@ -146,6 +150,7 @@ frames = 2
 
   // An array the file does not have: an error naming it, no picture.
   const std::string bad = view(out.string() + " --volume-field Vorticity --out " + (dir / "bad.png").string());
+  if (x_refused) GTEST_SKIP() << x_skip;
   EXPECT_NE(status, 0) << bad;
   EXPECT_NE(bad.find("Vorticity"), std::string::npos) << bad;
   EXPECT_FALSE(fs::exists(dir / "bad.png"));
