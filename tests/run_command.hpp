@@ -34,6 +34,18 @@ inline std::string run(const std::string& command, int& status) {
   return r.output;
 }
 
+/// `cgnscheck -w3` (every warning level) of a CGNS file: its output, and whether it exited 0
+/// with neither a warning nor an error.
+struct CgnsCheck {
+  std::string output;
+  bool clean = false;
+};
+inline CgnsCheck cgnscheck_strict(const std::string& file) {
+  const CommandResult r = run_command("cgnscheck -w3 " + file);
+  return {r.output, r.status == 0 && r.output.find("WARNING") == std::string::npos &&
+                        r.output.find("ERROR") == std::string::npos};
+}
+
 /// True if `program` is on the PATH (or is an executable path).
 inline bool have_program(const std::string& program) {
   return run_command("command -v " + program + " >/dev/null").status == 0;

@@ -313,11 +313,9 @@ TEST(MotionBasicFinner, TheSeriesWallBaseHoldsCpOfEachFrameAndMovesWithTheBody) 
     EXPECT_NEAR(mean, file_mean / static_cast<double>(cp0.size()), 1e-9) << "frame " << k;
   }
 
-  const std::string check = dynstab::test::run("cgnscheck -w3 " + out.solution_cgns.string(), status);
-  EXPECT_EQ(status, 0) << check;
-  EXPECT_EQ(check.find("WARNING"), std::string::npos) << check;
-  EXPECT_EQ(check.find("ERROR"), std::string::npos) << check;
-  EXPECT_NE(check.find("checking reference state"), std::string::npos) << check;
+  const auto check = dynstab::test::cgnscheck_strict(out.solution_cgns.string());
+  EXPECT_TRUE(check.clean) << check.output;
+  EXPECT_NE(check.output.find("checking reference state"), std::string::npos) << check.output;
 
   int fn = 0;
   ASSERT_EQ(cg_open(out.solution_cgns.c_str(), CG_MODE_READ, &fn), CG_OK);

@@ -18,6 +18,7 @@
 #include "dynstab/atomic_file.hpp"
 #include "dynstab/errors.hpp"
 #include "dynstab/solution_series.hpp"
+#include "run_command.hpp"
 #include "test_meshes.hpp"
 
 namespace {
@@ -450,11 +451,8 @@ TEST(SolutionSeries, InTheSolversUnitsItsReferenceStateIsTheNondimensionalFreeSt
   EXPECT_EQ(cp_read, cp);
   cg_close(fn);
 
-  int status = 0;
-  const std::string check = run("cgnscheck -w3 " + file.string() + " 2>&1", status);
-  EXPECT_EQ(status, 0) << check;
-  EXPECT_EQ(check.find("WARNING"), std::string::npos) << check;
-  EXPECT_EQ(check.find("ERROR"), std::string::npos) << check;
+  const auto check = dynstab::test::cgnscheck_strict(file.string());
+  EXPECT_TRUE(check.clean) << check.output;
 }
 
 }  // namespace

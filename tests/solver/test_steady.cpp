@@ -702,13 +702,10 @@ TEST(SolutionFile, SaysWhatItsFieldsAreAndHowTheSolveConverged) {
   EXPECT_EQ(per_iteration.values.at("CourantNumber"), (std::vector<double>{5, 10, 15, 20}));
   cg_close(fn);
 
-  int status = 0;
-  const std::string check = run("cgnscheck -w3 " + file.string() + " 2>&1", status);
-  EXPECT_EQ(status, 0) << check;
-  EXPECT_EQ(check.find("WARNING"), std::string::npos) << check;
-  EXPECT_EQ(check.find("ERROR"), std::string::npos) << check;
-  EXPECT_NE(check.find("checking reference state"), std::string::npos) << check;
-  EXPECT_NE(check.find("checking equation set"), std::string::npos) << check;
+  const auto check = dynstab::test::cgnscheck_strict(file.string());
+  EXPECT_TRUE(check.clean) << check.output;
+  EXPECT_NE(check.output.find("checking reference state"), std::string::npos) << check.output;
+  EXPECT_NE(check.output.find("checking equation set"), std::string::npos) << check.output;
 
   // Without a history there is none in the file.
   write_solution(file, um, fv, u, fs, dim, frame, SolutionInfo{4, 0.0, mach, 5.0, 0.0, gamma});
