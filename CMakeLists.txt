@@ -20,6 +20,8 @@ include(DynstabDependencies)
 include(DynstabWarnings)
 
 add_subdirectory(common)
+add_subdirectory(mesh)
+add_subdirectory(io)
 add_subdirectory(geometry)
 add_subdirectory(mesher)
 add_subdirectory(solver)

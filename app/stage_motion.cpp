@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "dynstab/mesh.hpp"
+#include "dynstab/mesh_cgns.hpp"
 #include "dynstab/motion_run.hpp"
 #include "dynstab/solver/output.hpp"
 #include "dynstab/solver/parallel.hpp"

@@ -6,6 +6,7 @@
 #include "dynstab/atomic_file.hpp"
 #include "dynstab/implicit/steady.hpp"
 #include "dynstab/mesh.hpp"
+#include "dynstab/mesh_cgns.hpp"
 #include "dynstab/postproc.hpp"
 #include "dynstab/solver/output.hpp"
 #include "dynstab/solver/residual_history.hpp"

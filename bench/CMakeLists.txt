@@ -4,8 +4,8 @@
 add_executable(bench_solver solver_bench.cpp)
 target_include_directories(bench_solver PRIVATE ${PROJECT_SOURCE_DIR}/tests/solver)
 target_link_libraries(bench_solver PRIVATE dynstab::solver dynstab_options)
-if(TARGET dynstab::meshio)
-  target_link_libraries(bench_solver PRIVATE dynstab::meshio)
+if(TARGET dynstab::io)
+  target_link_libraries(bench_solver PRIVATE dynstab::io)
   target_compile_definitions(bench_solver PRIVATE DYNSTAB_BENCH_MESHIO)
 endif()
 

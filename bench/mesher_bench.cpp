@@ -4,7 +4,7 @@
 //   bench_mesher --dump DIR [--level L] [--fins N] [--set +|x]
 //
 // Each level runs in a child process so that its peak resident memory (getrusage
-// ru_maxrss) is its own. --quality adds the quality report's time (meshio), --cgns writes
+// ru_maxrss) is its own. --quality adds the quality report's time (dynstab::mesh), --cgns writes
 // DIR/mesh_L.cgns. --dump writes gnuplot data of the meridional slice y = 0
 // (DIR/slice.dat: x, ±r segments of the azimuthal lines k = 0 and N/2) and of the wall
 // patches (DIR/wall.dat: 3-D polygons).
@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "dynstab/mesh_cgns.hpp"
 #include "dynstab/mesh_metrics.hpp"
 #include "dynstab/mesh_quality.hpp"
 #include "dynstab/mesher.hpp"

@@ -20,6 +20,7 @@
 #include "test_meshes.hpp"
 #ifdef DYNSTAB_BENCH_MESHIO
 #include "dynstab/mesh.hpp"
+#include "dynstab/mesh_cgns.hpp"
 #endif
 
 using namespace dynstab;
@@ -81,7 +82,7 @@ int main(int argc, char** argv) {
     um = mesh::read_cgns(mesh_path);
     what = mesh_path;
 #else
-    std::fprintf(stderr, "bench_solver: built without dynstab::meshio, --mesh unavailable\n");
+    std::fprintf(stderr, "bench_solver: built without dynstab::io, --mesh unavailable\n");
     return 2;
 #endif
   } else {

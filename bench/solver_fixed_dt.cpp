@@ -15,6 +15,7 @@
 #include <string>
 
 #include "dynstab/mesh.hpp"
+#include "dynstab/mesh_cgns.hpp"
 #include "dynstab/solver.hpp"
 
 using namespace dynstab;

@@ -1,11 +1,3 @@
-# Mesher stage. mesher/io: the mesh data contract (dynstab/mesh.hpp) and its
-# CGNS / OpenFOAM writers, quality metrics; mesher core: the CH-topology block mesher.
-add_library(dynstab_mesh_headers INTERFACE)
-target_include_directories(dynstab_mesh_headers INTERFACE include)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/io/CMakeLists.txt)
-  add_subdirectory(io)
-endif()
-
 # dynstab::mesher — the CH-topology block mesher and the mesh stage (dynstab/mesher.hpp).
 add_library(dynstab_mesher
   src/config.cpp
@@ -17,5 +9,5 @@ add_library(dynstab_mesher
 add_library(dynstab::mesher ALIAS dynstab_mesher)
 target_include_directories(dynstab_mesher PUBLIC include)
 target_link_libraries(dynstab_mesher
-  PUBLIC dynstab::meshio dynstab::geometry dynstab_mesh_headers
+  PUBLIC dynstab::mesh dynstab::io dynstab::geometry
   PRIVATE nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX dynstab_options)

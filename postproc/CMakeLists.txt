@@ -1,5 +1,5 @@
 # Post-processing stage: load histories -> stability derivatives, tables, plots.
-# Pure functions of saved data; reads the solver's file contract (load_history.hpp) only.
+# Pure functions of saved data; reads the load-history contract of dynstab::io only.
 add_library(dynstab_postproc
   src/signal.cpp
   src/load_history.cpp
@@ -14,13 +14,8 @@ add_library(dynstab_postproc
   src/sweep_summary.cpp)
 add_library(dynstab::postproc ALIAS dynstab_postproc)
 target_include_directories(dynstab_postproc PUBLIC include)
-if(TARGET dynstab_solver_headers)
-  target_link_libraries(dynstab_postproc PUBLIC dynstab_solver_headers)
-else()
-  target_include_directories(dynstab_postproc PUBLIC ${PROJECT_SOURCE_DIR}/solver/include)
-endif()
 target_link_libraries(dynstab_postproc
-  PUBLIC dynstab::common
+  PUBLIC dynstab::common dynstab::io
   PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json dynstab_options)
 # The published reference tables (data/reference/, with their citations in its README),
 # compiled in so that the executable compares with them wherever it runs.

@@ -1,6 +1,4 @@
 # Solver stage and moving mesh / motions (in motion/).
-add_library(dynstab_solver_headers INTERFACE)
-target_include_directories(dynstab_solver_headers INTERFACE include)
 
 # dynstab::solver — cell-centred KNP Euler finite volumes on a rigidly moving mesh.
 add_library(dynstab_solver
@@ -18,7 +16,7 @@ add_library(dynstab_solver
 add_library(dynstab::solver ALIAS dynstab_solver)
 target_include_directories(dynstab_solver PUBLIC include)
 target_link_libraries(dynstab_solver
-  PUBLIC dynstab::common dynstab::meshio Eigen3::Eigen OpenMP::OpenMP_CXX
+  PUBLIC dynstab::common dynstab::mesh dynstab::io Eigen3::Eigen OpenMP::OpenMP_CXX
   PRIVATE CGNS::cgns dynstab_options)
 # sqrt/pow need not set errno in the kernels.
 target_compile_options(dynstab_solver PRIVATE -fno-math-errno)

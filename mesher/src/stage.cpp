@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "dynstab/mesh_cgns.hpp"
 #include "dynstab/atomic_file.hpp"
 #include "dynstab/mesher.hpp"
 #include "dynstab/polymesh.hpp"

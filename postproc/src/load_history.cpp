@@ -1,5 +1,5 @@
 // Load histories (forces.csv): reading with checked columns, writing, component sums.
-// The column contract is the solver's (solver/include/dynstab/load_history.hpp).
+// The column contract is io/include/dynstab/load_history.hpp.
 #include <algorithm>
 #include <charconv>
 #include <cmath>

@@ -11,6 +11,7 @@
 #include "dynstab/cgns_file.hpp"
 #include "dynstab/errors.hpp"
 #include "dynstab/mesh.hpp"
+#include "dynstab/mesh_cgns.hpp"
 
 namespace dynstab::solver {
 

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "dynstab/mesh_cgns.hpp"
 #include "dynstab/mesh_quality.hpp"
 #include "dynstab/polymesh.hpp"
 #include "test_meshes.hpp"

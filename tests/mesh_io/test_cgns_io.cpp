@@ -10,6 +10,7 @@
 
 #include "dynstab/errors.hpp"
 #include "dynstab/mesh.hpp"
+#include "dynstab/mesh_cgns.hpp"
 #include "test_meshes.hpp"
 #include "test_support.hpp"
 

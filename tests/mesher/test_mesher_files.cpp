@@ -8,6 +8,7 @@
 
 #include "dynstab/atomic_file.hpp"
 #include "dynstab/mesh.hpp"
+#include "dynstab/mesh_cgns.hpp"
 #include "dynstab/mesher.hpp"
 #include "checkmesh.hpp"
 #include "geometry_fixture.hpp"

@@ -13,6 +13,7 @@
 #include <cstring>
 #include <string>
 
+#include "dynstab/mesh_cgns.hpp"
 #include "dynstab/motion_run.hpp"
 #include "dynstab/solver/parallel.hpp"
 #include "test_meshes.hpp"

@@ -16,6 +16,7 @@
 
 #include "dynstab/load_history.hpp"
 #include "dynstab/mesh.hpp"
+#include "dynstab/mesh_cgns.hpp"
 #include "dynstab/solver/fv_mesh.hpp"
 #include "dynstab/solver/output.hpp"
 #include "run_command.hpp"

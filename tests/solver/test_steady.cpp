@@ -14,6 +14,7 @@
 #include <numbers>
 #include <sys/wait.h>
 
+#include "dynstab/mesh_cgns.hpp"
 #include "dynstab/atomic_file.hpp"
 #include "dynstab/case_file.hpp"
 #include "dynstab/solver.hpp"

@@ -31,7 +31,7 @@ namespace dynstab::postproc {
 // ---------------------------------------------------------------------------------------
 
 /// A forces.csv in memory: named columns of equal length, one value per saved time step.
-/// Columns follow solver/include/dynstab/load_history.hpp: the 7 kinematic columns, the 6
+/// Columns follow io/include/dynstab/load_history.hpp: the 7 kinematic columns, the 6
 /// total coefficients, then 6 per wall patch ("<family>.<coef>").
 struct LoadHistory {
   std::string source;                       // file it came from ("" when built in memory)

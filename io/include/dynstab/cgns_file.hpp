@@ -1,9 +1,9 @@
 // An open CGNS file (libcgns 3.4 mid-level API) for the stages that read and write CGNS:
-// the mesh (mesher/io), solution.cgns (solver) and the motion time series (solver/motion).
+// the mesh (io/src/mesh_cgns.cpp), solution.cgns (solver) and the motion time series (solver/motion).
 // It holds the process-wide libcgns lock while open (libcgns is not thread-safe), closes
 // itself when it goes out of scope, and turns every libcgns error passed through check()
 // into an IoError naming the file and the step. Include only where <cgnslib.h> is used
-// (targets linking CGNS::cgns); part of dynstab::meshio.
+// (targets linking CGNS::cgns); part of dynstab::io.
 #pragma once
 
 #include <cgnslib.h>
@@ -14,6 +14,7 @@
 
 #include "dynstab/errors.hpp"
 #include "dynstab/mesh.hpp"
+#include "dynstab/mesh_cgns.hpp"
 
 namespace dynstab::mesh {
 

@@ -13,6 +13,7 @@
 #include "dynstab/cgns_file.hpp"
 #include "dynstab/errors.hpp"
 #include "dynstab/mesh.hpp"
+#include "dynstab/mesh_cgns.hpp"
 
 static_assert(sizeof(cgsize_t) == sizeof(dynstab::mesh::index_t),
               "dynstab::mesh::index_t must match libcgns's cgsize_t");
