@@ -32,28 +32,12 @@ constexpr std::array<LocalFace, 5> penta6_faces{{
     {3, {3, 4, 5, -1}},
 }};
 
-// Calls fn(S_t, c_t) for each triangle of the face with points p[0..n): the triangle itself
-// for n = 3, the fan of 4 triangles about the node mean for n = 4. Points are taken relative
-// to `origin` (the caller's reference point) to keep round-off small far from x = 0.
-template <class Fn>
-void for_each_triangle(const Vec3* p, int n, Fn&& fn) {
-  if (n == 3) {
-    fn(0.5 * (p[1] - p[0]).cross(p[2] - p[0]), (p[0] + p[1] + p[2]) / 3.0);
-    return;
-  }
-  const Vec3 mean = 0.25 * (p[0] + p[1] + p[2] + p[3]);
-  for (int i = 0; i < 4; ++i) {
-    const Vec3& a = p[i];
-    const Vec3& b = p[(i + 1) % 4];
-    fn(0.5 * (a - mean).cross(b - mean), (mean + a + b) / 3.0);
-  }
-}
-
 FaceMetrics face_metrics_of_points(const Vec3* p, int n) {
   FaceMetrics m;
-  for_each_triangle(p, n, [&](const Vec3& s, const Vec3& c) {
+  for_each_triangle(p, n, [&](const FaceTriangle& t) {
+    const Vec3 s = t.area();
     m.area += s;
-    m.x_flux += c.dot(s);
+    m.x_flux += t.centroid().dot(s);
     m.mag_area += s.norm();
   });
   // Centre: triangle centroids weighted by their area projected on the face normal
@@ -63,10 +47,10 @@ FaceMetrics face_metrics_of_points(const Vec3* p, int n) {
     const Vec3 n_hat = m.area / mag;
     double sum_a = 0.0;
     Vec3 sum_ac = Vec3::Zero();
-    for_each_triangle(p, n, [&](const Vec3& s, const Vec3& c) {
-      const double a = s.dot(n_hat);
+    for_each_triangle(p, n, [&](const FaceTriangle& t) {
+      const double a = t.area().dot(n_hat);
       sum_a += a;
-      sum_ac += a * c;
+      sum_ac += a * t.centroid();
     });
     m.centre = sum_ac / sum_a;
   } else {
@@ -127,7 +111,8 @@ CellMetrics cell_metrics(const UnstructuredMesh& mesh, index_t c) {
     std::array<Vec3, 4> q;
     for (int i = 0; i < f.n_nodes; ++i) q[i] = p[f.nodes[i]];
     Vec3 s_face = Vec3::Zero();
-    for_each_triangle(q.data(), f.n_nodes, [&](const Vec3& s, const Vec3& ct) {
+    for_each_triangle(q.data(), f.n_nodes, [&](const FaceTriangle& t) {
+      const Vec3 s = t.area(), ct = t.centroid();
       const double v = ct.dot(s) / 3.0;  // tetrahedron (mean, triangle), mean at 0
       m.volume += v;
       moment += v * (0.75 * ct);  // tetrahedron centroid: (0 + 3 x̄_t)/4
@@ -278,6 +263,9 @@ MeshFaces build_faces(const UnstructuredMesh& mesh) {
   all.reserve(static_cast<std::size_t>(n_cells) * 6);
   for (index_t c = 0; c < n_cells; ++c) {
     const index_t n = mesh.cell_size(c);
+    if (n != 8 && n != 6)
+      throw CheckError("cell " + std::to_string(c) + " has " + std::to_string(n) +
+                       " nodes; only HEXA_8 (8) and PENTA_6 (6) are supported");
     check_nodes(mesh, mesh.cell_nodes.data() + mesh.cell_offsets[c], n,
                 "cell " + std::to_string(c));
     const auto nf = static_cast<CellFace>(local_faces(n).size());
@@ -293,11 +281,12 @@ MeshFaces build_faces(const UnstructuredMesh& mesh) {
 
   // 2. Pair equal keys within each bucket: pairs are internal faces, singles boundary faces.
   std::vector<index_t> int_owner, int_neighbour;
-  std::vector<CellFace> int_face;  // the owner's cell face
+  std::vector<CellFace> int_face, int_neighbour_face;  // the owner's and neighbour's cell face
   std::vector<CellFace> boundary;
   int_owner.reserve(static_cast<std::size_t>(n_cells) * 3);
   int_neighbour.reserve(static_cast<std::size_t>(n_cells) * 3);
   int_face.reserve(static_cast<std::size_t>(n_cells) * 3);
+  int_neighbour_face.reserve(static_cast<std::size_t>(n_cells) * 3);
   std::vector<std::pair<FaceKey, CellFace>> local;
   for (index_t node = 0; node < n_nodes; ++node) {
     local.clear();
@@ -321,6 +310,7 @@ MeshFaces build_faces(const UnstructuredMesh& mesh) {
         int_owner.push_back(std::min(ca, cb));
         int_neighbour.push_back(std::max(ca, cb));
         int_face.push_back(ca < cb ? a : b);
+        int_neighbour_face.push_back(ca < cb ? b : a);
       } else {
         throw CheckError(describe_cell_face(mesh, local[i].second) + " is shared by " +
                          std::to_string(j - i) + " cells");
@@ -340,6 +330,7 @@ MeshFaces build_faces(const UnstructuredMesh& mesh) {
   out.face_offsets.reserve(static_cast<std::size_t>(n_internal) + n_patch_faces + 1);
   out.face_nodes.reserve(static_cast<std::size_t>(n_internal) * 4 + n_patch_nodes);
   out.owner.reserve(static_cast<std::size_t>(n_internal) + n_patch_faces);
+  out.owner_local_face.reserve(static_cast<std::size_t>(n_internal) + n_patch_faces);
 
   // 3. Internal faces ordered by owner, then neighbour (counting sort by owner).
   {
@@ -355,6 +346,7 @@ MeshFaces build_faces(const UnstructuredMesh& mesh) {
       std::sort(order.begin() + start[c], order.begin() + start[c + 1],
                 [&](index_t a, index_t b) { return int_neighbour[a] < int_neighbour[b]; });
     out.neighbour.reserve(static_cast<std::size_t>(n_internal));
+    out.neighbour_local_face.reserve(static_cast<std::size_t>(n_internal));
     for (index_t k = 0; k < n_internal; ++k) {
       const index_t f = order[k];
       const CellFaceNodes fn = cell_face_nodes(mesh, int_face[f]);
@@ -362,11 +354,14 @@ MeshFaces build_faces(const UnstructuredMesh& mesh) {
       out.face_offsets.push_back(static_cast<index_t>(out.face_nodes.size()));
       out.owner.push_back(int_owner[f]);
       out.neighbour.push_back(int_neighbour[f]);
+      out.owner_local_face.push_back(static_cast<std::uint8_t>(int_face[f] & 7u));
+      out.neighbour_local_face.push_back(static_cast<std::uint8_t>(int_neighbour_face[f] & 7u));
     }
   }
   int_owner = {};
   int_neighbour = {};
   int_face = {};
+  int_neighbour_face = {};
 
   // 4. Boundary faces: find each patch face among the unpaired cell faces.
   Buckets bnd = bucket_by_min_node(n_nodes, boundary, min_node);
@@ -406,6 +401,7 @@ MeshFaces build_faces(const UnstructuredMesh& mesh) {
       out.face_nodes.insert(out.face_nodes.end(), nodes, nodes + n);
       out.face_offsets.push_back(static_cast<index_t>(out.face_nodes.size()));
       out.owner.push_back(static_cast<index_t>(bnd.entries[found] >> 3));
+      out.owner_local_face.push_back(static_cast<std::uint8_t>(bnd.entries[found] & 7u));
     }
     out.patch_start.push_back(out.patch_start.back() + patch.n_faces());
   }

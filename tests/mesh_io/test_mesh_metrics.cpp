@@ -185,6 +185,34 @@ TEST(MeshFaces, RingFacesIncludeTrianglesAndEveryCellFaceOnce) {
   EXPECT_EQ(n_tri, n_theta * (n_x + 1));  // between axial layers and at both ends
 }
 
+TEST(MeshFaces, LocalFacesGiveEachFaceInItsOwnerAndNeighbourOrder) {
+  const auto m = ring_mesh(8, 2, 3, 1.0, 2.0, true);  // hexes and prisms
+  const MeshFaces f = build_faces(m);
+  ASSERT_EQ(f.owner_local_face.size(), static_cast<std::size_t>(f.n_faces()));
+  ASSERT_EQ(f.neighbour_local_face.size(), static_cast<std::size_t>(f.n_internal()));
+  // Nodes of local face k of cell c, in the cell's outward order.
+  auto cell_face = [&](index_t c, int k) {
+    const LocalFace& lf = local_faces(m.cell_size(c))[static_cast<std::size_t>(k)];
+    std::vector<index_t> v;
+    for (int i = 0; i < lf.n_nodes; ++i) v.push_back(m.cell_nodes[m.cell_offsets[c] + lf.nodes[i]]);
+    return v;
+  };
+  for (index_t i = 0; i < f.n_faces(); ++i) {
+    const auto nodes = f.nodes(i);
+    std::vector<index_t> own = cell_face(f.owner[i], f.owner_local_face[i]);
+    ASSERT_EQ(own.size(), nodes.size());
+    // A patch face may start at another node of the owner's face.
+    std::rotate(own.begin(), std::find(own.begin(), own.end(), nodes[0]), own.end());
+    EXPECT_TRUE(std::equal(own.begin(), own.end(), nodes.begin())) << "face " << i;
+    if (i < f.n_internal()) {
+      std::vector<index_t> nei = cell_face(f.neighbour[i], f.neighbour_local_face[i]);
+      std::reverse(nei.begin(), nei.end());  // the neighbour lists the face inward
+      std::rotate(nei.begin(), std::find(nei.begin(), nei.end(), nodes[0]), nei.end());
+      EXPECT_TRUE(std::equal(nei.begin(), nei.end(), nodes.begin())) << "face " << i;
+    }
+  }
+}
+
 TEST(MeshFaces, RejectsABoundaryFaceInNoPatch) {
   auto m = box_mesh(2, 2, 2);
   m.patches.erase(m.patches.begin() + 3);  // drop ymax

@@ -14,6 +14,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>  // cross products of Vec3
 #include <array>
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -35,6 +36,28 @@ std::span<const LocalFace> local_faces(index_t n_cell_nodes);
 
 inline Vec3 node_position(const UnstructuredMesh& mesh, index_t n) {
   return {mesh.x[n], mesh.y[n], mesh.z[n]};
+}
+
+/// One triangle of a face's split, vertices in the face's right-hand order.
+struct FaceTriangle {
+  Vec3 a, b, c;
+  Vec3 area() const { return 0.5 * (b - a).cross(c - a); }  // S_t
+  Vec3 centroid() const { return (a + b + c) / 3.0; }       // x̄_t
+};
+
+/// Calls fn(const FaceTriangle&) for each triangle of the face with points p[0..n), n = 3
+/// or 4: the triangle itself, or the fan (x̄_f, p_i, p_i+1) of 4 triangles about the node
+/// mean x̄_f of a quad. Every face and cell metric here and in the solver's FvMesh is a sum
+/// over these triangles, so the two agree to the last bit. Callers may pass points relative
+/// to a reference point of their own to keep round-off small far from x = 0.
+template <class Fn>
+void for_each_triangle(const Vec3* p, int n, Fn&& fn) {
+  if (n == 3) {
+    fn(FaceTriangle{p[0], p[1], p[2]});
+    return;
+  }
+  const Vec3 mean = 0.25 * (p[0] + p[1] + p[2] + p[3]);
+  for (int i = 0; i < 4; ++i) fn(FaceTriangle{mean, p[i], p[(i + 1) % 4]});
 }
 
 struct FaceMetrics {
@@ -75,6 +98,11 @@ struct MeshFaces {
   std::vector<index_t> neighbour;        // [n_internal] cell on the normal's head side
   std::vector<index_t> patch_start;      // [n_patches + 1] boundary face k of patch p is
                                          // face n_internal + patch_start[p] + k
+  // Which of local_faces() the face is in its owner and in its neighbour: a caller that
+  // renumbers the cells (and so may swap owner and neighbour) takes the face's node order
+  // from the cell that owns it then, in that cell's own outward order.
+  std::vector<std::uint8_t> owner_local_face;      // [n_faces]
+  std::vector<std::uint8_t> neighbour_local_face;  // [n_internal]
   index_t n_faces() const { return static_cast<index_t>(face_offsets.size()) - 1; }
   index_t n_internal() const { return static_cast<index_t>(neighbour.size()); }
   std::span<const index_t> nodes(index_t f) const {
@@ -85,9 +113,9 @@ struct MeshFaces {
 
 /// Pairs the faces of neighbouring cells (by their sorted node keys; linear time) and maps
 /// the unpaired ones onto the patch faces. Throws CheckError naming the cell or patch face
-/// when a face is shared by more than two cells, a cell's boundary face is in no patch, a
-/// patch face is no boundary face of any cell (or is listed twice), or a patch face is
-/// ordered into the domain.
+/// when a cell is not HEXA_8/PENTA_6 or refers to a node that does not exist, a face is
+/// shared by more than two cells, a cell's boundary face is in no patch, a patch face is no
+/// boundary face of any cell (or is listed twice), or a patch face is ordered into the domain.
 MeshFaces build_faces(const UnstructuredMesh& mesh);
 
 /// Cell and face metrics of the whole mesh, as structures of arrays.

@@ -6,11 +6,13 @@
 // (reverse Cuthill–McKee by default); `cell_from_mesh` maps back to the input order.
 // Faces: interior faces first, sorted by owner then neighbour (owner < neighbour, S from
 // owner to neighbour); then the boundary faces patch by patch, each patch's faces in the
-// order of mesh::Patch, S out of the domain.
+// order of mesh::Patch, S out of the domain. They are mesh::build_faces' faces (the pairing
+// and patch checks of the quality report and the polyMesh writer) in the new cell numbering;
+// each face's node order is its owner's own outward order.
 //
-// Geometry (exact for the faces split into triangles about the mean of their nodes, the
-// convention of dynstab/mesh_metrics.hpp): for face f with triangles t (area vector S_t,
-// centroid x̄_t)
+// Geometry (exact for the faces split into triangles about the mean of their nodes,
+// mesh::for_each_triangle of dynstab/mesh_metrics.hpp): for face f with triangles t (area
+// vector S_t, centroid x̄_t)
 //   S_f = Σ_t S_t,   G_f = Σ_t x̄_t × S_t = ∫_f r × n dA (about the body-frame origin),
 // and for cell c, V_c and its centroid from the tetrahedra on those triangles. Because each
 // face's S_f and G_f are computed once and used with opposite signs by its two cells,
@@ -67,9 +69,11 @@ struct FvMesh {
   std::size_t memory_bytes() const;
 };
 
-/// Builds the face list and metrics. Throws CheckError naming the cell or face when a cell
-/// is not HEXA_8/PENTA_6, a face is shared by more than two cells, a cell's face lies in no
-/// patch (or a patch face on no cell), or a cell volume is not positive.
+/// Builds the face list and metrics. Throws CheckError ("solver mesh: ...") naming the cell or
+/// face when the mesh has no cells, build_faces refuses it (a cell that is not HEXA_8/PENTA_6,
+/// a face shared by more than two cells, a cell's face in no patch, a patch face on no cell,
+/// listed twice or ordered into the domain), a cell volume is not positive or a cell is not
+/// closed.
 FvMesh build_fv_mesh(const mesh::UnstructuredMesh& mesh,
                      CellOrdering ordering = CellOrdering::reverse_cuthill_mckee);
 
