@@ -9,6 +9,13 @@ if(TARGET dynstab::io)
   target_compile_definitions(bench_solver PRIVATE DYNSTAB_BENCH_MESHIO)
 endif()
 
+# Domain decomposition on paper: METIS parts of the level meshes, their halos and messages,
+# and the cluster efficiency they imply: bench_partition [--levels ...] [--parts ...].
+if(TARGET dynstab::mesher)
+  add_executable(bench_partition partition_bench.cpp)
+  target_link_libraries(bench_partition PRIVATE dynstab::mesher dynstab::mesh dynstab_options)
+endif()
+
 # Mesh generation time and peak memory per level: bench_mesher [--quality] [LEVEL ...].
 if(TARGET dynstab::mesher)
   add_executable(bench_mesher mesher_bench.cpp)

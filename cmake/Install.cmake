@@ -77,7 +77,7 @@ configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/dynstabConfig.cmake.in
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/dynstabConfigVersion.cmake
                                  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/dynstabConfig.cmake ${PROJECT_BINARY_DIR}/dynstabConfigVersion.cmake
-              ${PROJECT_SOURCE_DIR}/cmake/DynstabGmshCgns.cmake
+              ${PROJECT_SOURCE_DIR}/cmake/DynstabImportedLibraries.cmake
         DESTINATION ${DYNSTAB_CMAKE_DIR})
 
 # dynstab.pc finds the prefix from its own folder, so an install moved elsewhere, or made

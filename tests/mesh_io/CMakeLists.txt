@@ -3,7 +3,7 @@
 # PROPERTIES, where a second label would be taken as a property name.
 dynstab_add_test(mesh_io_metrics_test
   LABELS unit
-  SOURCES test_mesh_metrics.cpp test_mesh_quality.cpp
+  SOURCES test_mesh_metrics.cpp test_mesh_quality.cpp test_mesh_partition.cpp
   LIBS dynstab::mesh dynstab::io nlohmann_json::nlohmann_json)
 
 # File contracts: CGNS round trip, cgnscheck, VTK's vtkCGNSReader, OpenFOAM polyMesh.
