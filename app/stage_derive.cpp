@@ -10,6 +10,7 @@
 
 #include "dynstab/atomic_file.hpp"
 #include "dynstab/errors.hpp"
+#include "dynstab/load_history.hpp"
 #include "dynstab/manifest.hpp"
 #include "dynstab/sweep_summary.hpp"
 #include "dynstab/version.hpp"
@@ -114,16 +115,16 @@ Task derive_task(const Case& c, const StageFolders& folders, const DeriveSources
     in.run = {name, sources.mach, sources.alpha_deg, cg, sources.mesh_level, cells};
     in.n_fins = sources.n_fins;
     if (!sources.steady.empty()) {
-      in.steady = postproc::read_load_history(sources.steady);
+      in.steady = io::read_load_history(sources.steady);
       in.steady_wall_s = wall_of(sources.steady, sources.steady_stage);
       in.steady_converged = read_convergence(sources.steady.parent_path());
     }
     for (const auto& h : sources.harmonic) {
-      in.harmonic.push_back({h.name, postproc::read_load_history(h.history), h.motion,
+      in.harmonic.push_back({h.name, io::read_load_history(h.history), h.motion,
                              wall_of(h.history, sources.motion_stage), read_convergence(h.history.parent_path())});
     }
     for (const auto& h : sources.transfer_harmonic) {
-      in.transfer_harmonic.push_back({h.name, postproc::read_load_history(h.history), h.motion,
+      in.transfer_harmonic.push_back({h.name, io::read_load_history(h.history), h.motion,
                                       wall_of(h.history, sources.motion_stage), read_convergence(h.history.parent_path())});
     }
     in.transfer_from_cg = sources.transfer_from_cg;
@@ -133,7 +134,7 @@ Task derive_task(const Case& c, const StageFolders& folders, const DeriveSources
         postproc::RateInput ri{r.name, {}, 0.0, true};
         std::set<std::filesystem::path> folders_seen;  // runs sharing a folder share its manifest
         for (const auto& p : r.histories) {
-          ri.runs.push_back(postproc::read_load_history(p));
+          ri.runs.push_back(io::read_load_history(p));
           ri.converged = ri.converged && read_convergence(p.parent_path());
           if (folders_seen.insert(p.parent_path()).second) ri.wall_s += wall_of(p, sources.motion_stage);
         }  // NaN if any run has no manifest

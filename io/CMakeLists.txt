@@ -1,7 +1,9 @@
 # dynstab::io — the ground floor's file formats: the mesh as CGNS (mesh_cgns.hpp, with the
 # CgnsFile handle and the libcgns lock every CGNS writer uses, cgns_file.hpp), the OpenFOAM
-# polyMesh export (polymesh.hpp) and the load-history CSV contract (load_history.hpp).
+# polyMesh export (polymesh.hpp) and the load history (forces.csv: its columns, reader and
+# writer; load_history.hpp).
 add_library(dynstab_io
+  src/load_history.cpp
   src/mesh_cgns.cpp
   src/polymesh.cpp)
 add_library(dynstab::io ALIAS dynstab_io)

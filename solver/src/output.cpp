@@ -194,103 +194,19 @@ State read_solution(const fs::path& path, const FvMesh& fv, SolutionInfo* info) 
 
 // ---- forces.csv ------------------------------------------------------------------------
 
-LoadHistory::LoadHistory(std::vector<std::string> wall_families) : families_(std::move(wall_families)) {}
-
-LoadHistory LoadHistory::for_mesh(const FvMesh& mesh) {
+std::vector<std::string> wall_families(const FvMesh& mesh) {
   std::vector<std::string> f;
   for (const FvPatch& p : mesh.patches)
     if (p.kind == mesh::PatchKind::wall) f.push_back(p.family);
-  return LoadHistory(std::move(f));
+  return f;
 }
 
-void LoadHistory::append(long step, double time, double alpha_deg, double phi_deg, double p_star, double q_star,
-                         double r_star, const Loads& loads) {
-  if (loads.patches.size() != families_.size())
-    throw InputError("load history: " + std::to_string(loads.patches.size()) + " wall patches, expected " +
-                     std::to_string(families_.size()));
-  Row r{step, time, alpha_deg, phi_deg, p_star, q_star, r_star, loads.total.coefficients, {}};
-  for (const PatchLoads& p : loads.patches) r.patches.push_back(p.coefficients);
-  rows_.push_back(std::move(r));
-}
-
-void LoadHistory::truncate(long last_step) {
-  while (!rows_.empty() && rows_.back().step > last_step) rows_.pop_back();
-}
-
-std::string LoadHistory::header() const {
-  std::string h;
-  for (auto c : loads::kinematic_columns) {
-    if (!h.empty()) h.push_back(',');
-    h.append(c);
-  }
-  for (auto c : loads::coefficient_names) {
-    h.push_back(',');
-    h.append(c);
-  }
-  for (const auto& fam : families_)
-    for (auto c : loads::coefficient_names) {
-      h.push_back(',');
-      h.append(loads::patch_column(fam, c));
-    }
-  return h;
-}
-
-std::string LoadHistory::csv() const {
-  std::string s = header();
-  s.push_back('\n');
-  auto put = [&s](double v) {
-    s.push_back(',');
-    s.append(fmt(v));
-  };
-  for (const Row& r : rows_) {
-    s.append(std::to_string(r.step));
-    for (double v : {r.time, r.alpha_deg, r.phi_deg, r.p_star, r.q_star, r.r_star}) put(v);
-    for (double v : r.total) put(v);
-    for (const auto& p : r.patches)
-      for (double v : p) put(v);
-    s.push_back('\n');
-  }
-  return s;
-}
-
-void LoadHistory::write(const fs::path& path) const { write_file_atomic(path, csv()); }
-
-LoadHistory LoadHistory::read(const fs::path& path) {
-  std::istringstream in(read_file(path));
-  std::string line;
-  if (!std::getline(in, line)) throw IoError(path.string() + ": empty load history");
-  std::vector<std::string> cols;
-  {
-    std::istringstream h(line);
-    std::string c;
-    while (std::getline(h, c, ',')) cols.push_back(c);
-  }
-  const std::size_t fixed = loads::kinematic_columns.size() + loads::coefficient_names.size();
-  if (cols.size() < fixed || (cols.size() - fixed) % 6 != 0)
-    throw IoError(path.string() + ": not a dynstab load history (" + std::to_string(cols.size()) + " columns)");
-  std::vector<std::string> fams;
-  for (std::size_t k = fixed; k < cols.size(); k += 6) fams.push_back(cols[k].substr(0, cols[k].rfind('.')));
-  LoadHistory h(fams);
-  if (h.header() != line) throw IoError(path.string() + ": unexpected header: " + line);
-  while (std::getline(in, line)) {
-    if (line.empty()) continue;
-    std::vector<double> v;
-    std::istringstream l(line);
-    std::string c;
-    while (std::getline(l, c, ',')) v.push_back(std::strtod(c.c_str(), nullptr));
-    if (v.size() != cols.size()) throw IoError(path.string() + ": a row has " + std::to_string(v.size()) + " columns");
-    Row r;
-    r.step = static_cast<long>(v[0]);
-    r.time = v[1], r.alpha_deg = v[2], r.phi_deg = v[3], r.p_star = v[4], r.q_star = v[5], r.r_star = v[6];
-    for (int k = 0; k < 6; ++k) r.total[static_cast<std::size_t>(k)] = v[7 + static_cast<std::size_t>(k)];
-    for (std::size_t p = 0; p < fams.size(); ++p) {
-      Coefficients cf;
-      for (int k = 0; k < 6; ++k) cf[static_cast<std::size_t>(k)] = v[fixed + 6 * p + static_cast<std::size_t>(k)];
-      r.patches.push_back(cf);
-    }
-    h.rows_.push_back(std::move(r));
-  }
-  return h;
+void append_loads(io::LoadHistory& history, long step, double time, double alpha_deg, double phi_deg, double p_star,
+                  double q_star, double r_star, const Loads& loads) {
+  io::LoadRow row{step, time, alpha_deg, phi_deg, p_star, q_star, r_star, loads.total.coefficients, {}};
+  row.patches.reserve(loads.patches.size());
+  for (const PatchLoads& p : loads.patches) row.patches.push_back(p.coefficients);
+  history.append(row);
 }
 
 }  // namespace dynstab::solver

@@ -103,15 +103,23 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
     residuals.truncate_after(info.step - 1);
   };
   long first_step = 0;  // the step the run started from (the loads window counts from it)
-  LoadHistory history = LoadHistory::for_mesh(fv);
+  const std::vector<std::string> families = wall_families(fv);
+  io::LoadHistory history = io::make_load_history(families, 0);
+  auto ends_at = [&](long step) {
+    return history.n_rows() > 0 && history.column("step").back() == static_cast<double>(step);
+  };
+  auto last_total = [&]() {
+    Coefficients c{};
+    for (std::size_t k = 0; k < c.size(); ++k) c[k] = history.column(loads::coefficient_names[k]).back();
+    return c;
+  };
   auto read_history = [&]() {
     std::error_code ec;
     if (!std::filesystem::exists(csv_path, ec)) return false;
-    history = LoadHistory::read(csv_path);
-    if (history.families() != LoadHistory::for_mesh(fv).families())
-      throw IoError(csv_path.string() + ": its wall patches are not the mesh's");
-    history.truncate(info.step);
-    return !history.rows().empty() && history.rows().back().step == info.step;
+    history = io::read_load_history(csv_path);
+    if (history.families() != families) throw IoError(csv_path.string() + ": its wall patches are not the mesh's");
+    history.keep_steps_through(info.step);
+    return ends_at(info.step);
   };
   std::optional<StateFile> resume;
   std::string limiter;  // of the checkpoint: live, recording (ψ at the next evaluation), frozen
@@ -147,7 +155,7 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
       rep.resume_note = checkpoint_path.string() + ": not resumed: " + why;
       if (log) std::fprintf(log, "solve: %s; starting afresh\n", rep.resume_note.c_str());
       info.step = 0, info.time = 0.0, r0 = 0.0, first_step = 0;
-      history = LoadHistory::for_mesh(fv);
+      history = io::make_load_history(families, 0);
     }
   }
   if (resume) {
@@ -174,8 +182,8 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
   } else {
     u = uniform_state(fv.n_cells, fs.inertial(), fs.gas);
   }
-  if (history.rows().empty() || history.rows().back().step != info.step)
-    history.append(info.step, info.time, in.flow.alpha_deg, in.flow.phi_deg, 0, 0, 0, integrate_loads(fv, u, fs, ref));
+  if (!ends_at(info.step))
+    append_loads(history, info.step, info.time, in.flow.alpha_deg, in.flow.phi_deg, 0, 0, 0, integrate_loads(fv, u, fs, ref));
 
   TimeIntegrator integrator(cfg.time_integrator, fs.gas, fv.cell_from_mesh);
   State dudt(fv.n_cells);
@@ -183,12 +191,12 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
   const RhsFunction rhs = [&](const State& s, double, State& d) { residual.evaluate(s, frame, d); };
   auto save = [&]() {
     write_solution(sol_path, *in.mesh, fv, u, fs, dim, frame, info, in.solver.field_precision, &residuals);
-    history.write(csv_path);
+    io::write_load_history(csv_path, history);
     residuals.write_csv(residuals_path);
   };
   auto last_checkpoint = Clock::now();
   auto save_checkpoint = [&]() {  // the histories first: a checkpoint never outruns them
-    history.write(csv_path);
+    io::write_load_history(csv_path, history);
     residuals.write_csv(residuals_path);
     const bool frozen = residual.limiter_frozen() && !residual.limiter_recording();
     SteadyUpdate::Fields fields{{"fingerprint", fingerprint},
@@ -247,16 +255,17 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
     if (r0 == 0.0) r0 = rn > 0.0 ? rn : 1.0;
 
     rep.residual_ratio = rn / r0;
-    const auto& rows = history.rows();
+    const std::size_t n_rows = history.n_rows();
     rep.load_change = 0.0;
     const long window = static_cast<long>(cfg.load_window);
-    const bool full_window = static_cast<long>(rows.size()) > window && info.step - first_step >= window;
+    const bool full_window = static_cast<long>(n_rows) > window && info.step - first_step >= window;
     if (full_window) {
-      for (int k = 0; k < 6; ++k) {
+      for (auto name : loads::coefficient_names) {
+        const std::vector<double>& total = history.column(name);
         double lo = 1e300, hi = -1e300;
-        for (std::size_t i = rows.size() - static_cast<std::size_t>(window) - 1; i < rows.size(); ++i) {
-          lo = std::min(lo, rows[i].total[static_cast<std::size_t>(k)]);
-          hi = std::max(hi, rows[i].total[static_cast<std::size_t>(k)]);
+        for (std::size_t i = n_rows - static_cast<std::size_t>(window) - 1; i < n_rows; ++i) {
+          lo = std::min(lo, total[i]);
+          hi = std::max(hi, total[i]);
         }
         rep.load_change = std::max(rep.load_change, hi - lo);
       }
@@ -305,7 +314,7 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
         needed = std::max(needed, full_window ? load_trend.steps_to(std::log10(cfg.load_tolerance))
                                               : static_cast<long>(cfg.load_window) - steps_run);
       left = std::min(left, needed);
-      const Coefficients& c = rows.back().total;
+      const Coefficients c = last_total();
       std::fprintf(log, "  step %7ld  res %.3e  CA %+.5f CN %+.5f Cm %+.5f  dC %.1e  %.3f s/step  left ~%s\n",
                    info.step, rep.residual_ratio, c[0], c[2], c[4], rep.load_change, per_step,
                    hms(double(std::max(left, 0L)) * per_step).c_str());
@@ -344,7 +353,7 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
     ++info.step;
     if (!use_update && !cfg.local_time_stepping) t += dt.global;
     info.time = t;
-    history.append(info.step, t, in.flow.alpha_deg, in.flow.phi_deg, 0, 0, 0, integrate_loads(fv, u, fs, ref));
+    append_loads(history, info.step, t, in.flow.alpha_deg, in.flow.phi_deg, 0, 0, 0, integrate_loads(fv, u, fs, ref));
     if (info.step % cfg.output_interval == 0) save();
     const bool stop = in.stop_requested && in.stop_requested();
     if (checkpoints && (stop || (in.checkpoint_interval_s > 0.0 &&
@@ -363,7 +372,7 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
   remove_checkpoint();
   save();
   rep.steps = info.step;
-  rep.total = history.rows().back().total;
+  rep.total = last_total();
   rep.wall_s = std::chrono::duration<double>(Clock::now() - t_start).count();
   const double loop_s = std::chrono::duration<double>(Clock::now() - loop_start).count();
   rep.us_per_cell_step = steps_run > 0 ? 1e6 * loop_s / (double(steps_run) * fv.n_cells) : 0.0;

@@ -27,6 +27,13 @@ namespace fs = std::filesystem;
 
 using dynstab::test::run;
 
+using dynstab::io::read_load_history;
+
+// Total coefficient k (CA … Cn) of row `row`.
+double total(const dynstab::io::LoadHistory& h, std::size_t row, int k) {
+  return h.column(dynstab::loads::coefficient_names[static_cast<std::size_t>(k)])[row];
+}
+
 TEST(MotionCommand, RunsEachMotionFromTheSteadySolutionAtItsInitialAttitude) {
   const fs::path dir = fs::path(DYNSTAB_BINARY_DIR) / "tests_out" / "motion" / "MotionCommand";
   fs::remove_all(dir);
@@ -89,19 +96,19 @@ frames = 2
     ASSERT_TRUE(fs::exists(folder / dynstab::loads::history_file)) << run_name;
   }
   // CPRM: from alpha 1 to alpha 0 exactly, q* in every row; the steady start's loads as step 0.
-  const auto h = dynstab::solver::LoadHistory::read(out / "motion_cprm_1" / dynstab::loads::history_file);
-  ASSERT_GT(h.rows().size(), 2u);
+  const auto h = read_load_history(out / "motion_cprm_1" / dynstab::loads::history_file);
+  ASSERT_GT(h.n_rows(), 2u);
   EXPECT_EQ(h.families(), (std::vector<std::string>{"nose", "body", "base", "fin1", "fin2", "fin3", "fin4"}));
-  EXPECT_NEAR(h.rows().front().alpha_deg, 1.0, 1e-12);
-  EXPECT_NEAR(h.rows().back().alpha_deg, 0.0, 1e-9);
-  for (const auto& r : h.rows()) EXPECT_NEAR(r.q_star, -0.5, 1e-12);
-  const auto steady = dynstab::solver::LoadHistory::read(out / "steady_alpha1_phi0" / dynstab::loads::history_file);
-  for (int k = 0; k < 6; ++k) EXPECT_NEAR(h.rows().front().total[k], steady.rows().back().total[k], 1e-9) << k;
+  EXPECT_NEAR(h.column("alpha_deg").front(), 1.0, 1e-12);
+  EXPECT_NEAR(h.column("alpha_deg").back(), 0.0, 1e-9);
+  for (double q_star : h.column("q_star")) EXPECT_NEAR(q_star, -0.5, 1e-12);
+  const auto steady = read_load_history(out / "steady_alpha1_phi0" / dynstab::loads::history_file);
+  for (int k = 0; k < 6; ++k) EXPECT_NEAR(total(h, 0, k), total(steady, steady.n_rows() - 1, k), 1e-9) << k;
   // CRRM at incidence: rolls through 1 degree at p* = 0.5, alpha stays 2.
-  const auto r = dynstab::solver::LoadHistory::read(out / "motion_crrm" / dynstab::loads::history_file);
-  EXPECT_NEAR(r.rows().back().phi_deg, 1.0, 1e-9);
-  EXPECT_NEAR(r.rows().back().alpha_deg, 2.0, 1e-12);
-  EXPECT_NEAR(r.rows().back().p_star, 0.5, 1e-12);
+  const auto r = read_load_history(out / "motion_crrm" / dynstab::loads::history_file);
+  EXPECT_NEAR(r.column("phi_deg").back(), 1.0, 1e-9);
+  EXPECT_NEAR(r.column("alpha_deg").back(), 2.0, 1e-12);
+  EXPECT_NEAR(r.column("p_star").back(), 0.5, 1e-12);
 
   const std::string again = run(exe + " solve " + case_file.string() + " --out " + out.string(), status);
   EXPECT_EQ(status, 0) << again;
@@ -165,31 +172,31 @@ frames = 2
   constexpr double pi = 3.14159265358979323846;
   // Time-spectral: 64 rows per period over 2 periods, α(t) of the motion, and the
   // trigonometric interpolant through the instances: row 0 and row 64 (t = T) are instance 0.
-  const auto h = dynstab::solver::LoadHistory::read(out / "motion_pitch" / dynstab::loads::history_file);
-  const auto inst = dynstab::solver::LoadHistory::read(out / "motion_pitch" / "instances.csv");
-  ASSERT_EQ(h.rows().size(), 129u);
-  ASSERT_EQ(inst.rows().size(), 3u);
+  const auto h = read_load_history(out / "motion_pitch" / dynstab::loads::history_file);
+  const auto inst = read_load_history(out / "motion_pitch" / "instances.csv");
+  ASSERT_EQ(h.n_rows(), 129u);
+  ASSERT_EQ(inst.n_rows(), 3u);
   const double period = 2.0 * pi / (2.0 * 0.1 * 1.89);  // ω = 2kM (t in D/c∞)
-  EXPECT_NEAR(h.rows()[64].time, period, 1e-9);
-  EXPECT_NEAR(inst.rows()[1].time, period / 3.0, 1e-9);
+  EXPECT_NEAR(h.column("time")[64], period, 1e-9);
+  EXPECT_NEAR(inst.column("time")[1], period / 3.0, 1e-9);
   for (std::size_t k : {std::size_t{16}, std::size_t{40}})
-    EXPECT_NEAR(h.rows()[k].alpha_deg, std::sin(2.0 * pi * double(k) / 64.0), 1e-9) << k;
+    EXPECT_NEAR(h.column("alpha_deg")[k], std::sin(2.0 * pi * double(k) / 64.0), 1e-9) << k;
   for (int c = 0; c < 6; ++c) {
-    EXPECT_NEAR(h.rows()[0].total[c], inst.rows()[0].total[c], 1e-9) << c;
-    EXPECT_NEAR(h.rows()[64].total[c], inst.rows()[0].total[c], 1e-9) << c;
+    EXPECT_NEAR(total(h, 0, c), total(inst, 0, c), 1e-9) << c;
+    EXPECT_NEAR(total(h, 64, c), total(inst, 0, c), 1e-9) << c;
   }
   // Dual time: two steps of 0.5 degree from alpha 1 to alpha 0 at q* = -0.5.
-  const auto d = dynstab::solver::LoadHistory::read(out / "motion_cprm" / dynstab::loads::history_file);
-  ASSERT_EQ(d.rows().size(), 3u);
-  EXPECT_NEAR(d.rows()[1].alpha_deg, 0.5, 1e-9);
-  EXPECT_NEAR(d.rows()[2].alpha_deg, 0.0, 1e-9);
+  const auto d = read_load_history(out / "motion_cprm" / dynstab::loads::history_file);
+  ASSERT_EQ(d.n_rows(), 3u);
+  EXPECT_NEAR(d.column("alpha_deg")[1], 0.5, 1e-9);
+  EXPECT_NEAR(d.column("alpha_deg")[2], 0.0, 1e-9);
   // Rotating frame: steady in the body frame, so one row per degree with the same loads.
-  const auto r = dynstab::solver::LoadHistory::read(out / "motion_crrm" / dynstab::loads::history_file);
-  ASSERT_EQ(r.rows().size(), 3u);
-  EXPECT_NEAR(r.rows()[2].phi_deg, 2.0, 1e-9);
-  EXPECT_NEAR(r.rows()[2].p_star, 0.5, 1e-12);
-  for (int c = 0; c < 6; ++c) EXPECT_EQ(r.rows()[0].total[c], r.rows()[2].total[c]) << c;
-  EXPECT_LT(r.rows()[0].total[3], 0.0);  // a roll at p* > 0 is damped: Cl < 0
+  const auto r = read_load_history(out / "motion_crrm" / dynstab::loads::history_file);
+  ASSERT_EQ(r.n_rows(), 3u);
+  EXPECT_NEAR(r.column("phi_deg")[2], 2.0, 1e-9);
+  EXPECT_NEAR(r.column("p_star")[2], 0.5, 1e-12);
+  for (int c = 0; c < 6; ++c) EXPECT_EQ(total(r, 0, c), total(r, 2, c)) << c;
+  EXPECT_LT(total(r, 0, 3), 0.0);  // a roll at p* > 0 is damped: Cl < 0
 }
 
 namespace resume_test {

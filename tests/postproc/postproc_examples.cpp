@@ -65,7 +65,7 @@ int main(int argc, char** argv) {
     // start-up transient and the four fins' passage ripple.
     std::vector<pp::LoadHistory> rolls;
     for (double p : {0.005, 0.01}) {
-      auto r = pp::make_load_history({}, 721);
+      auto r = dynstab::io::make_load_history({}, 721);
       const double duration = 360.0 * synth::deg / (2.0 * 1.89 * p);
       for (std::size_t i = 0; i < r.n_rows(); ++i) {
         const double phi = 0.5 * static_cast<double>(i);
@@ -91,7 +91,7 @@ int main(int argc, char** argv) {
     // The derive stage on the harmonic run split into patches (fins 85 % of the damping
     // about 5.5 D), moved to the CG stations of paper Table 4.13.
     pp::HarmonicInput hi{"harmonic", {}, h, std::numeric_limits<double>::quiet_NaN()};
-    hi.history = pp::make_load_history({"nose", "body", "base", "fin1", "fin2", "fin3", "fin4"}, hist.n_rows());
+    hi.history = dynstab::io::make_load_history({"nose", "body", "base", "fin1", "fin2", "fin3", "fin4"}, hist.n_rows());
     for (std::size_t c = 0; c < 13; ++c) hi.history.values[c] = hist.values[c];
     synth::LinearModel fin = m, front = m;  // fins: normal force at 9.5 D; the rest at 2 D
     fin.CN_alpha = 8.5;

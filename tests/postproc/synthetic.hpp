@@ -62,7 +62,7 @@ inline PitchMotion constant_pitch(double x_c, double mach, double alpha_start_de
 /// α_ref = θ + 2 (x_ref − x_c) q* of a rotation about x_c.
 inline dynstab::postproc::LoadHistory pitch_history(const LinearModel& model, const PitchMotion& motion, double dt,
                                                     int n_steps, const std::vector<std::string>& families = {}) {
-  auto h = dynstab::postproc::make_load_history(families, static_cast<std::size_t>(n_steps) + 1);
+  auto h = dynstab::io::make_load_history(families, static_cast<std::size_t>(n_steps) + 1);
   const double two_v = 2.0 * motion.mach;  // 2V/D
   const double lever = model.x_ref - motion.x_c;
   for (int k = 0; k <= n_steps; ++k) {

@@ -46,7 +46,7 @@ pp::LoadHistory combined(const std::function<pp::LoadHistory(const synth::Linear
   for (const auto& f : families) {
     const auto part = run(models.at(f));
     if (out.names.empty()) {
-      out = pp::make_load_history(families, part.n_rows());
+      out = dynstab::io::make_load_history(families, part.n_rows());
       for (const char* k : {"step", "time", "alpha_deg", "phi_deg", "p_star", "q_star"}) out.column(k) = part.column(k);
     }
     for (auto c : dynstab::loads::coefficient_names) {
@@ -120,7 +120,7 @@ TEST(Components, CprmAndCrrmSharesSumToTheTotal) {
   EXPECT_NEAR(total, -395.0, 1e-6 * 395.0);  // Σ (Cmq + Cmα̇) of patch_models()
 
   // Roll: each fin damps, the body does not.
-  auto roll = pp::make_load_history(families, 2001);
+  auto roll = dynstab::io::make_load_history(families, 2001);
   for (std::size_t r = 0; r < roll.n_rows(); ++r) {
     const double t = 0.05 * r, p_star = 0.01;
     roll.column("time")[r] = t;

@@ -35,7 +35,7 @@ synth::LinearModel model() {
 /// Splits every total of `h` into patches: fins carry `fin_share`, the rest nose and body.
 pp::LoadHistory with_patches(const pp::LoadHistory& h, double fin_share) {
   const std::vector<std::string> fam = {"nose", "body", "base", "fin1", "fin2", "fin3", "fin4"};
-  auto out = pp::make_load_history(fam, h.n_rows());
+  auto out = dynstab::io::make_load_history(fam, h.n_rows());
   for (std::size_t c = 0; c < 13; ++c) out.values[c] = h.values[c];
   for (auto coef : dynstab::loads::coefficient_names) {
     const auto& total = h.column(coef);
@@ -117,7 +117,7 @@ TEST(Derive, AppliesEveryMethodAndWritesTheTablesAndPlots) {
 
   pp::RateInput crrm{"crrm", {}, 20.0};
   for (double p : {0.005, 0.01}) {
-    auto r = pp::make_load_history({}, 601);
+    auto r = dynstab::io::make_load_history({}, 601);
     const double duration = 30.0 * synth::deg / (2.0 * mach * p);
     for (std::size_t i = 0; i < r.n_rows(); ++i) {
       r.column("time")[i] = duration * i / 600.0;
@@ -249,7 +249,7 @@ TEST(Derive, NamesTheMotionWhoseRunIsBad) {
   pp::HarmonicInput h;
   h.name = "pitch_k01";
   h.motion.mach = 1.89;
-  h.history = pp::make_load_history({}, 3);
+  h.history = dynstab::io::make_load_history({}, 3);
   h.history.column("time") = {0.0, 0.1, 0.2};
   for (std::size_t i = 0; i < 3; ++i) {
     h.history.column("alpha_deg")[i] = std::sin(h.motion.omega() * h.history.column("time")[i]);

@@ -20,7 +20,7 @@ const std::string header =
 
 std::string message_of(const std::string& text, const std::string& source) {
   try {
-    pp::parse_load_history(text, source);
+    dynstab::io::parse_load_history(text, source);
   } catch (const dynstab::InputError& e) {
     return e.what();
   }
@@ -33,7 +33,7 @@ TEST(LoadHistory, ParsesContractColumnsAndPatchFamilies) {
   const std::string text = header +
                            "0,0,0,0,0,0,0,0.5,0,0.1,0,-0.2,0,0.5,0,0.1,0,-0.2,0\n"
                            "1,0.01,0.1,0,0,0.002,0,0.5,0,0.11,0,-0.21,0,0.5,0,0.11,0,-0.21,0\n";
-  const auto h = pp::parse_load_history(text, "forces.csv");
+  const auto h = dynstab::io::parse_load_history(text, "forces.csv");
   EXPECT_EQ(h.n_rows(), 2u);
   ASSERT_EQ(h.families(), std::vector<std::string>{"nose"});
   EXPECT_DOUBLE_EQ(h.column("nose.Cm")[1], -0.21);
@@ -41,14 +41,22 @@ TEST(LoadHistory, ParsesContractColumnsAndPatchFamilies) {
   EXPECT_EQ(h.source, "forces.csv");
 }
 
-TEST(LoadHistory, RoundTripsThroughCsvBitForBit) {
-  auto h = pp::make_load_history({"nose", "fin1"}, 50);
+TEST(LoadHistory, RoundTripsThroughCsvToTwelveDigitsAndThenExactly) {
+  auto h = dynstab::io::make_load_history({"nose", "fin1"}, 50);
   for (std::size_t c = 0; c < h.names.size(); ++c) {
-    for (std::size_t r = 0; r < h.n_rows(); ++r) h.values[c][r] = std::sin(0.37 * r + c) / 3.0 + (c == 1 ? r : 0);
+    for (std::size_t r = 0; r < h.n_rows(); ++r)
+      h.values[c][r] = c == 0 ? double(r) : std::sin(0.37 * r + c) / 3.0 + (c == 1 ? r : 0);
   }
-  const auto back = pp::parse_load_history(pp::format_load_history(h), "x.csv");
+  const std::string text = dynstab::io::format_load_history(h);
+  const auto back = dynstab::io::parse_load_history(text, "x.csv");
   ASSERT_EQ(back.names, h.names);
-  for (std::size_t c = 0; c < h.names.size(); ++c) EXPECT_EQ(back.values[c], h.values[c]) << h.names[c];
+  EXPECT_EQ(back.column("step"), h.column("step"));
+  for (std::size_t c = 0; c < h.names.size(); ++c) {
+    for (std::size_t r = 0; r < h.n_rows(); ++r)
+      EXPECT_NEAR(back.values[c][r], h.values[c][r], 5e-12 * std::abs(h.values[c][r])) << h.names[c] << " " << r;
+  }
+  // The solver's %.12g: once read, a history is written again as the same text.
+  EXPECT_EQ(dynstab::io::format_load_history(back), text);
 }
 
 TEST(LoadHistory, RejectsANonNumberNamingFileLineAndColumn) {
@@ -103,10 +111,10 @@ TEST(LoadHistory, RejectsAHeaderOnlyFile) {
 TEST(LoadHistory, ReadsFromDiskAndNamesTheFileInColumnErrors) {
   const auto dir = std::filesystem::temp_directory_path() / "dynstab_postproc_lh";
   std::filesystem::create_directories(dir);
-  auto h = pp::make_load_history({}, 3);
+  auto h = dynstab::io::make_load_history({}, 3);
   h.column("time") = {0.0, 0.1, 0.2};
-  pp::write_load_history(dir / "forces.csv", h);
-  const auto back = pp::read_load_history(dir / "forces.csv");
+  dynstab::io::write_load_history(dir / "forces.csv", h);
+  const auto back = dynstab::io::read_load_history(dir / "forces.csv");
   EXPECT_EQ(back.column("time"), h.column("time"));
   try {
     (void)back.column("fin9.Cm");
@@ -115,12 +123,12 @@ TEST(LoadHistory, ReadsFromDiskAndNamesTheFileInColumnErrors) {
     EXPECT_NE(std::string(e.what()).find((dir / "forces.csv").string()), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("fin9.Cm"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(pp::read_load_history(dir / "missing.csv"), dynstab::IoError);
+  EXPECT_THROW(dynstab::io::read_load_history(dir / "missing.csv"), dynstab::IoError);
   std::filesystem::remove_all(dir);
 }
 
 TEST(LoadHistory, UsesTheSolverContractColumnNames) {
-  const auto h = pp::make_load_history({"base"}, 1);
+  const auto h = dynstab::io::make_load_history({"base"}, 1);
   for (auto c : dynstab::loads::kinematic_columns) EXPECT_TRUE(h.has(c)) << c;
   for (auto c : dynstab::loads::coefficient_names) EXPECT_TRUE(h.has(dynstab::loads::patch_column("base", c))) << c;
 }
@@ -137,7 +145,7 @@ TEST(Components, DefaultSplitGroupsFinsNoseBodyAndBase) {
 
 TEST(Components, SplitSumsToTheTotalForEveryCoefficient) {
   const std::vector<std::string> fam = {"nose", "body", "base", "fin1", "fin2", "fin3", "fin4"};
-  auto h = pp::make_load_history(fam, 40);
+  auto h = dynstab::io::make_load_history(fam, 40);
   for (std::size_t r = 0; r < h.n_rows(); ++r) {
     for (auto c : dynstab::loads::coefficient_names) {
       double total = 0.0;
@@ -165,7 +173,7 @@ TEST(Components, SplitSumsToTheTotalForEveryCoefficient) {
 }
 
 TEST(Components, PatchSumMismatchDetectsAMissingPatch) {
-  auto h = pp::make_load_history({"nose", "fin1"}, 3);
+  auto h = dynstab::io::make_load_history({"nose", "fin1"}, 3);
   h.column("Cm") = {1.0, 1.0, 1.0};
   h.column("nose.Cm") = {0.25, 0.25, 0.25};
   h.column("fin1.Cm") = {0.5, 0.5, 0.5};

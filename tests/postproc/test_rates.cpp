@@ -44,7 +44,7 @@ pp::LoadHistory crrm_run(double clp, double p_star, double travel_deg, double ri
                          double cl0 = 0.0, int n = 6000) {
   const double p = 2.0 * mach * p_star;  // rad per time unit
   const double duration = std::abs(travel_deg * synth::deg / p);
-  auto h = pp::make_load_history({}, static_cast<std::size_t>(n) + 1);
+  auto h = dynstab::io::make_load_history({}, static_cast<std::size_t>(n) + 1);
   for (int k = 0; k <= n; ++k) {
     const std::size_t r = static_cast<std::size_t>(k);
     const double t = duration * k / n;
@@ -189,8 +189,8 @@ TEST(Crrm, AFinPassageRippleBiasesAnAverageOverAPartialPassage) {
 }
 
 TEST(StaticRuns, GiveValuesAndFiniteDifferenceSlopes) {
-  auto a = pp::make_load_history({}, 3);
-  auto b = pp::make_load_history({}, 3);
+  auto a = dynstab::io::make_load_history({}, 3);
+  auto b = dynstab::io::make_load_history({}, 3);
   a.column("alpha_deg") = {1.0, 1.0, 1.0};
   b.column("alpha_deg") = {2.0, 2.0, 2.0};
   a.column("Cm") = {9.0, -0.49, -0.47};

@@ -32,7 +32,7 @@ TEST(StageDerive, TaskReadsTheHistoriesAndWritesTheTable) {
   m.Cm_q = -378.0;
   pp::HarmonicMotion h;
   h.mach = 1.89;
-  pp::write_load_history(root / "motion_harmonic" / "forces.csv",
+  dynstab::io::write_load_history(root / "motion_harmonic" / "forces.csv",
                          synth::pitch_history(m, synth::harmonic_pitch(5.5, 1.89, 0.0, 1.0, 0.1), h.period() / 400.0, 1201));
   Manifest man;
   man.stage = "motion";

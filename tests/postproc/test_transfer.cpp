@@ -94,7 +94,7 @@ TEST(CgTransfer, StaticMomentMatchesADirectCrossProductOfPointForces) {
 }
 
 TEST(CgTransfer, HistoryTransferMovesTotalsAndEveryPatch) {
-  auto h = pp::make_load_history({"nose", "fin1"}, 2);
+  auto h = dynstab::io::make_load_history({"nose", "fin1"}, 2);
   for (std::size_t r = 0; r < 2; ++r) {
     h.column("nose.CN")[r] = 0.3 + r;
     h.column("nose.Cm")[r] = 0.9;

@@ -50,17 +50,18 @@ threads = 1
   const std::string log = run(exe + " solve " + case_file.string() + " --out " + out.string(), status);
   ASSERT_EQ(status, 0) << log;
   ASSERT_TRUE(fs::exists(out / "steady" / solution_file)) << log;
-  const LoadHistory h = LoadHistory::read(out / "steady" / loads::history_file);
+  const io::LoadHistory h = io::read_load_history(out / "steady" / loads::history_file);
   EXPECT_EQ(h.families(), (std::vector<std::string>{"nose", "body", "base", "fin1", "fin2", "fin3", "fin4"}));
-  ASSERT_EQ(h.rows().back().step, 40);
-  const Coefficients& c = h.rows().back().total;
+  ASSERT_EQ(h.column("step").back(), 40.0);
+  Coefficients c{};
+  for (std::size_t k = 0; k < c.size(); ++k) c[k] = h.column(loads::coefficient_names[k]).back();
   EXPECT_GT(c[2], 0.2) << "CN at alpha 6 deg";   // normal force up
   EXPECT_LT(c[4], -0.2) << "Cm at alpha 6 deg";  // nose-down moment about the CG (stable)
   EXPECT_GT(c[0], 0.0) << "CA";                  // drag
   EXPECT_NEAR(c[1], 0.0, 1e-6) << "CY";          // symmetric in y
   EXPECT_NEAR(c[3], 0.0, 1e-6) << "Cl";
   EXPECT_NEAR(c[5], 0.0, 1e-6) << "Cn";
-  EXPECT_NEAR(h.rows().back().alpha_deg, 6.0, 0.0);
+  EXPECT_NEAR(h.column("alpha_deg").back(), 6.0, 0.0);
 
   const std::string again = run(exe + " solve " + case_file.string() + " --out " + out.string(), status);
   EXPECT_EQ(status, 0) << again;

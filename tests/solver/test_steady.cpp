@@ -37,6 +37,16 @@ fs::path scratch() {
 
 using dynstab::test::run;
 
+// CA … Cn of row `row` of a load history: the totals (prefix "") or one patch's.
+Coefficients coefficients_at(const io::LoadHistory& h, const std::string& family, std::size_t row) {
+  Coefficients c{};
+  for (std::size_t k = 0; k < c.size(); ++k) {
+    const auto name = loads::coefficient_names[k];
+    c[k] = h.column(family.empty() ? std::string(name) : loads::patch_column(family, name))[row];
+  }
+  return c;
+}
+
 // The steady solve of a wedge mesh at Mach `mach` into `dir`, every other input the default.
 SteadyInputs wedge_inputs(const mesh::UnstructuredMesh& um, const FvMesh& fv, double mach, const fs::path& dir) {
   SteadyInputs in;
@@ -272,16 +282,17 @@ TEST(SolveSteady, WedgeConvergesToTheObliqueShockLoadAndRestartsBitwise) {
   const double dp = p1 * 2 * g / (g + 1) * (ms * ms - 1);
   const double area = 0.1 * 1.7 / std::cos(theta);
   const double qs = 0.5 * mach * mach * std::numbers::pi / 4;
-  const LoadHistory h = LoadHistory::read(dir / "forces.csv");
+  const io::LoadHistory h = io::read_load_history(dir / "forces.csv");
   ASSERT_EQ(h.families(), (std::vector<std::string>{"side1", "side2", "ramp"}));
-  ASSERT_EQ(h.rows().back().step, r.steps);
-  EXPECT_EQ(h.rows().front().step, 0);
-  const Coefficients& ramp = h.rows().back().patches[2];
+  ASSERT_EQ(h.column("step").back(), static_cast<double>(r.steps));
+  EXPECT_EQ(h.column("step").front(), 0.0);
+  const std::size_t last = h.n_rows() - 1;
+  const Coefficients ramp = coefficients_at(h, "ramp", last);
   std::printf("wedge ramp: CA %.5f (exact %.5f), CN %.5f (exact %.5f), %ld steps\n", ramp[0],
               dp * area * std::sin(theta) / qs, ramp[2], -dp * area * std::cos(theta) / qs, r.steps);
   EXPECT_NEAR(ramp[2] / (-dp * area * std::cos(theta) / qs), 1.0, 0.02);
   EXPECT_NEAR(ramp[0] / (dp * area * std::sin(theta) / qs), 1.0, 0.02);
-  EXPECT_NEAR(h.rows().back().total[2], ramp[2], 1e-12);  // the side walls carry no CN
+  EXPECT_NEAR(h.column("CN").back(), ramp[2], 1e-12);  // the side walls carry no CN
 
   // Restart: the saved state is the final one bitwise, and a restart continues the count.
   SolutionInfo info;
@@ -293,11 +304,11 @@ TEST(SolveSteady, WedgeConvergesToTheObliqueShockLoadAndRestartsBitwise) {
   in.solver.residual_drop = 1e-12;
   const SteadyReport r2 = solve_steady(in, nullptr);
   EXPECT_EQ(r2.steps, r.steps + 5);
-  const LoadHistory h2 = LoadHistory::read(dir / "forces.csv");
-  EXPECT_EQ(h2.rows().size(), h.rows().size() + 5);
-  EXPECT_EQ(h2.rows()[h.rows().size() - 1].total, h.rows().back().total);
+  const io::LoadHistory h2 = io::read_load_history(dir / "forces.csv");
+  EXPECT_EQ(h2.n_rows(), h.n_rows() + 5);
+  EXPECT_EQ(coefficients_at(h2, "", last), coefficients_at(h, "", last));
   // Five more steps from the converged state move nothing visible.
-  EXPECT_NEAR(h2.rows().back().patches[2][2], ramp[2], 1e-6);
+  EXPECT_NEAR(h2.column("ramp.CN").back(), ramp[2], 1e-6);
   (void)saved;
 }
 
@@ -320,8 +331,8 @@ TEST(SolveSteady, StopsWhenBothCriteriaHoldAndOnlyThen) {
   EXPECT_TRUE(residual_only.converged);
   EXPECT_LT(residual_only.steps, both.steps);
   // The history really was steady over the window.
-  const LoadHistory h = LoadHistory::read(dir / "forces.csv");
-  EXPECT_EQ(h.rows().back().step, residual_only.steps);
+  const io::LoadHistory h = io::read_load_history(dir / "forces.csv");
+  EXPECT_EQ(h.column("step").back(), static_cast<double>(residual_only.steps));
   // residuals.csv: a row per evaluated step, its density norms giving the reported drop (to
   // the file's 10 digits), the explicit Courant number, and no load change before the window.
   const ResidualHistory r = ResidualHistory::read_csv(dir / residual_history_file);

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "dynstab/case_file.hpp"
+#include "dynstab/load_history.hpp"
 
 namespace dynstab::postproc {
 
@@ -30,41 +31,8 @@ namespace dynstab::postproc {
 // Load histories
 // ---------------------------------------------------------------------------------------
 
-/// A forces.csv in memory: named columns of equal length, one value per saved time step.
-/// Columns follow io/include/dynstab/load_history.hpp: the 7 kinematic columns, the 6
-/// total coefficients, then 6 per wall patch ("<family>.<coef>").
-struct LoadHistory {
-  std::string source;                       // file it came from ("" when built in memory)
-  std::vector<std::string> names;           // column names, in file order
-  std::vector<std::vector<double>> values;  // values[column][row]
-  std::vector<std::string> components;      // groups added by with_components (not patches)
-
-  std::size_t n_rows() const { return values.empty() ? 0 : values.front().size(); }
-  bool has(std::string_view name) const;
-  /// The column called `name`; throws InputError naming the column and the file.
-  const std::vector<double>& column(std::string_view name) const;
-  std::vector<double>& column(std::string_view name);
-  /// Appends a column (throws InputError if the name exists or the length differs).
-  std::vector<double>& add_column(std::string name, std::vector<double> data);
-  /// Wall-patch families in file order, from the "<family>.CA" columns (not components).
-  std::vector<std::string> families() const;
-};
-
-/// An empty history with the contract's columns for the given wall families, `n_rows` rows
-/// of zeros (for writers and tests).
-LoadHistory make_load_history(const std::vector<std::string>& families, std::size_t n_rows);
-
-/// Parses forces.csv text. Checks the header against the contract (kinematic and total
-/// columns first, in order, then complete groups of 6 per patch), that every row has every
-/// field as a finite number and that time strictly increases. Errors (InputError) read
-/// "<source>:<line>: column <n> (<name>): ...".
-LoadHistory parse_load_history(std::string_view text, std::string source);
-/// Reads and parses a forces.csv; IoError if it cannot be read.
-LoadHistory read_load_history(const std::filesystem::path& path);
-/// forces.csv text, numbers in shortest round-trip form.
-std::string format_load_history(const LoadHistory& history);
-/// Writes the history atomically.
-void write_load_history(const std::filesystem::path& path, const LoadHistory& history);
+/// A forces.csv in memory (dynstab/load_history.hpp, with its reader and writer).
+using LoadHistory = io::LoadHistory;
 
 /// A named group of wall families whose loads are summed (paper Fig. 4.20).
 struct ComponentGroup {

@@ -5,13 +5,13 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
-#include <cstdio>
 #include <numbers>
 #include <optional>
 
 #include "dynstab/atomic_file.hpp"
 #include "dynstab/errors.hpp"
 #include "dynstab/load_history.hpp"
+#include "dynstab/solver/output.hpp"
 #include "dynstab/solver/parallel.hpp"
 
 namespace dynstab::motion::detail {
@@ -55,14 +55,8 @@ HistoryWriter::HistoryWriter(fs::path path, const solver::FvMesh& mesh, long res
   if (path_.has_parent_path()) fs::create_directories(path_.parent_path());
   partial_ = path_;
   partial_ += ".partial";
-  std::vector<std::string> columns(loads::kinematic_columns.begin(), loads::kinematic_columns.end());
-  columns.insert(columns.end(), loads::coefficient_names.begin(), loads::coefficient_names.end());
-  for (const auto& p : mesh.patches)
-    if (p.kind == mesh::PatchKind::wall)
-      for (auto c : loads::coefficient_names) columns.push_back(loads::patch_column(p.family, c));
-  std::string header;
-  for (std::size_t i = 0; i < columns.size(); ++i) header += (i ? "," : "") + columns[i];
-  header += '\n';
+  pending_ = io::make_load_history(solver::wall_families(mesh), 0);
+  const std::string header = io::format_load_history_header(pending_);
   if (resume_step >= 0) {
     // The rows up to the checkpoint's step; later ones were written after it.
     std::ifstream in(partial_);
@@ -99,23 +93,9 @@ void HistoryWriter::flush() {
 
 void HistoryWriter::row(long step, double t, const Attitude& a, const solver::Loads& l) {
   if (path_.empty()) return;
-  char buf[64];
-  std::string line;
-  auto put = [&](double v) {
-    std::snprintf(buf, sizeof buf, ",%.12g", v);
-    line += buf;
-  };
-  line = std::to_string(step);
-  put(t);
-  put(a.alpha * rad_to_deg);
-  put(a.phi * rad_to_deg);
-  put(a.p_star);
-  put(a.q_star);
-  put(a.r_star);
-  for (double c : l.total.coefficients) put(c);
-  for (const auto& p : l.patches)
-    for (double c : p.coefficients) put(c);
-  out_ << line << '\n';
+  solver::append_loads(pending_, step, t, a.alpha * rad_to_deg, a.phi * rad_to_deg, a.p_star, a.q_star, a.r_star, l);
+  out_ << io::format_load_history_rows(pending_);
+  pending_.clear_rows();
   if (++rows_ % 256 == 0) out_.flush();
   if (!out_) throw IoError(partial_.string() + ": write failed");
 }

@@ -11,6 +11,7 @@
 #include <memory>
 #include <vector>
 
+#include "dynstab/load_history.hpp"
 #include "dynstab/motion_run.hpp"
 #include "dynstab/solution_series.hpp"
 
@@ -30,6 +31,7 @@ class HistoryWriter {
  private:
   std::filesystem::path path_, partial_;
   std::ofstream out_;
+  io::LoadHistory pending_;  // the row being written, in the columns of the mesh's wall patches
   long rows_ = 0;
 };
 

@@ -79,38 +79,15 @@ void write_solution(const std::filesystem::path& path, const mesh::UnstructuredM
 /// match (the cell count).
 State read_solution(const std::filesystem::path& path, const FvMesh& fv, SolutionInfo* info = nullptr);
 
-/// The load history of one run (forces.csv, columns of dynstab/load_history.hpp), kept in
-/// memory and written atomically whole.
-class LoadHistory {
- public:
-  /// `wall_families`: the wall patches in mesh order (the per-patch column groups).
-  explicit LoadHistory(std::vector<std::string> wall_families);
-  /// For the wall patches of `mesh`.
-  static LoadHistory for_mesh(const FvMesh& mesh);
+// forces.csv: an io::LoadHistory (dynstab/load_history.hpp), filled from the solver's types.
 
-  struct Row {
-    long step = 0;
-    double time = 0.0, alpha_deg = 0.0, phi_deg = 0.0, p_star = 0.0, q_star = 0.0, r_star = 0.0;
-    Coefficients total{};
-    std::vector<Coefficients> patches;  // one per wall family
-  };
-  /// Appends a row; `loads.patches` must be the wall families in order.
-  void append(long step, double time, double alpha_deg, double phi_deg, double p_star, double q_star,
-              double r_star, const Loads& loads);
-  const std::vector<Row>& rows() const { return rows_; }
-  const std::vector<std::string>& families() const { return families_; }
-  /// Keeps the rows with step ≤ last_step (a restart continues from there).
-  void truncate(long last_step);
+/// The families of `mesh`'s wall patches in mesh order: the per-patch column groups.
+std::vector<std::string> wall_families(const FvMesh& mesh);
 
-  std::string header() const;
-  std::string csv() const;
-  void write(const std::filesystem::path& path) const;
-  /// Reads a forces.csv with the same wall families. Throws IoError/InputError.
-  static LoadHistory read(const std::filesystem::path& path);
-
- private:
-  std::vector<std::string> families_;
-  std::vector<Row> rows_;
-};
+/// Appends the row of one step to `history` (make_load_history(wall_families(mesh), 0));
+/// `loads.patches` must be the wall patches in order. Throws InputError when their count is
+/// not the history's.
+void append_loads(io::LoadHistory& history, long step, double time, double alpha_deg, double phi_deg,
+                  double p_star, double q_star, double r_star, const Loads& loads);
 
 }  // namespace dynstab::solver
