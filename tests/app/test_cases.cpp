@@ -50,12 +50,18 @@ TEST(ShippedCases, TransonicSweepSharesOneMeshBetweenEightMachNumbers) {
 }
 
 TEST(ShippedCases, PitchDampingSweepHasSixteenMachNumbersAndThreeRunsEach) {
-  const Case c = load_case(cases_dir() / "table_4_8_pitch_damping_cg55.toml", "");
-  EXPECT_EQ(expand_sweep(c).size(), 16u);  // paper Table 4.8
-  const Pipeline p = plan_case(c, StageName::derive);
-  EXPECT_EQ(count_stage(p, "mesh"), 1u);
-  EXPECT_EQ(count_stage(p, "motion"), 16u * 3u);  // harmonic + two CPRM rates
-  EXPECT_EQ(count_stage(p, "derive"), 16u);
+  // Paper Table 4.8 in two case files, so that each half's finished members are kept in the
+  // store apart: the harmonic pitch, and the CPRM at two rates.
+  const Case harmonic = load_case(cases_dir() / "table_4_8_pitch_damping_cg55.toml", "");
+  const Case cprm = load_case(cases_dir() / "table_4_8_pitch_damping_cg55_cprm.toml", "");
+  EXPECT_EQ(expand_sweep(harmonic).size(), 16u);
+  EXPECT_EQ(expand_sweep(cprm).size(), 16u);
+  const Pipeline ph = plan_case(harmonic, StageName::derive), pc = plan_case(cprm, StageName::derive);
+  EXPECT_EQ(count_stage(ph, "mesh"), 1u);
+  EXPECT_EQ(count_stage(ph, "motion"), 16u);
+  EXPECT_EQ(count_stage(pc, "motion"), 16u * 2u);
+  EXPECT_EQ(count_stage(ph, "derive"), 16u);
+  EXPECT_EQ(count_stage(pc, "derive"), 16u);
 }
 
 TEST(ShippedCases, QuickstartRunsStaticHarmonicPitchAndRollAtMach189Level1ByTheFastMethods) {
