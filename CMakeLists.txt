@@ -2,7 +2,8 @@ cmake_minimum_required(VERSION 3.25)
 project(dynstab VERSION 0.1.0 LANGUAGES CXX)
 
 # dynstab: parametric finned projectile -> mesh -> moving-mesh Euler -> dynamic derivatives.
-# One library per stage (common, geometry, mesher, solver, postproc), one executable.
+# One library per stage (common, geometry, mesher, solver, postproc), one executable;
+# kinematics holds the prescribed motions that the solver and postproc share.
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -20,6 +21,7 @@ include(DynstabDependencies)
 include(DynstabWarnings)
 
 add_subdirectory(common)
+add_subdirectory(kinematics)
 add_subdirectory(mesh)
 add_subdirectory(io)
 add_subdirectory(geometry)

@@ -8,12 +8,13 @@
 #include <numbers>
 #include <vector>
 
+#include "dynstab/kinematics.hpp"
 #include "dynstab/mesh.hpp"
 #include "dynstab/mesh_cgns.hpp"
 #include "dynstab/motion_run.hpp"
+#include "dynstab/residual_history.hpp"
 #include "dynstab/solver/output.hpp"
 #include "dynstab/solver/parallel.hpp"
-#include "dynstab/solver/residual_history.hpp"
 #include "dynstab/solution_series.hpp"
 
 namespace dynstab::app {
@@ -76,7 +77,7 @@ std::uint64_t motion_output_bytes(const Case& c, const motion::MotionConfig& m, 
       frame_times.back() = motion.duration();
     }
   } else if (m.method == implicit::Method::time_spectral) {
-    const double period = 2.0 * std::numbers::pi / std::abs(motion.pitch().omega);
+    const double period = kinematics::period_of(motion.pitch().omega);
     for (int n = 0; n < m.instances; ++n) frame_times.push_back(period * n / m.instances);
     rows = std::max(1L, std::lround(motion.duration() / period * 64)) + 1;
     instance_rows = m.instances;
@@ -258,25 +259,25 @@ Task motion_task(const Case& c, const StageFolders& folders, const motion::Motio
     int first_iteration = -1;  // > 0 after a resume: the rate counts this process's iterations
     // The pseudo-time iterations of the time-spectral and rotating-frame solves: the density
     // residual and the load change (residual_history.hpp).
-    solver::ResidualHistory residuals;
-    const std::filesystem::path residuals_path = ctx.task.dir / solver::residual_history_file;
+    io::ResidualHistory residuals;
+    const std::filesystem::path residuals_path = ctx.task.dir / io::residual_history_file;
     const auto on_iteration = [&](const motion::IterationRecord& r) {
       if (first_iteration < 0) {
         first_iteration = r.iteration - 1;
         if (first_iteration > 0)
           std::fprintf(ctx.out, "motion %s: resumed from its checkpoint at iteration %d\n", name.c_str(), first_iteration);
         if (first_iteration > 0 && std::filesystem::exists(residuals_path)) {
-          residuals = solver::ResidualHistory::read_csv(residuals_path);
+          residuals = io::read_residual_history(residuals_path);
           residuals.truncate_after(first_iteration);
         }
       }
-      solver::ResidualRow row;
+      io::ResidualRow row;
       row.iteration = r.iteration;
       for (std::size_t q = 0; q < r.residual.size(); ++q) row.residual[q] = r.residual[q];
       row.cfl = r.cfl;
       if (std::isfinite(r.loads_change)) row.load_change = r.loads_change;
       residuals.append(row);
-      residuals.write_csv(residuals_path);  // every iteration: a kill loses none before its checkpoint
+      io::write_residual_history(residuals_path, residuals);  // every iteration: a kill loses none before its checkpoint
       if (r.iteration % 10 != 0) return;
       const auto& k = r.coefficients;
       // An upper bound on the time left: the iterations up to max_iterations at the mean
@@ -381,7 +382,7 @@ Task motion_task(const Case& c, const StageFolders& folders, const motion::Motio
       reason += ", " + std::to_string(stats.unconverged_steps) + " at the inner iteration limit";
     write_convergence(ctx.task.dir, converged, reason);
     if (!residuals.rows.empty()) {
-      residuals.write_csv(residuals_path);
+      io::write_residual_history(residuals_path, residuals);
       record_residual_history(ctx, ctx.task.label);
     }
     std::fflush(ctx.out);

@@ -8,8 +8,8 @@
 #include "dynstab/mesh.hpp"
 #include "dynstab/mesh_cgns.hpp"
 #include "dynstab/postproc.hpp"
+#include "dynstab/residual_history.hpp"
 #include "dynstab/solver/output.hpp"
-#include "dynstab/solver/residual_history.hpp"
 #include "dynstab/solver/steady.hpp"
 #include "stages.hpp"
 
@@ -41,9 +41,9 @@ bool read_convergence(const std::filesystem::path& dir, std::string* reason) {
 }
 
 void record_residual_history(const TaskContext& ctx, const std::string& title) {
-  const std::filesystem::path residuals = ctx.task.dir / solver::residual_history_file;
+  const std::filesystem::path residuals = ctx.task.dir / io::residual_history_file;
   if (!std::filesystem::exists(residuals)) return;
-  ctx.also_wrote->push_back(solver::residual_history_file);
+  ctx.also_wrote->push_back(io::residual_history_file);
   try {
     // Its stem is the history's own: the plot's data file is residuals.csv itself.
     for (const auto& f : postproc::plot_convergence(ctx.task.dir / "residuals", residuals, title,

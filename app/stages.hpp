@@ -69,7 +69,7 @@ struct MeshSizeEstimate {
 MeshSizeEstimate estimate_mesh_size(const Case& c);
 /// Bytes of the CGNS nodes that every solution file carries whatever its mesh, measured on
 /// the level-0 Basic Finner: the ReferenceState and FlowEquationSet of the volume base and
-/// the wall base's ReferenceState (dynstab/solver/cgns_nodes.hpp).
+/// the wall base's ReferenceState (dynstab/cgns_nodes.hpp).
 inline constexpr std::uint64_t solution_metadata_bytes = 57000;
 /// Measured CPU cost per cell of one iteration on one core of the 2-core machine the
 /// benchmarks run on (level-1 Basic Finner, docs/performance.md): what the tasks' CPU bounds

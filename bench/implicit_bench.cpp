@@ -712,7 +712,7 @@ int main(int argc, char** argv) {
     std::printf("harmonic pitch: k %.3f, amplitude %.2f deg, period %.3f D/c, %d periods\n", o.k, o.amplitude_deg,
                 period, n_periods);
     auto derive = [&](const std::vector<double>& cm, int spp, Row& row) {
-      const auto d = pitch_derivatives(first_harmonic(last_period(cm, spp)), amp, o.k);
+      const auto d = pitch_derivatives(kinematics::first_harmonic(last_period(cm, spp)), amp, o.k);
       row.value = d.cm_q_plus_cm_alpha_dot, row.value2 = d.cm_alpha;
     };
     // The explicit run over `periods` from `start` (the steady state by default).
@@ -792,7 +792,7 @@ int main(int argc, char** argv) {
       if (ts_start.size() == 0) ts_start = inst.front();
       std::vector<double> cm;
       for (const auto& c : r.coefficients) cm.push_back(c[4]);
-      const auto d = pitch_derivatives(first_harmonic(cm), amp, o.k);
+      const auto d = pitch_derivatives(kinematics::first_harmonic(cm), amp, o.k);
       row.seconds = r.wall_s;
       row.value = d.cm_q_plus_cm_alpha_dot, row.value2 = d.cm_alpha;
       row.cost = std::to_string(r.iterations) + " sweeps" + (r.converged ? "" : " (not converged)");

@@ -10,15 +10,16 @@ endif()
 
 # Library folder -> the folders it may include from (besides itself). Sub-libraries of a
 # stage (solver/implicit, solver/motion) are part of their stage.
-set(layers common mesh io geometry mesher solver postproc app)
+set(layers common kinematics mesh io geometry mesher solver postproc app)
 set(allowed_common "")
+set(allowed_kinematics common)
 set(allowed_mesh common)
 set(allowed_io common mesh)
 set(allowed_geometry common)
 set(allowed_mesher common mesh io geometry)
-set(allowed_solver common mesh io)
-set(allowed_postproc common io)
-set(allowed_app common mesh io geometry mesher solver postproc)
+set(allowed_solver common kinematics mesh io)
+set(allowed_postproc common kinematics io)
+set(allowed_app common kinematics mesh io geometry mesher solver postproc)
 
 # Which layer owns each public header: <layer>/**/include/dynstab/<header>.
 foreach(layer IN LISTS layers)

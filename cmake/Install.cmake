@@ -9,7 +9,7 @@ include(CMakePackageConfigHelpers)
 
 # The libraries a program can build on, a library before those it uses (the link order of
 # dynstab.pc); each is dynstab_<name> here and dynstab::<name> in the package.
-set(DYNSTAB_INSTALLED_LIBRARIES motion implicit solver postproc mesher geometry io mesh common)
+set(DYNSTAB_INSTALLED_LIBRARIES motion implicit solver postproc kinematics mesher geometry io mesh common)
 # Interface targets of the build alone: warning and sanitizer flags, and header-only targets
 # whose folders the libraries' installed include folder already holds.
 set(DYNSTAB_BUILD_ONLY_TARGETS dynstab_options)

@@ -1,11 +1,17 @@
-# dynstab::io — the ground floor's file formats: the mesh as CGNS (mesh_cgns.hpp, with the
-# CgnsFile handle and the libcgns lock every CGNS writer uses, cgns_file.hpp), the OpenFOAM
-# polyMesh export (polymesh.hpp) and the load history (forces.csv: its columns, reader and
-# writer; load_history.hpp).
+# dynstab::io — the ground floor's file formats, and the one library that links libcgns:
+# the mesh as CGNS (mesh_cgns.hpp), the solver's solution.cgns (solution_cgns.hpp) and the
+# motion time series (series_cgns.hpp) with the nodes they share (cgns_nodes.hpp; the
+# CgnsFile handle and libcgns lock of every CGNS reader and writer, src/cgns_file.hpp), the
+# OpenFOAM polyMesh export (polymesh.hpp), the load history (forces.csv: its columns, reader
+# and writer; load_history.hpp) and the residual history (residuals.csv; residual_history.hpp).
 add_library(dynstab_io
+  src/cgns_nodes.cpp
   src/load_history.cpp
   src/mesh_cgns.cpp
-  src/polymesh.cpp)
+  src/polymesh.cpp
+  src/residual_history.cpp
+  src/series_cgns.cpp
+  src/solution_cgns.cpp)
 add_library(dynstab::io ALIAS dynstab_io)
 target_include_directories(dynstab_io PUBLIC include)
 target_link_libraries(dynstab_io

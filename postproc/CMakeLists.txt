@@ -1,5 +1,6 @@
 # Post-processing stage: load histories -> stability derivatives, tables, plots.
-# Pure functions of saved data; reads the load-history contract of dynstab::io only.
+# Pure functions of saved data; reads the load-history contract of dynstab::io only, and
+# describes the motions by dynstab::kinematics.
 add_library(dynstab_postproc
   src/signal.cpp
   src/load_history.cpp
@@ -15,7 +16,7 @@ add_library(dynstab_postproc
 add_library(dynstab::postproc ALIAS dynstab_postproc)
 target_include_directories(dynstab_postproc PUBLIC include)
 target_link_libraries(dynstab_postproc
-  PUBLIC dynstab::common dynstab::io
+  PUBLIC dynstab::common dynstab::kinematics dynstab::io
   PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json dynstab_options)
 # The published reference tables (data/reference/, with their citations in its README),
 # compiled in so that the executable compares with them wherever it runs.

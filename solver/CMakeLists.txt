@@ -9,15 +9,14 @@ add_library(dynstab_solver
   src/loads.cpp
   src/config.cpp
   src/output.cpp
-  src/cgns_nodes.cpp
+  src/flow_reference.cpp
   src/steady.cpp
-  src/state_file.cpp
-  src/residual_history.cpp)
+  src/state_file.cpp)
 add_library(dynstab::solver ALIAS dynstab_solver)
 target_include_directories(dynstab_solver PUBLIC include)
 target_link_libraries(dynstab_solver
   PUBLIC dynstab::common dynstab::mesh dynstab::io Eigen3::Eigen OpenMP::OpenMP_CXX
-  PRIVATE CGNS::cgns dynstab_options)
+  PRIVATE dynstab_options)
 # sqrt/pow need not set errno in the kernels.
 target_compile_options(dynstab_solver PRIVATE -fno-math-errno)
 

@@ -6,9 +6,11 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <string>
 #include <utility>
 
+#include "csv.hpp"
 #include "dynstab/atomic_file.hpp"
 #include "dynstab/errors.hpp"
 
@@ -25,24 +27,6 @@ std::string exact_text(double v) {
   char buf[64];
   auto r = std::to_chars(buf, buf + sizeof buf, v);
   return std::string(buf, r.ptr);
-}
-
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
-  return s;
-}
-
-std::vector<std::string_view> split(std::string_view line) {
-  std::vector<std::string_view> out;
-  std::size_t start = 0;
-  for (;;) {
-    const std::size_t comma = line.find(',', start);
-    out.push_back(trim(line.substr(start, comma == std::string_view::npos ? line.npos : comma - start)));
-    if (comma == std::string_view::npos) break;
-    start = comma + 1;
-  }
-  return out;
 }
 
 std::string expected_fixed_column(std::size_t i) {
@@ -141,21 +125,12 @@ LoadHistory parse_load_history(std::string_view text, std::string source) {
     return InputError(src + ":" + std::to_string(line) + ": " + what);
   };
 
-  std::size_t pos = 0;
-  std::size_t line_no = 0;
-  auto next_line = [&](std::string_view& out) {
-    if (pos >= text.size()) return false;
-    const std::size_t nl = text.find('\n', pos);
-    out = text.substr(pos, nl == std::string_view::npos ? text.npos : nl - pos);
-    pos = nl == std::string_view::npos ? text.size() : nl + 1;
-    ++line_no;
-    return true;
-  };
+  csv::Lines lines(text);
 
   // 1. Header: the fixed columns in order, then complete groups of six per patch.
   std::string_view line;
-  if (!next_line(line) || trim(line).empty()) throw fail(1, "empty file, expected the header line");
-  const auto header = split(line);
+  if (!lines.next(line) || csv::trim(line).empty()) throw fail(1, "empty file, expected the header line");
+  const auto header = csv::split(line);
   for (std::size_t i = 0; i < n_fixed; ++i) {
     const std::string want = expected_fixed_column(i);
     if (i >= header.size()) {
@@ -194,23 +169,21 @@ LoadHistory parse_load_history(std::string_view text, std::string source) {
 
   // 2. Rows: every field a finite number, time never decreasing.
   const std::size_t time_col = 1;
-  while (next_line(line)) {
-    if (trim(line).empty()) continue;
-    const auto fields = split(line);
+  while (lines.next(line)) {
+    if (csv::trim(line).empty()) continue;
+    const std::size_t line_no = lines.number();
+    const auto fields = csv::split(line);
     if (fields.size() != h.names.size()) {
       throw fail(line_no,
                  "has " + std::to_string(fields.size()) + " fields, the header " + std::to_string(h.names.size()));
     }
     for (std::size_t c = 0; c < fields.size(); ++c) {
-      double v = 0.0;
-      const char* b = fields[c].data();
-      const char* e = b + fields[c].size();
-      auto r = std::from_chars(b, e, v);
-      if (fields[c].empty() || r.ec != std::errc() || r.ptr != e || !std::isfinite(v)) {
+      const std::optional<double> v = csv::finite_number(fields[c]);
+      if (!v) {
         throw fail(line_no, "column " + std::to_string(c + 1) + " (" + h.names[c] + "): '" + std::string(fields[c]) +
                                 "' is not a finite number");
       }
-      h.values[c].push_back(v);
+      h.values[c].push_back(*v);
     }
     const auto& t = h.values[time_col];
     // Non-decreasing: a steady history (local time steps, no physical time) keeps time 0.
@@ -219,7 +192,7 @@ LoadHistory parse_load_history(std::string_view text, std::string source) {
                               exact_text(t[t.size() - 2]) + ")");
     }
   }
-  if (h.n_rows() == 0) throw fail(line_no, "no data rows after the header");
+  if (h.n_rows() == 0) throw fail(lines.number(), "no data rows after the header");
   return h;
 }
 

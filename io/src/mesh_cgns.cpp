@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "cgns_file.hpp"
 #include "dynstab/atomic_file.hpp"
-#include "dynstab/cgns_file.hpp"
 #include "dynstab/errors.hpp"
 #include "dynstab/mesh.hpp"
 #include "dynstab/mesh_cgns.hpp"

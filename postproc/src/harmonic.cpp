@@ -1,6 +1,7 @@
 // Forced harmonic pitch: Cmα and Cmq + Cmα̇ (and the CN counterparts) from C(t).
 //
-// Motion (Eq. 3.1): α(t) = α0 + αA sin φ, φ = ω (t − t0), ω = 2kM in solver time.
+// Motion (Eq. 3.1): α(t) = α0 + αA sin φ, φ = ω (t − t0), ω = 2kM in solver time
+// (HarmonicMotion, dynstab/kinematics.hpp).
 // Linear response (Eqs. 3.3–3.4): C = C0 + Cα αA sin φ + (Cq + Cα̇) k αA cos φ, so with
 // C = A0 + A1 sin φ + A2 cos φ (Eq. 3.5): Cα = A1/αA, Cq + Cα̇ = A2/(k αA) (Eq. 3.8).
 //   least squares: {A} = (XᵀX)⁻¹ Xᵀ{C} on the samples of the window (Eqs. 3.6–3.7);
@@ -38,7 +39,7 @@ HarmonicCoefficients derivatives_of(double a0, double a1, double a2, const Harmo
 HarmonicWindow fit_window(std::span<const double> t, std::span<const double> c, const HarmonicMotion& m,
                           int first_period, int n_periods) {
   const double T = m.period();
-  const double w = m.omega();
+  const kinematics::AngleSchedule alpha = m.alpha_deg();
   HarmonicWindow win;
   win.first_period = first_period;
   win.n_periods = n_periods;
@@ -51,7 +52,7 @@ HarmonicWindow fit_window(std::span<const double> t, std::span<const double> c, 
   Eigen::Matrix3d xtx = Eigen::Matrix3d::Zero();
   Eigen::Vector3d xtc = Eigen::Vector3d::Zero();
   for (std::size_t i = lo; i < hi; ++i) {
-    const double ph = w * (t[i] - m.t0);
+    const double ph = alpha.phase(t[i]);
     const Eigen::Vector3d x(1.0, std::sin(ph), std::cos(ph));
     xtx += x * x.transpose();
     xtc += x * c[i];
@@ -59,7 +60,7 @@ HarmonicWindow fit_window(std::span<const double> t, std::span<const double> c, 
   const Eigen::Vector3d a = xtx.ldlt().solve(xtc);
   double ss = 0.0;
   for (std::size_t i = lo; i < hi; ++i) {
-    const double ph = w * (t[i] - m.t0);
+    const double ph = alpha.phase(t[i]);
     const double r = c[i] - (a[0] + a[1] * std::sin(ph) + a[2] * std::cos(ph));
     ss += r * r;
   }
@@ -77,16 +78,14 @@ HarmonicWindow fit_window(std::span<const double> t, std::span<const double> c, 
   std::vector<double> c_centred(c.begin() + static_cast<std::ptrdiff_t>(i0), c.begin() + static_cast<std::ptrdiff_t>(i1));
   for (double& v : c_centred) v -= f0;
   const double f1 =
-      2.0 / len * detail::integrate(tw, c_centred, win.t_begin, win.t_end, [&](double x) { return std::sin(w * (x - m.t0)); });
+      2.0 / len * detail::integrate(tw, c_centred, win.t_begin, win.t_end, [&](double x) { return std::sin(alpha.phase(x)); });
   const double f2 =
-      2.0 / len * detail::integrate(tw, c_centred, win.t_begin, win.t_end, [&](double x) { return std::cos(w * (x - m.t0)); });
+      2.0 / len * detail::integrate(tw, c_centred, win.t_begin, win.t_end, [&](double x) { return std::cos(alpha.phase(x)); });
   win.fourier = derivatives_of(f0, f1, f2, m);
   return win;
 }
 
 }  // namespace
-
-double HarmonicMotion::period() const { return 2.0 * detail::pi / omega(); }
 
 namespace {
 
@@ -136,10 +135,11 @@ HarmonicResult fit_harmonic(const LoadHistory& history, std::string_view coeffic
     // The history must follow the motion the caller says it is (a wrong k or M would
     // silently scale every derivative).
     const auto& alpha = history.column("alpha_deg");
+    const kinematics::AngleSchedule prescribed = motion.alpha_deg();
     double worst = 0.0, t_worst = 0.0;
     for (std::size_t i = 0; i < t.size(); ++i) {
       if (t[i] < motion.t0) continue;
-      const double a = motion.alpha0_deg + motion.amplitude_deg * std::sin(motion.omega() * (t[i] - motion.t0));
+      const double a = prescribed.value(t[i]);
       if (std::abs(alpha[i] - a) > worst) {
         worst = std::abs(alpha[i] - a);
         t_worst = t[i];

@@ -12,6 +12,6 @@ add_library(dynstab_implicit
 add_library(dynstab::implicit ALIAS dynstab_implicit)
 target_include_directories(dynstab_implicit PUBLIC include)
 target_link_libraries(dynstab_implicit
-  PUBLIC dynstab::solver Eigen3::Eigen
+  PUBLIC dynstab::solver dynstab::kinematics Eigen3::Eigen
   PRIVATE OpenMP::OpenMP_CXX dynstab_options)
 target_compile_options(dynstab_implicit PRIVATE -fno-math-errno)

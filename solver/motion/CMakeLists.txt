@@ -9,5 +9,5 @@ add_library(dynstab_motion
   src/fast_runs.cpp)
 add_library(dynstab::motion ALIAS dynstab_motion)
 target_include_directories(dynstab_motion PUBLIC include)
-target_link_libraries(dynstab_motion PUBLIC dynstab::common dynstab::mesh dynstab::io dynstab::solver dynstab::implicit Eigen3::Eigen
-                      PRIVATE CGNS::cgns OpenMP::OpenMP_CXX dynstab_options)
+target_link_libraries(dynstab_motion PUBLIC dynstab::common dynstab::mesh dynstab::io dynstab::solver dynstab::implicit dynstab::kinematics Eigen3::Eigen
+                      PRIVATE OpenMP::OpenMP_CXX dynstab_options)

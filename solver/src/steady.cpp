@@ -76,7 +76,7 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
   const std::filesystem::path sol_path = in.out_dir / solution_file;
   const std::filesystem::path csv_path = in.out_dir / loads::history_file;
   const std::filesystem::path checkpoint_path = in.out_dir / steady_checkpoint_file;
-  const std::filesystem::path residuals_path = in.out_dir / residual_history_file;
+  const std::filesystem::path residuals_path = in.out_dir / io::residual_history_file;
   const bool checkpoints = !in.checkpoint_tag.empty();
   const bool use_update = cfg.steady_method == SteadyMethod::implicit;
   if (use_update && !in.update)
@@ -93,13 +93,13 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
   State u;
   State u_frozen;       // the state the limiter was frozen at (its ψ are recorded there)
   double r0 = 0.0;      // the density residual the drop is measured from
-  ResidualHistory residuals;
+  io::ResidualHistory residuals;
   // A continued run keeps the rows before its first step (the step it continues from is
   // evaluated again, and recorded again, by the loop).
   auto read_residuals = [&]() {
     std::error_code ec;
     if (!std::filesystem::exists(residuals_path, ec)) return;
-    residuals = ResidualHistory::read_csv(residuals_path);
+    residuals = io::read_residual_history(residuals_path);
     residuals.truncate_after(info.step - 1);
   };
   long first_step = 0;  // the step the run started from (the loads window counts from it)
@@ -192,12 +192,12 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
   auto save = [&]() {
     write_solution(sol_path, *in.mesh, fv, u, fs, dim, frame, info, in.solver.field_precision, &residuals);
     io::write_load_history(csv_path, history);
-    residuals.write_csv(residuals_path);
+    io::write_residual_history(residuals_path, residuals);
   };
   auto last_checkpoint = Clock::now();
   auto save_checkpoint = [&]() {  // the histories first: a checkpoint never outruns them
     io::write_load_history(csv_path, history);
-    residuals.write_csv(residuals_path);
+    io::write_residual_history(residuals_path, residuals);
     const bool frozen = residual.limiter_frozen() && !residual.limiter_recording();
     SteadyUpdate::Fields fields{{"fingerprint", fingerprint},
                                 {"step", std::to_string(info.step)},
@@ -270,7 +270,7 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
         rep.load_change = std::max(rep.load_change, hi - lo);
       }
     }
-    ResidualRow row;
+    io::ResidualRow row;
     row.iteration = info.step;
     for (std::size_t k = 0; k < norms.size(); ++k) row.residual[k] = norms[k];
     if (!use_update) row.cfl = cfg.cfl;

@@ -23,17 +23,17 @@ TEST(Method, NamesRoundTripAndAWrongNameListsTheChoices) {
 }
 
 TEST(Method, RotatingFrameOnlyForRollAtZeroIncidenceAndTimeSpectralOnlyForHarmonicPitch) {
-  EXPECT_TRUE(method_applies(Method::rotating_frame, MotionKind::constant_roll_rate, 0.0));
-  EXPECT_FALSE(method_applies(Method::rotating_frame, MotionKind::constant_roll_rate, 0.1));
-  EXPECT_FALSE(method_applies(Method::rotating_frame, MotionKind::harmonic_pitch));
-  EXPECT_TRUE(method_applies(Method::time_spectral, MotionKind::harmonic_pitch));
-  EXPECT_FALSE(method_applies(Method::time_spectral, MotionKind::constant_pitch_rate));
-  for (MotionKind k : {MotionKind::harmonic_pitch, MotionKind::constant_pitch_rate, MotionKind::constant_roll_rate}) {
+  EXPECT_TRUE(method_applies(Method::rotating_frame, MotionType::constant_roll_rate, 0.0));
+  EXPECT_FALSE(method_applies(Method::rotating_frame, MotionType::constant_roll_rate, 0.1));
+  EXPECT_FALSE(method_applies(Method::rotating_frame, MotionType::harmonic_pitch));
+  EXPECT_TRUE(method_applies(Method::time_spectral, MotionType::harmonic_pitch));
+  EXPECT_FALSE(method_applies(Method::time_spectral, MotionType::constant_pitch_rate));
+  for (MotionType k : {MotionType::harmonic_pitch, MotionType::constant_pitch_rate, MotionType::constant_roll_rate}) {
     EXPECT_TRUE(method_applies(Method::dual_time, k));
     EXPECT_TRUE(method_applies(default_method(k, 0.0), k, 0.0));
     EXPECT_TRUE(method_applies(default_method(k, 0.2), k, 0.2));
   }
-  EXPECT_THROW(check_method(Method::time_spectral, MotionKind::constant_roll_rate, 0.0, "m"), InputError);
+  EXPECT_THROW(check_method(Method::time_spectral, MotionType::constant_roll_rate, 0.0, "m"), InputError);
 }
 
 // The loads criterion's spread: max − min over the window of the watched coefficients.

@@ -31,19 +31,6 @@ TEST(TimeSpectral, DerivativeMatrixIsExactForTheResolvedHarmonics) {
   }
 }
 
-TEST(TimeSpectral, FirstHarmonicOfSamplesRecoversTheFourierCoefficients) {
-  const int n = 7;
-  std::vector<double> y;
-  for (int i = 0; i < n; ++i) {
-    const double wt = 2 * std::numbers::pi * i / n;
-    y.push_back(0.3 - 1.2 * std::sin(wt) + 0.25 * std::cos(wt) + 0.1 * std::cos(2 * wt) - 0.05 * std::sin(3 * wt));
-  }
-  const FirstHarmonic h = first_harmonic(y);
-  EXPECT_NEAR(h.mean, 0.3, 1e-14);
-  EXPECT_NEAR(h.in_phase, -1.2, 1e-14);
-  EXPECT_NEAR(h.out_of_phase, 0.25, 1e-14);
-}
-
 TEST(TimeSpectral, GivesThePitchDerivativesOfTheExplicitHarmonicRun) {
   PitchCase c;
   const auto& exp = testing::explicit_pitch_reference();
@@ -61,7 +48,7 @@ TEST(TimeSpectral, GivesThePitchDerivativesOfTheExplicitHarmonicRun) {
     EXPECT_TRUE(r.converged) << n;
     std::vector<double> cm;
     for (const auto& co : r.coefficients) cm.push_back(co[4]);
-    const PitchDerivatives pd = pitch_derivatives(first_harmonic(cm), c.motion.amplitude, c.k_reduced);
+    const PitchDerivatives pd = pitch_derivatives(kinematics::first_harmonic(cm), c.motion.amplitude, c.k_reduced);
     err_a.push_back(std::abs(pd.cm_alpha - cma_e) / std::abs(cma_e));
     err_q.push_back(std::abs(pd.cm_q_plus_cm_alpha_dot - cmq_e) / std::abs(cmq_e));
     std::printf("N = %d: %d iterations, %.2f s, Cma %.5f (%.3f %%), Cmq+Cmad %.5f (%.3f %%)\n", n, r.iterations,

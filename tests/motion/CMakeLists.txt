@@ -8,11 +8,11 @@ target_link_libraries(dynstab_motion_test_meshes PUBLIC dynstab::mesh dynstab::i
 
 dynstab_add_test(test_motion_series LABELS unit
   SOURCES test_solution_series.cpp
-  LIBS dynstab::motion dynstab_motion_test_meshes)
+  LIBS dynstab::motion dynstab_motion_test_meshes CGNS::cgns)
 
 dynstab_add_test(test_motion_run LABELS verification
   SOURCES test_motion_run.cpp test_motion_resume.cpp one_thread.cpp
-  LIBS dynstab::motion dynstab_motion_test_meshes)
+  LIBS dynstab::motion dynstab_motion_test_meshes CGNS::cgns)
 
 # Moving-mesh overhead per step vs a fixed mesh (not a test; docs/theory.md has figures).
 add_executable(bench_motion bench_motion.cpp)
@@ -26,7 +26,7 @@ endif()
 if(TARGET dynstab::mesher)
   dynstab_add_test(test_motion_finner LABELS verification
     SOURCES test_motion_finner.cpp one_thread.cpp
-    LIBS dynstab::motion dynstab::mesher)
+    LIBS dynstab::motion dynstab::mesher CGNS::cgns)
 endif()
 
 # `dynstab solve` with motions, end to end (level-0 Basic Finner, a few steps per run), and

@@ -335,7 +335,7 @@ TEST(SolveSteady, StopsWhenBothCriteriaHoldAndOnlyThen) {
   EXPECT_EQ(h.column("step").back(), static_cast<double>(residual_only.steps));
   // residuals.csv: a row per evaluated step, its density norms giving the reported drop (to
   // the file's 10 digits), the explicit Courant number, and no load change before the window.
-  const ResidualHistory r = ResidualHistory::read_csv(dir / residual_history_file);
+  const io::ResidualHistory r = io::read_residual_history(dir / io::residual_history_file);
   ASSERT_EQ(static_cast<long>(r.rows.size()), residual_only.steps + 1);
   EXPECT_EQ(r.rows.front().iteration, 0);
   EXPECT_EQ(r.rows.back().iteration, residual_only.steps);
@@ -420,7 +420,7 @@ TEST(SolveSteady, AStoppedSolveWithACheckpointTagResumesByItselfToTheSameStatesA
   const SteadyReport whole = solve_steady(in, nullptr);
   const State u_whole = read_solution(dir / "solution.cgns", fv);
   const std::string loads_whole = read_file(dir / "forces.csv");
-  const std::string residuals_whole = read_file(dir / residual_history_file);
+  const std::string residuals_whole = read_file(dir / io::residual_history_file);
   EXPECT_FALSE(fs::exists(dir / steady_checkpoint_file));  // none after a run that ended
 
   long calls = 0;
@@ -434,7 +434,7 @@ TEST(SolveSteady, AStoppedSolveWithACheckpointTagResumesByItselfToTheSameStatesA
   const State u = read_solution(dir / "solution.cgns", fv);
   for (int v = 0; v < State::n_vars; ++v) EXPECT_EQ(*u.vars()[v], *u_whole.vars()[v]) << v;  // bitwise
   EXPECT_EQ(read_file(dir / "forces.csv"), loads_whole);
-  EXPECT_EQ(read_file(dir / residual_history_file), residuals_whole);  // no row lost or repeated
+  EXPECT_EQ(read_file(dir / io::residual_history_file), residuals_whole);  // no row lost or repeated
   EXPECT_FALSE(fs::exists(dir / steady_checkpoint_file));
 
   // A checkpoint of other inputs is not used: the run starts afresh and says why.
@@ -613,9 +613,9 @@ TEST(SolutionFile, SaysWhatItsFieldsAreAndHowTheSolveConverged) {
   const RigidFrame frame = RigidFrame::attitude(alpha, 0, Eigen::Vector3d(1, 0, 0));
   // Four iterations: no y-momentum residual at all (a column the method does not have) and
   // no load change before the third (the window is not full).
-  ResidualHistory history;
+  io::ResidualHistory history;
   for (long k = 1; k <= 4; ++k) {
-    ResidualRow r;
+    io::ResidualRow r;
     r.iteration = 10 + k;
     r.residual = {std::pow(0.5, k), 0.1 * k, std::nullopt, 0.2 * k, 0.3 * k};
     r.cfl = 5.0 * k;
@@ -698,7 +698,7 @@ TEST(SolutionFile, SaysWhatItsFieldsAreAndHowTheSolveConverged) {
   EXPECT_EQ(names, (std::vector<std::string>{"CHGLoadCoefficientsMax", "RSDEnergyRMS", "RSDMassRMS", "RSDMomentumXRMS",
                                              "RSDMomentumZRMS"}));  // no y momentum: not written
   for (std::size_t k = 0; k < 4; ++k) {
-    const ResidualRow& r = history.rows[k];
+    const io::ResidualRow& r = history.rows[k];
     EXPECT_EQ(conv.values.at("RSDMassRMS")[k], *r.residual[0]);
     EXPECT_EQ(conv.values.at("RSDMomentumXRMS")[k], *r.residual[1]);
     EXPECT_EQ(conv.values.at("RSDMomentumZRMS")[k], *r.residual[3]);
@@ -734,7 +734,7 @@ TEST(SolveSteady, ItsSolutionFileHoldsTheResidualHistoryOfResidualsCsv) {
   const mesh::UnstructuredMesh um = wedge_mesh(30, 18, 10 * deg);
   const FvMesh fv = build_fv_mesh(um);
   const SteadyReport rep = solve_steady(forty_wedge_steps(um, fv, dir), nullptr);
-  const ResidualHistory r = ResidualHistory::read_csv(dir / residual_history_file);
+  const io::ResidualHistory r = io::read_residual_history(dir / io::residual_history_file);
   ASSERT_EQ(static_cast<long>(r.rows.size()), rep.steps + 1);
   int fn = 0;
   ASSERT_EQ(cg_open((dir / "solution.cgns").c_str(), CG_MODE_READ, &fn), CG_OK) << cg_get_error();

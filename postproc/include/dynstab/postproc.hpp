@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "dynstab/case_file.hpp"
+#include "dynstab/kinematics.hpp"
 #include "dynstab/load_history.hpp"
 
 namespace dynstab::postproc {
@@ -54,15 +55,18 @@ double patch_sum_mismatch(const LoadHistory& history);
 // Forced harmonic pitch (paper §3.1)
 // ---------------------------------------------------------------------------------------
 
-/// α(t) = α0 + αA sin(ω (t − t0)), ω = 2kM in solver time (Eq. 3.1 with V = M c∞).
+/// α(t) = α0 + αA sin(ω (t − t0)), ω = 2kM in solver time (Eq. 3.1 with V = M c∞): the
+/// harmonic pitch of dynstab/kinematics.hpp as a load history records it (degrees, t0).
 struct HarmonicMotion {
   double alpha0_deg = 0.0;
   double amplitude_deg = 1.0;       // αA
   double reduced_frequency = 0.1;   // k = ωD/(2V), Eq. 3.2
   double mach = 1.0;                // M: V = M in units of c∞
   double t0 = 0.0;                  // start of the motion in the history's time
-  double omega() const { return 2.0 * reduced_frequency * mach; }
-  double period() const;
+  double omega() const { return kinematics::rate_of_reduced(reduced_frequency, kinematics::speed_of_mach(mach)); }
+  double period() const { return kinematics::period_of(omega()); }
+  /// α(t) in degrees; its phase(t) is the φ = ω(t − t0) of Eqs. 3.3–3.9.
+  kinematics::AngleSchedule alpha_deg() const { return {alpha0_deg, 0.0, amplitude_deg, omega(), t0}; }
 };
 
 struct HarmonicOptions {

@@ -138,20 +138,7 @@ TimeSpectralResult solve_time_spectral(solver::Residual& residual, std::vector<s
   return res;
 }
 
-FirstHarmonic first_harmonic(std::span<const double> y) {
-  FirstHarmonic h;
-  const std::size_t n = y.size();
-  if (n < 3) throw InputError("implicit: the first harmonic needs at least 3 samples");
-  for (std::size_t i = 0; i < n; ++i) {
-    const double wt = 2.0 * std::numbers::pi * static_cast<double>(i) / static_cast<double>(n);
-    h.mean += y[i] / static_cast<double>(n);
-    h.in_phase += 2.0 * y[i] * std::sin(wt) / static_cast<double>(n);
-    h.out_of_phase += 2.0 * y[i] * std::cos(wt) / static_cast<double>(n);
-  }
-  return h;
-}
-
-PitchDerivatives pitch_derivatives(const FirstHarmonic& cm, double amplitude, double k) {
+PitchDerivatives pitch_derivatives(const kinematics::FirstHarmonic& cm, double amplitude, double k) {
   if (!(amplitude > 0.0) || !(k > 0.0)) throw InputError("implicit: pitch derivatives need amplitude and k > 0");
   return {cm.in_phase / amplitude, cm.out_of_phase / (k * amplitude)};
 }

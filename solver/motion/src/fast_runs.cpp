@@ -6,12 +6,12 @@
 #include <cmath>
 #include <numbers>
 #include <optional>
-#include <span>
 
 #include "dynstab/errors.hpp"
 #include "dynstab/implicit/dual_time.hpp"
 #include "dynstab/implicit/rotating_frame.hpp"
 #include "dynstab/implicit/time_spectral.hpp"
+#include "dynstab/kinematics.hpp"
 #include "dynstab/motion_run.hpp"
 #include "checkpoint.hpp"
 #include "run_recorder.hpp"
@@ -24,33 +24,14 @@ using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 constexpr double deg = std::numbers::pi / 180.0;
 
-/// The trigonometric interpolant of N = 2K + 1 samples c_n at ωt_n = 2πn/N, at phase ωt:
-///   c(t) = a₀ + Σ_{j=1..K} a_j cos jωt + b_j sin jωt,  a_j = (2/N) Σ c_n cos jωt_n, ...
-double trigonometric_interpolant(std::span<const double> c, double phase) {
-  const int n = static_cast<int>(c.size());
-  const int k_max = (n - 1) / 2;
-  double v = 0.0;
-  for (int i = 0; i < n; ++i) v += c[static_cast<std::size_t>(i)];
-  v /= n;
-  for (int j = 1; j <= k_max; ++j) {
-    double a = 0.0, b = 0.0;
-    for (int i = 0; i < n; ++i) {
-      const double th = 2.0 * std::numbers::pi * j * i / n;
-      a += c[static_cast<std::size_t>(i)] * std::cos(th);
-      b += c[static_cast<std::size_t>(i)] * std::sin(th);
-    }
-    v += 2.0 / n * (a * std::cos(j * phase) + b * std::sin(j * phase));
-  }
-  return v;
-}
-
-/// Loads at phase ωt from the instances' loads (every coefficient, total and per patch).
+/// Loads at phase ωt from the instances' loads (every coefficient, total and per patch), by
+/// the trigonometric interpolant of the instances (kinematics::trigonometric_interpolant).
 solver::Loads interpolate_loads(const std::vector<solver::Loads>& instances, double phase) {
   solver::Loads out = instances.front();
   std::vector<double> c(instances.size());
   auto fill = [&](auto&& get) {
     for (std::size_t i = 0; i < instances.size(); ++i) c[i] = get(instances[i]);
-    return trigonometric_interpolant(c, phase);
+    return kinematics::trigonometric_interpolant(c, phase);
   };
   for (std::size_t q = 0; q < 6; ++q) {
     out.total.coefficients[q] = fill([&](const solver::Loads& l) { return l.total.coefficients[q]; });
@@ -90,13 +71,13 @@ std::function<void(const implicit::SteadyIteration&)> forward(const std::functio
 }  // namespace
 
 double dual_time_step(const Motion& m, const RunSettings& s, long* n_steps) {
-  const implicit::MotionKind kind = motion_kind(m);
+  const MotionType kind = motion_kind(m);
   double period = 0.0, steps = 0.0;
-  if (kind == implicit::MotionKind::harmonic_pitch) {
-    period = 2.0 * std::numbers::pi / std::abs(m.pitch().omega);
+  if (kind == MotionType::harmonic_pitch) {
+    period = kinematics::period_of(m.pitch().omega);
     steps = s.steps_per_period;
   } else {
-    const double rate = kind == implicit::MotionKind::constant_pitch_rate ? m.pitch().rate : m.roll().rate;
+    const double rate = kind == MotionType::constant_pitch_rate ? m.pitch().rate : m.roll().rate;
     period = deg / std::abs(rate);  // the time to turn one degree
     steps = s.steps_per_degree;
   }
@@ -158,7 +139,7 @@ RunStats run_time_spectral(const Motion& motion, solver::Residual& residual, sol
     throw InputError("motion " + motion.name() + ": method \"time_spectral\" needs a periodic motion (roll_rate = 0)");
   const auto t_start = Clock::now();
   const double omega = std::abs(motion.pitch().omega);
-  const double period = 2.0 * std::numbers::pi / omega;
+  const double period = kinematics::period_of(omega);
   implicit::TimeSpectralSettings ts;
   ts.instances = s.instances;
   ts.iterations = iteration_settings(s, pitch_loads);

@@ -1,5 +1,6 @@
 // Prescribed motions: attitude R(t) = R_y(α)·R_x(−φ), body rates and the [motion] table
-// (paper Eqs. 3.1–3.2, 3.10–3.15; conventions in dynstab/motion.hpp).
+// (paper Eqs. 3.1–3.2, 3.10–3.15; conventions in dynstab/motion.hpp, α(t), φ(t) and the
+// rates in dynstab/kinematics.hpp).
 #include "dynstab/motion.hpp"
 
 #include <algorithm>
@@ -16,14 +17,6 @@ namespace {
 constexpr double deg = std::numbers::pi / 180.0;
 }
 
-double AngleSchedule::value(double t) const {
-  return offset + rate * t + amplitude * std::sin(omega * t);
-}
-
-double AngleSchedule::derivative(double t) const {
-  return rate + amplitude * omega * std::cos(omega * t);
-}
-
 Quaternion rotation_x(double angle) { return Quaternion::from_axis_angle(Eigen::Vector3d::UnitX(), angle); }
 Quaternion rotation_y(double angle) { return Quaternion::from_axis_angle(Eigen::Vector3d::UnitY(), angle); }
 
@@ -32,39 +25,32 @@ Quaternion attitude_quaternion(double alpha, double phi) {
 }
 
 Motion::Motion(std::string name, AngleSchedule pitch, AngleSchedule roll, double speed, double duration)
-    : name_(std::move(name)), pitch_(pitch), roll_(roll), speed_(speed), duration_(duration) {
-  if (!(speed_ > 0.0)) throw InputError("motion " + name_ + ": free-stream speed must be > 0");
-  if (!(duration_ > 0.0) || !std::isfinite(duration_))
+    : Motion(std::move(name), kinematics::PrescribedMotion{pitch, roll, speed, duration}) {}
+
+Motion::Motion(std::string name, const kinematics::PrescribedMotion& motion)
+    : name_(std::move(name)), prescribed_(motion) {
+  if (!(speed() > 0.0)) throw InputError("motion " + name_ + ": free-stream speed must be > 0");
+  if (!(duration() > 0.0) || !std::isfinite(duration()))
     throw InputError("motion " + name_ + ": duration must be finite and > 0");
 }
 
 Attitude Motion::at(double t) const {
+  const kinematics::MotionState s = prescribed_.at(t);
   Attitude a;
   a.t = t;
-  a.alpha = pitch_.value(t);
-  a.phi = roll_.value(t);
+  a.alpha = s.alpha;
+  a.phi = s.phi;
   a.q = attitude_quaternion(a.alpha, a.phi);
   a.R = a.q.rotation_matrix();
-  // ω_body = α̇ R_x(φ) e_y − φ̇ e_x (header comment).
-  const double alpha_dot = pitch_.derivative(t), phi_dot = roll_.derivative(t);
-  a.omega_body = Eigen::Vector3d(-phi_dot, alpha_dot * std::cos(a.phi), alpha_dot * std::sin(a.phi));
-  const double to_star = 1.0 / (2.0 * speed_);  // D/(2V), D = 1
-  a.p_star = -a.omega_body.x() * to_star;
-  a.q_star = a.omega_body.y() * to_star;
-  a.r_star = -a.omega_body.z() * to_star;
+  // ω_body = α̇ R_x(φ) e_y − φ̇ e_x = (−p, q, −r) (header comment).
+  a.omega_body = Eigen::Vector3d(-s.rates.p, s.rates.q, -s.rates.r);
+  a.p_star = s.reduced.p_star;
+  a.q_star = s.reduced.q_star;
+  a.r_star = s.reduced.r_star;
   return a;
 }
 
 // ---- configuration ------------------------------------------------------------------
-
-std::string_view motion_type_name(MotionType type) {
-  switch (type) {
-    case MotionType::harmonic_pitch: return "harmonic_pitch";
-    case MotionType::constant_pitch_rate: return "constant_pitch_rate";
-    case MotionType::constant_roll_rate: return "constant_roll_rate";
-  }
-  return "?";
-}
 
 std::size_t MotionConfig::n_runs() const {
   if (auto* c = std::get_if<ConstantPitchRateConfig>(&params)) return c->rates.size();
@@ -80,26 +66,18 @@ Motion MotionConfig::motion(double mach, std::size_t run) const {
   if (!(mach > 0.0)) throw InputError("motion " + name + ": Mach number must be > 0");
   if (run >= n_runs())
     throw InputError("motion " + name + ": run " + std::to_string(run) + " of " + std::to_string(n_runs()));
-  const double speed = mach;  // V = M∞ c∞, c∞ = 1
+  const double speed = kinematics::speed_of_mach(mach);
   const std::string label = run_name(run);
-  if (auto* h = std::get_if<HarmonicPitchConfig>(&params)) {
-    const double omega = 2.0 * h->reduced_frequency * speed;  // Eq. 3.2 with D = 1
-    const AngleSchedule pitch{h->alpha0_deg * deg, 0.0, h->amplitude_deg * deg, omega};
-    const AngleSchedule roll{h->phi_deg * deg, 2.0 * h->roll_rate * speed, 0.0, 0.0};
-    return Motion(label, pitch, roll, speed, h->periods * 2.0 * std::numbers::pi / omega);
-  }
-  if (auto* c = std::get_if<ConstantPitchRateConfig>(&params)) {
-    const double q = 2.0 * c->rates[run] * speed;  // Eq. 3.11
-    const double delta = (c->alpha_end_deg - c->alpha_start_deg) * deg;
-    const AngleSchedule pitch{c->alpha_start_deg * deg, q, 0.0, 0.0};
-    const AngleSchedule roll{c->phi_deg * deg, 0.0, 0.0, 0.0};
-    return Motion(label, pitch, roll, speed, delta / q);  // Eq. 3.10: Δα = q Δt
-  }
+  if (auto* h = std::get_if<HarmonicPitchConfig>(&params))
+    return Motion(label, kinematics::harmonic_pitch(h->alpha0_deg * deg, h->amplitude_deg * deg, h->reduced_frequency,
+                                                    h->periods, speed, h->phi_deg * deg, h->roll_rate));
+  if (auto* c = std::get_if<ConstantPitchRateConfig>(&params))
+    return Motion(label, kinematics::constant_pitch_rate(c->alpha_start_deg * deg,
+                                                         (c->alpha_end_deg - c->alpha_start_deg) * deg, c->rates[run],
+                                                         speed, c->phi_deg * deg));
   const auto& r = std::get<ConstantRollRateConfig>(params);
-  const double p = 2.0 * r.rates[run] * speed;  // Eq. 3.15
-  const AngleSchedule pitch{r.alpha_deg * deg, 0.0, 0.0, 0.0};
-  const AngleSchedule roll{r.phi_start_deg * deg, p, 0.0, 0.0};
-  return Motion(label, pitch, roll, speed, r.roll_angle_deg * deg / std::abs(p));
+  return Motion(label, kinematics::constant_roll_rate(r.alpha_deg * deg, r.phi_start_deg * deg, r.roll_angle_deg * deg,
+                                                      r.rates[run], speed));
 }
 
 namespace {
@@ -228,7 +206,7 @@ MotionConfig MotionConfig::from_section(Section s, std::string name) {
   } else {
     alpha_start = std::get<ConstantRollRateConfig>(m.params).alpha_deg * deg;
   }
-  const auto kind = static_cast<implicit::MotionKind>(type);
+  const MotionType kind = type;
   implicit::Method fallback = implicit::default_method(kind, alpha_start);
   if (fallback == implicit::Method::time_spectral && !periodic) fallback = implicit::Method::dual_time;
   m.method = s.choice("method", fallback,

@@ -119,11 +119,7 @@ RunStats run_explicit(const Motion& motion, solver::Residual& residual, solver::
 }  // namespace
 }  // namespace detail
 
-implicit::MotionKind motion_kind(const Motion& m) {
-  if (m.pitch().amplitude != 0.0 && m.pitch().omega != 0.0) return implicit::MotionKind::harmonic_pitch;
-  if (m.pitch().rate != 0.0) return implicit::MotionKind::constant_pitch_rate;
-  return implicit::MotionKind::constant_roll_rate;
-}
+MotionType motion_kind(const Motion& m) { return m.prescribed().type(); }
 
 RunStats run_motion(const Motion& motion, solver::Residual& residual, solver::State& u,
                     const solver::LoadReference& ref, const RunSettings& s, const RunOutputs& outputs,

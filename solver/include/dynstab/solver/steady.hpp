@@ -27,11 +27,11 @@
 #include <string>
 
 #include "dynstab/mesh.hpp"
+#include "dynstab/residual_history.hpp"
 #include "dynstab/solver/config.hpp"
 #include "dynstab/solver/fv_mesh.hpp"
 #include "dynstab/solver/loads.hpp"
 #include "dynstab/solver/residual.hpp"
-#include "dynstab/solver/residual_history.hpp"
 #include "dynstab/solver/rigid_frame.hpp"
 #include "dynstab/solver/state_file.hpp"
 

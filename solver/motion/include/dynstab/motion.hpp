@@ -1,7 +1,7 @@
 // Prescribed rigid-body motions of the projectile (paper Chapter 3, docs/design.md §5).
 //
 // Every motion is a pitch angle α(t) and a roll angle φ(t), each of the form
-//   a(t) = a0 + ȧ·t + A·sin(ω t)                                        (AngleSchedule)
+//   a(t) = a0 + ȧ·t + A·sin(ω t)                 (kinematics::AngleSchedule)
 // composed into the attitude (body → inertial, active, quaternion convention in
 // dynstab/quaternion.hpp) in this order — first the roll about the body axis, then the
 // incidence:
@@ -12,13 +12,10 @@
 // (inclined) axis: rolling at incidence, the body axis stays fixed in space.
 // Body angular velocity, Rᵀ dR/dt = [ω_body]×:
 //   ω_body = α̇ (0, cos φ, sin φ) − φ̇ e_x,
-// so p = −ω_x = φ̇, q = ω_y = α̇ cos φ, r = −ω_z = −α̇ sin φ, and p* = pD/(2V), q* = qD/(2V),
-// r* = rD/(2V) (Eqs. 3.11, 3.15).
-//
-// Time is non-dimensional, t in D/c∞ (ρ∞ = c∞ = 1, lengths in D), so V = M∞ and
-//   harmonic pitch (Eq. 3.1):  α = α0 + αA sin(ω t),  ω = 2 k M∞      (k = ωD/(2V), Eq. 3.2)
-//   CPRM (Eqs. 3.10–3.12):     α = α_start + q t,     q = 2 q* M∞,  ends at t = Δα/q
-//   CRRM (Eqs. 3.14–3.15):     φ = φ_start + p t,     p = 2 p* M∞,  ends at t = Δφ/p
+// so p = −ω_x = φ̇, q = ω_y = α̇ cos φ, r = −ω_z = −α̇ sin φ (kinematics::body_rates).
+// α(t), φ(t), the rates and their non-dimensional forms (time in D/c∞, V = M∞, ω = 2kM∞,
+// q = 2q*M∞, p = 2p*M∞; Eqs. 3.1–3.2, 3.10–3.15) are those of dynstab/kinematics.hpp, the
+// one description the runs and the post-processing share; this header places the mesh.
 // The CG is fixed in the inertial frame; at t = 0 each motion is at its initial attitude,
 // where the steady solution it starts from is computed.
 #pragma once
@@ -31,22 +28,16 @@
 
 #include "dynstab/case_file.hpp"
 #include "dynstab/implicit/method.hpp"
+#include "dynstab/kinematics.hpp"
 #include "dynstab/quaternion.hpp"
 #include "dynstab/solution_series.hpp"
 #include "dynstab/solver/time_integrator.hpp"
 
 namespace dynstab::motion {
 
-/// a(t) = offset + rate·t + amplitude·sin(omega·t); radians, radians per unit time.
-struct AngleSchedule {
-  double offset = 0.0;
-  double rate = 0.0;
-  double amplitude = 0.0;
-  double omega = 0.0;
-
-  double value(double t) const;
-  double derivative(double t) const;
-};
+using kinematics::AngleSchedule;  // radians, radians per unit time, t0 = 0
+using kinematics::MotionType;
+using kinematics::motion_type_name;
 
 /// The body's kinematic state at one instant.
 struct Attitude {
@@ -63,23 +54,24 @@ struct Attitude {
 class Motion {
  public:
   Motion(std::string name, AngleSchedule pitch, AngleSchedule roll, double speed, double duration);
+  Motion(std::string name, const kinematics::PrescribedMotion& motion);
 
   /// Attitude at time t (closed form, no integration error).
   Attitude at(double t) const;
   Attitude initial() const { return at(0.0); }
 
   const std::string& name() const { return name_; }
-  const AngleSchedule& pitch() const { return pitch_; }
-  const AngleSchedule& roll() const { return roll_; }
-  double speed() const { return speed_; }
+  const AngleSchedule& pitch() const { return prescribed_.pitch; }
+  const AngleSchedule& roll() const { return prescribed_.roll; }
+  double speed() const { return prescribed_.speed; }
   /// Length of the run in D/c∞ (whole periods, or the time to travel the angle).
-  double duration() const { return duration_; }
+  double duration() const { return prescribed_.duration; }
+  /// α(t), φ(t) and the rates, without the mesh placement.
+  const kinematics::PrescribedMotion& prescribed() const { return prescribed_; }
 
  private:
   std::string name_;
-  AngleSchedule pitch_, roll_;
-  double speed_ = 1.0;
-  double duration_ = 0.0;
+  kinematics::PrescribedMotion prescribed_;
 };
 
 /// Rotation by angle (rad) about body x, y: R_x, R_y as quaternions (active).
@@ -89,8 +81,6 @@ Quaternion rotation_y(double angle);
 Quaternion attitude_quaternion(double alpha, double phi);
 
 // ---- case-file configuration ([motion]) -------------------------------------------
-
-enum class MotionType { harmonic_pitch, constant_pitch_rate, constant_roll_rate };
 
 /// `type = "harmonic_pitch"`: α = α0 + αA sin(ωt), k = ωD/(2V) (Eqs. 3.1–3.2).
 /// A non-zero `roll_rate` p* rolls the body at the same time (a composed motion).
@@ -170,7 +160,5 @@ struct MotionConfig {
 /// The [motion] table: either one motion (`type` = ...) or named sub-tables
 /// [motion.<name>], each with a `type`. A missing table gives no motions.
 std::vector<MotionConfig> motions_from_section(Section section);
-
-std::string_view motion_type_name(MotionType type);
 
 }  // namespace dynstab::motion

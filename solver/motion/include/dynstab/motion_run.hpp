@@ -175,7 +175,7 @@ RunStats run_motion(const Motion& motion, solver::Residual& residual, solver::St
 double dual_time_step(const Motion& motion, const RunSettings& settings, long* n_steps = nullptr);
 
 /// The method's view of a motion: harmonic pitch (amplitude > 0), constant pitch rate or
-/// constant roll rate, and its incidence at t = 0.
-implicit::MotionKind motion_kind(const Motion& motion);
+/// constant roll rate (kinematics::PrescribedMotion::type).
+MotionType motion_kind(const Motion& motion);
 
 }  // namespace dynstab::motion

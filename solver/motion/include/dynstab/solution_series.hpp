@@ -1,30 +1,10 @@
-// A CGNS time series of a moving-mesh run that ParaView plays back (docs/design.md §1).
-//
-// One file, two bases. The first, one unstructured zone: the mesh as the mesher wrote it
-// (sections, BC_t, families; GridCoordinates at the reference attitude, body frame), then per
-// output frame k
-//   GridCoordinates_k   the nodes moved rigidly to their inertial position at that step,
-//                       r_i = r_cg + d_cg + R (r_b − r_cg), in D (length exponents, as the
-//                       mesh's); none for a frame at the reference placement (R = I, no CG
-//                       travel): its pointer names the mesh's own GridCoordinates
-//   FlowSolution_k      cell-centred fields (GridLocation CellCenter), with DataClass and,
-//                       for SI fields, DimensionalUnits and DimensionalExponents
-// both RealSingle or RealDouble, the series' FieldPrecision (the mesh's own coordinates
-// stay as the mesher wrote them, double), and, rewritten after every frame so that an interrupted run still plays back,
-//   BaseIterativeData   TimeValues (t in D/c∞), IterationValues (steps, 32-bit integers:
-//                       VTK's reader needs them so)
-//   ZoneIterativeData   FlowSolutionPointers, GridCoordinatesPointers (ParaView ignores
-//                       RigidGridMotion_t, so the moved coordinates are stored)
-//   SimulationType      TimeAccurate;
-// given a FlowReference, also ReferenceState and FlowEquationSet (dynstab/solver/cgns_nodes.hpp).
-// The second, "wall" (solver::wall_base_name, cell dimension 2), when the frames carry wall
-// fields: the wall patches' faces as solution.cgns's wall base writes them (a section per
-// patch, named by family; the same ReferenceState), and per frame the moved wall nodes
-// (GridCoordinates_k, or its own GridCoordinates at the reference placement) and a
-// FlowSolution_k of the wall fields (the motion runs: CoefPressure), with its own
-// BaseIterativeData and ZoneIterativeData of the same steps, so that the wall plays back
-// beside the volume.
-// The file is written under a temporary name and renamed onto its target by close().
+// A CGNS time series of a moving-mesh run that ParaView plays back (docs/design.md §1): the
+// motion's side of it. Per output frame the mesh's rigid placement gives the moved node
+// coordinates, r_i = r_cg + d_cg + R (r_b − r_cg) (none for a frame at the reference
+// placement, R = I and no CG travel), and the caller gives the cell fields and the wall
+// fields (the motion runs: CoefPressure); the file itself, its layout and its resume are
+// dynstab/series_cgns.hpp's. Given a FlowReference the file also holds ReferenceState and
+// FlowEquationSet (dynstab/cgns_nodes.hpp).
 #pragma once
 
 #include <Eigen/Core>
@@ -37,29 +17,22 @@
 #include <string>
 #include <vector>
 
-#include "dynstab/atomic_file.hpp"
+#include "dynstab/cgns_nodes.hpp"
 #include "dynstab/mesh.hpp"
-#include "dynstab/solver/cgns_nodes.hpp"
+#include "dynstab/series_cgns.hpp"
 #include "dynstab/solver/field_precision.hpp"
+#include "dynstab/solver/flow_reference.hpp"
 
 namespace dynstab::motion {
 
-/// One cell-centred field, values in the mesh's cell order [n_cells].
-struct CellField {
-  CellField(std::string name_, std::span<const double> values_,
-            std::optional<std::array<float, 5>> exponents_ = std::nullopt)
-      : name(std::move(name_)), values(values_), exponents(exponents_) {}
-
-  std::string name;  // CGNS SIDS name where there is one: Density, VelocityX, Pressure, ...
-  std::span<const double> values;
-  // Exponents of mass, length, time, temperature, angle (DimensionalExponents); none: a
-  // NondimensionalParameter (Mach).
-  std::optional<std::array<float, 5>> exponents;
-};
+/// One cell-centred field, values in the mesh's cell order [n_cells]; exponents of mass,
+/// length, time, temperature, angle (DimensionalExponents), none for a
+/// NondimensionalParameter (Mach).
+using io::CellField;
 
 /// Units of a frame's fields: SI (DataClass Dimensional, DimensionalUnits kg m s K rad) or
 /// the solver's (NormalizedByUnknownDimensional: ρ∞ = c∞ = 1, lengths in D).
-enum class FieldUnits { solver, si };
+using io::FieldUnits;
 
 /// How a frame's arrays (fields and moved coordinates) are stored (field_precision.hpp).
 using solver::FieldPrecision;
@@ -103,44 +76,31 @@ class SolutionSeries {
   void add_frame(int step, double time, const Placement& placement, std::span<const CellField> fields,
                  FieldUnits units = FieldUnits::solver, std::span<const CellField> wall_fields = {});
   /// Number of frames written so far.
-  int frames() const { return static_cast<int>(steps_.size()); }
+  int frames() const { return file_->frames(); }
   /// Renames the file onto its target. Without close(), the temporary file is removed.
   void close();
 
   /// Names used inside the file for frame k (0-based).
-  static std::string grid_name(int frame);
-  static std::string solution_name(int frame);
+  static std::string grid_name(int frame) { return io::SeriesFile::grid_name(frame); }
+  static std::string solution_name(int frame) { return io::SeriesFile::solution_name(frame); }
 
-  /// Bytes of the arrays of one frame in `precision`: the moved coordinates of `n_nodes`
-  /// nodes unless the frame is at the reference placement, and `n_fields` cell fields of
-  /// `n_cells` values; on the wall base, as much for `n_wall_nodes` nodes and
-  /// `n_wall_fields` fields of `n_wall_faces` values. The HDF5 node overhead (a few kB) is
-  /// not counted.
+  /// Bytes of the arrays of one frame, and of the wall base's own (io::SeriesFile's).
   static std::uint64_t frame_bytes(std::int64_t n_nodes, std::int64_t n_cells, std::size_t n_fields,
                                    FieldPrecision precision, bool reference_placement = false,
                                    std::int64_t n_wall_nodes = 0, std::int64_t n_wall_faces = 0,
-                                   std::size_t n_wall_fields = 0);
-  /// Bytes of the wall base's own arrays (written once): its nodes' coordinates in double and
-  /// the connectivity of `n_wall_faces` quadrilaterals.
-  static std::uint64_t wall_base_bytes(std::int64_t n_wall_nodes, std::int64_t n_wall_faces);
+                                   std::size_t n_wall_fields = 0) {
+    return io::SeriesFile::frame_bytes(n_nodes, n_cells, n_fields, precision, reference_placement, n_wall_nodes,
+                                       n_wall_faces, n_wall_fields);
+  }
+  static std::uint64_t wall_base_bytes(std::int64_t n_wall_nodes, std::int64_t n_wall_faces) {
+    return io::SeriesFile::wall_base_bytes(n_wall_nodes, n_wall_faces);
+  }
 
  private:
-  struct Reopen {};
-  SolutionSeries(const std::filesystem::path& path, const mesh::UnstructuredMesh& mesh, FieldPrecision precision,
-                 Reopen);
-  void write_iterative_data(int fn);
+  SolutionSeries(const mesh::UnstructuredMesh& mesh, std::unique_ptr<io::SeriesFile> file);
 
   const mesh::UnstructuredMesh& mesh_;
-  std::unique_ptr<AtomicOutput> out_;
-  std::string shown_;
-  FieldPrecision precision_;
-  std::optional<solver::FlowReference> reference_;
-  solver::WallSurface wall_;
-  int wall_base_ = 0;  // index of the wall base once written (0: none)
-  std::vector<int> steps_;
-  std::vector<double> times_;
-  std::vector<std::string> grids_;  // per frame: its GridCoordinates node (in both bases)
-  std::vector<std::string> field_names_, wall_field_names_;
+  std::unique_ptr<io::SeriesFile> file_;
 };
 
 }  // namespace dynstab::motion

@@ -13,6 +13,7 @@
 #include <string_view>
 
 #include "dynstab/errors.hpp"
+#include "dynstab/kinematics.hpp"
 
 namespace dynstab::implicit {
 
@@ -20,8 +21,8 @@ enum class Method { explicit_time, dual_time, rotating_frame, time_spectral };
 inline constexpr std::string_view method_names[] = {"explicit", "dual_time", "rotating_frame", "time_spectral"};
 inline std::string_view method_name(Method m) { return method_names[static_cast<int>(m)]; }
 
-/// The motions as this header sees them (dynstab::motion::MotionType has the same order).
-enum class MotionKind { harmonic_pitch, constant_pitch_rate, constant_roll_rate };
+/// The motion a method is chosen for: the one enum of dynstab/kinematics.hpp.
+using kinematics::MotionType;
 
 /// Parses a method name; InputError naming `where` (file and key) and the valid choices.
 inline Method parse_method(std::string_view name, const std::string& where) {
@@ -33,28 +34,28 @@ inline Method parse_method(std::string_view name, const std::string& where) {
 
 /// Whether `m` can compute `motion`; a rolling motion needs α = 0 (and no pitching) for the
 /// rotating frame, where the flow is steady in the body frame.
-inline bool method_applies(Method m, MotionKind motion, double alpha_rad = 0.0) {
+inline bool method_applies(Method m, MotionType motion, double alpha_rad = 0.0) {
   switch (m) {
     case Method::explicit_time:
     case Method::dual_time: return true;
-    case Method::rotating_frame: return motion == MotionKind::constant_roll_rate && alpha_rad == 0.0;
-    case Method::time_spectral: return motion == MotionKind::harmonic_pitch;
+    case Method::rotating_frame: return motion == MotionType::constant_roll_rate && alpha_rad == 0.0;
+    case Method::time_spectral: return motion == MotionType::harmonic_pitch;
   }
   return false;
 }
 
 /// The fastest method validated for the motion (tests/implicit, docs/performance.md).
-inline Method default_method(MotionKind motion, double alpha_rad = 0.0) {
+inline Method default_method(MotionType motion, double alpha_rad = 0.0) {
   switch (motion) {
-    case MotionKind::harmonic_pitch: return Method::time_spectral;
-    case MotionKind::constant_pitch_rate: return Method::dual_time;
-    case MotionKind::constant_roll_rate: return alpha_rad == 0.0 ? Method::rotating_frame : Method::dual_time;
+    case MotionType::harmonic_pitch: return Method::time_spectral;
+    case MotionType::constant_pitch_rate: return Method::dual_time;
+    case MotionType::constant_roll_rate: return alpha_rad == 0.0 ? Method::rotating_frame : Method::dual_time;
   }
   return Method::dual_time;
 }
 
 /// Throws InputError naming `where` when `m` cannot compute `motion`.
-inline void check_method(Method m, MotionKind motion, double alpha_rad, const std::string& where) {
+inline void check_method(Method m, MotionType motion, double alpha_rad, const std::string& where) {
   if (!method_applies(m, motion, alpha_rad))
     throw InputError(where + ": method \"" + std::string(method_name(m)) + "\" does not apply to this motion (" +
                      (m == Method::rotating_frame ? "rotating_frame needs constant_roll_rate at alpha = 0"

@@ -16,10 +16,10 @@
 #pragma once
 
 #include <functional>
-#include <span>
 #include <vector>
 
 #include "dynstab/implicit/steady.hpp"
+#include "dynstab/kinematics.hpp"
 
 namespace dynstab::implicit {
 
@@ -56,18 +56,12 @@ TimeSpectralResult solve_time_spectral(solver::Residual& residual, std::vector<s
                                        const std::function<void(const SteadyIteration&)>& on_iteration = {},
                                        const PseudoTimeResume& resume = {});
 
-/// The first harmonic of samples y_n at t_n = nT/N (n = 0..N−1):
-///   y ≈ mean + in_phase·sin ωt + out_of_phase·cos ωt.
-struct FirstHarmonic {
-  double mean = 0.0, in_phase = 0.0, out_of_phase = 0.0;
-};
-FirstHarmonic first_harmonic(std::span<const double> samples);
-
 /// Cmα and Cmq + Cmα̇ of harmonic pitch (amplitude αA in rad, reduced frequency k) from the
-/// first harmonic of Cm: in_phase/αA and out_of_phase/(kαA).
+/// first harmonic of Cm over the instances t_n = nT/N (kinematics::first_harmonic):
+/// in_phase/αA and out_of_phase/(kαA).
 struct PitchDerivatives {
   double cm_alpha = 0.0, cm_q_plus_cm_alpha_dot = 0.0;
 };
-PitchDerivatives pitch_derivatives(const FirstHarmonic& cm, double amplitude, double reduced_frequency);
+PitchDerivatives pitch_derivatives(const kinematics::FirstHarmonic& cm, double amplitude, double reduced_frequency);
 
 }  // namespace dynstab::implicit

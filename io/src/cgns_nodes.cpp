@@ -1,23 +1,23 @@
-// CGNS nodes shared by the solver's files (dynstab/solver/cgns_nodes.hpp), libcgns 3.4
-// mid-level API.
-#include "dynstab/solver/cgns_nodes.hpp"
-
+// CGNS nodes shared by the solution files (dynstab/cgns_nodes.hpp, cgns_writers.hpp), libcgns
+// 3.4 mid-level API.
 #include <cgnslib.h>
 
 #include <array>
 #include <limits>
-#include <numbers>
+#include <optional>
+#include <string>
 #include <type_traits>
 
-#include "dynstab/cgns_file.hpp"
+#include "cgns_file.hpp"
+#include "cgns_writers.hpp"
+#include "dynstab/cgns_nodes.hpp"
 
-namespace dynstab::solver {
+namespace dynstab::io {
 
 namespace {
 
 static_assert(std::is_same_v<cgsize_t, mesh::index_t>, "wall connectivity is passed to libcgns as it is");
 
-using Exponents = std::array<float, 5>;  // mass, length, time, temperature, angle
 constexpr Exponents length_exponents{0, 1, 0, 0, 0};
 
 void write_si_units(const mesh::CgnsFile& f, const std::string& where) {
@@ -42,7 +42,7 @@ void write_scalar(const mesh::CgnsFile& f, const char* name, double value, const
   f.check(cg_gorel(f.fn(), "..", 0, "end"), std::string("go back from ") + name);
 }
 
-std::string reference_state_description(const FlowReference& r) {
+std::string reference_state_description(const ReferenceValues& r) {
   const std::string axes = r.axes == VelocityAxes::body
                                ? "body axes (those of the grid coordinates)"
                                : "inertial axes (those of each frame's moved coordinates)";
@@ -68,46 +68,26 @@ std::string reference_state_description(const FlowReference& r) {
 
 }  // namespace
 
-FlowReference FlowReference::in_body_axes(const FreeStream& fs, const std::optional<Dimensional>& dim,
-                                          const Eigen::Matrix3d& R) {
-  return {fs, dim, R.transpose() * fs.velocity_inertial(), VelocityAxes::body};
-}
-
-FlowReference FlowReference::in_inertial_axes(const FreeStream& fs, const std::optional<Dimensional>& dim) {
-  return {fs, dim, fs.velocity_inertial(), VelocityAxes::inertial};
-}
-
-void write_reference_state(const mesh::CgnsFile& f, int base, const FlowReference& r) {
-  const FreeStream& fs = r.free_stream;
-  // Scales from the solver's units to the file's: those of flow_fields (output.hpp).
-  double density = 1.0, sound_speed = 1.0, pressure = 1.0, temperature = 1.0, length = 1.0;
-  if (r.dimensional) {
-    density = r.dimensional->density();
-    sound_speed = r.dimensional->sound_speed();
-    pressure = r.dimensional->pressure_scale();
-    temperature = r.dimensional->temperature_k;
-    length = r.dimensional->diameter_m;
-  }
-  const Vec3 velocity = r.velocity * sound_speed;
+void write_reference_state(const mesh::CgnsFile& f, int base, const ReferenceValues& r) {
   struct Quantity {
     const char* name;
     double value;
     std::optional<Exponents> exponents;  // none: NondimensionalParameter
   };
   const Quantity quantities[] = {
-      {"Mach", fs.mach, std::nullopt},
-      {"Density", density, Exponents{1, -3, 0, 0, 0}},
-      {"Pressure", fs.pressure() * pressure, Exponents{1, -1, -2, 0, 0}},
-      {"Temperature", fs.gas.temperature(1.0, fs.pressure()) * temperature, Exponents{0, 0, 0, 1, 0}},
-      {"VelocitySound", sound_speed, Exponents{0, 1, -1, 0, 0}},
-      {"VelocityMagnitude", fs.mach * sound_speed, Exponents{0, 1, -1, 0, 0}},
-      {"VelocityX", velocity.x(), Exponents{0, 1, -1, 0, 0}},
-      {"VelocityY", velocity.y(), Exponents{0, 1, -1, 0, 0}},
-      {"VelocityZ", velocity.z(), Exponents{0, 1, -1, 0, 0}},
-      {"LengthReference", length, length_exponents},
-      {"Coef_PressureDynamic", fs.dynamic_pressure() * pressure, Exponents{1, -1, -2, 0, 0}},
-      {"Coef_Area", std::numbers::pi / 4 * length * length, Exponents{0, 2, 0, 0, 0}},
-      {"Coef_Length", length, length_exponents},
+      {"Mach", r.mach, std::nullopt},
+      {"Density", r.density, Exponents{1, -3, 0, 0, 0}},
+      {"Pressure", r.pressure, Exponents{1, -1, -2, 0, 0}},
+      {"Temperature", r.temperature, Exponents{0, 0, 0, 1, 0}},
+      {"VelocitySound", r.sound_speed, Exponents{0, 1, -1, 0, 0}},
+      {"VelocityMagnitude", r.velocity_magnitude, Exponents{0, 1, -1, 0, 0}},
+      {"VelocityX", r.velocity[0], Exponents{0, 1, -1, 0, 0}},
+      {"VelocityY", r.velocity[1], Exponents{0, 1, -1, 0, 0}},
+      {"VelocityZ", r.velocity[2], Exponents{0, 1, -1, 0, 0}},
+      {"LengthReference", r.length, length_exponents},
+      {"Coef_PressureDynamic", r.dynamic_pressure, Exponents{1, -1, -2, 0, 0}},
+      {"Coef_Area", r.area, Exponents{0, 2, 0, 0, 0}},
+      {"Coef_Length", r.length, length_exponents},
   };
   f.check(cg_goto(f.fn(), base, "end"), "go to the base");
   f.check(cg_state_write(reference_state_description(r).c_str()), "write ReferenceState");
@@ -119,10 +99,7 @@ void write_reference_state(const mesh::CgnsFile& f, int base, const FlowReferenc
   for (const Quantity& q : quantities) write_scalar(f, q.name, q.value, q.exponents);
 }
 
-void write_flow_equation_set(const mesh::CgnsFile& f, int base, const FlowReference& r) {
-  const double gamma = r.free_stream.gas.gamma;
-  // p = ρ R T: in the solver's units R = p∞/(ρ∞ T∞) = 1/γ.
-  const double gas_constant = r.dimensional ? r.dimensional->gas_constant : 1.0 / gamma;
+void write_flow_equation_set(const mesh::CgnsFile& f, int base, const ReferenceValues& r) {
   f.check(cg_goto(f.fn(), base, "end"), "go to the base");
   f.check(cg_equationset_write(3), "write FlowEquationSet");
   f.check(cg_goto(f.fn(), base, "FlowEquationSet_t", 1, "end"), "go to FlowEquationSet");
@@ -133,8 +110,8 @@ void write_flow_equation_set(const mesh::CgnsFile& f, int base, const FlowRefere
   f.check(cg_governing_write(CGNS_ENUMV(Euler)), "write GoverningEquations");
   f.check(cg_model_write("GasModel_t", CGNS_ENUMV(Ideal)), "write GasModel");
   f.check(cg_goto(f.fn(), base, "FlowEquationSet_t", 1, "GasModel_t", 1, "end"), "go to GasModel");
-  write_scalar(f, "SpecificHeatRatio", gamma, std::nullopt);
-  write_scalar(f, "IdealGasConstant", gas_constant, Exponents{0, 2, -2, -1, 0});
+  write_scalar(f, "SpecificHeatRatio", r.gamma, std::nullopt);
+  write_scalar(f, "IdealGasConstant", r.gas_constant, Exponents{0, 2, -2, -1, 0});
 }
 
 void write_convergence_history(const mesh::CgnsFile& f, int base, const ResidualHistory& history) {
@@ -258,12 +235,12 @@ int write_wall_base(const mesh::CgnsFile& f, const char* name, const char* zone_
 }
 
 void write_cell_fields(const mesh::CgnsFile& f, int base, int zone, const char* solution_name,
-                       const std::vector<CellField>& fields, bool dimensional, FieldPrecision precision) {
+                       std::span<const CellField> fields, FieldUnits units, FieldPrecision precision) {
   int sol = 0;
   f.check(cg_sol_write(f.fn(), base, zone, solution_name, CGNS_ENUMV(CellCenter), &sol),
           std::string("write ") + solution_name);
   f.check(cg_goto(f.fn(), base, "Zone_t", zone, "FlowSolution_t", sol, "end"), std::string("go to ") + solution_name);
-  if (dimensional)
+  if (units == FieldUnits::si)
     write_si_units(f, solution_name);
   else
     f.check(cg_dataclass_write(CGNS_ENUMV(NormalizedByUnknownDimensional)), "write DataClass");
@@ -271,17 +248,17 @@ void write_cell_fields(const mesh::CgnsFile& f, int base, int zone, const char* 
   std::vector<float> rounded;
   for (const CellField& c : fields) {
     int fi = 0;
-    if (single) rounded.assign(c.values.begin(), c.values.end());
+    if (single) rounded.assign(c.values.begin(), c.values.end());  // rounded to nearest
     f.check(cg_field_write(f.fn(), base, zone, sol, single ? CGNS_ENUMV(RealSingle) : CGNS_ENUMV(RealDouble),
                            c.name.c_str(), single ? static_cast<const void*>(rounded.data()) : c.values.data(), &fi),
             "write field " + c.name);
     f.check(cg_goto(f.fn(), base, "Zone_t", zone, "FlowSolution_t", sol, "DataArray_t", fi, "end"),
             "go to field " + c.name);
-    if (c.dimensional)
-      f.check(cg_exponents_write(CGNS_ENUMV(RealSingle), c.exponents.data()), "write exponents of " + c.name);
+    if (c.exponents)
+      f.check(cg_exponents_write(CGNS_ENUMV(RealSingle), c.exponents->data()), "write exponents of " + c.name);
     else
       f.check(cg_dataclass_write(CGNS_ENUMV(NondimensionalParameter)), "write DataClass of " + c.name);
   }
 }
 
-}  // namespace dynstab::solver
+}  // namespace dynstab::io

@@ -1,9 +1,9 @@
-// An open CGNS file (libcgns 3.4 mid-level API) for the stages that read and write CGNS:
-// the mesh (io/src/mesh_cgns.cpp), solution.cgns (solver) and the motion time series (solver/motion).
-// It holds the process-wide libcgns lock while open (libcgns is not thread-safe), closes
-// itself when it goes out of scope, and turns every libcgns error passed through check()
-// into an IoError naming the file and the step. Include only where <cgnslib.h> is used
-// (targets linking CGNS::cgns); part of dynstab::io.
+// An open CGNS file (libcgns 3.4 mid-level API) for io's CGNS readers and writers: the
+// mesh (mesh_cgns.cpp), solution.cgns (solution_cgns.cpp) and the motion time series
+// (series_cgns.cpp). It holds the process-wide libcgns lock while open (libcgns is not
+// thread-safe), closes itself when it goes out of scope, and turns every libcgns error
+// passed through check() into an IoError naming the file and the step. Internal to
+// dynstab::io, the one library that links libcgns.
 #pragma once
 
 #include <cgnslib.h>
