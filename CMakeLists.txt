@@ -19,6 +19,7 @@ option(DYNSTAB_SANITIZE "Build with address and undefined-behaviour sanitizers" 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(DynstabDependencies)
 include(DynstabWarnings)
+include(DynstabLibrary)
 
 add_subdirectory(common)
 add_subdirectory(kinematics)

@@ -4,16 +4,13 @@
 # CgnsFile handle and libcgns lock of every CGNS reader and writer, src/cgns_file.hpp), the
 # OpenFOAM polyMesh export (polymesh.hpp), the load history (forces.csv: its columns, reader
 # and writer; load_history.hpp) and the residual history (residuals.csv; residual_history.hpp).
-add_library(dynstab_io
-  src/cgns_nodes.cpp
-  src/load_history.cpp
-  src/mesh_cgns.cpp
-  src/polymesh.cpp
-  src/residual_history.cpp
-  src/series_cgns.cpp
-  src/solution_cgns.cpp)
-add_library(dynstab::io ALIAS dynstab_io)
-target_include_directories(dynstab_io PUBLIC include)
-target_link_libraries(dynstab_io
+dynstab_library(io
+  SOURCES src/cgns_nodes.cpp
+          src/load_history.cpp
+          src/mesh_cgns.cpp
+          src/polymesh.cpp
+          src/residual_history.cpp
+          src/series_cgns.cpp
+          src/solution_cgns.cpp
   PUBLIC dynstab::common dynstab::mesh
-  PRIVATE CGNS::cgns nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX dynstab_options)
+  PRIVATE CGNS::cgns nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)

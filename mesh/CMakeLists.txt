@@ -3,13 +3,10 @@
 # solver's finite-volume mesh and the quality report both use; the quality report
 # (mesh_quality.hpp, checkMesh's definitions); the domain decomposition of the cells
 # (mesh_partition.hpp, METIS). No file formats here (those are dynstab::io).
-add_library(dynstab_mesh
-  src/mesh.cpp
-  src/mesh_metrics.cpp
-  src/mesh_quality.cpp
-  src/mesh_partition.cpp)
-add_library(dynstab::mesh ALIAS dynstab_mesh)
-target_include_directories(dynstab_mesh PUBLIC include)
-target_link_libraries(dynstab_mesh
+dynstab_library(mesh
+  SOURCES src/mesh.cpp
+          src/mesh_metrics.cpp
+          src/mesh_quality.cpp
+          src/mesh_partition.cpp
   PUBLIC dynstab::common Eigen3::Eigen
-  PRIVATE METIS::metis nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX dynstab_options)
+  PRIVATE METIS::metis nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)

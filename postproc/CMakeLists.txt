@@ -1,23 +1,20 @@
 # Post-processing stage: load histories -> stability derivatives, tables, plots.
 # Pure functions of saved data; reads the load-history contract of dynstab::io only, and
 # describes the motions by dynstab::kinematics.
-add_library(dynstab_postproc
-  src/signal.cpp
-  src/load_history.cpp
-  src/harmonic.cpp
-  src/rates.cpp
-  src/transfer.cpp
-  src/table.cpp
-  src/plots.cpp
-  src/report.cpp
-  src/derive.cpp
-  src/grid_convergence.cpp
-  src/sweep_summary.cpp)
-add_library(dynstab::postproc ALIAS dynstab_postproc)
-target_include_directories(dynstab_postproc PUBLIC include)
-target_link_libraries(dynstab_postproc
+dynstab_library(postproc
+  SOURCES src/signal.cpp
+          src/load_history.cpp
+          src/harmonic.cpp
+          src/rates.cpp
+          src/transfer.cpp
+          src/table.cpp
+          src/plots.cpp
+          src/report.cpp
+          src/derive.cpp
+          src/grid_convergence.cpp
+          src/sweep_summary.cpp
   PUBLIC dynstab::common dynstab::kinematics dynstab::io
-  PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json dynstab_options)
+  PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json)
 # The published reference tables (data/reference/, with their citations in its README),
 # compiled in so that the executable compares with them wherever it runs.
 set(DYNSTAB_REFERENCE_DIR ${PROJECT_SOURCE_DIR}/data/reference CACHE INTERNAL "")
