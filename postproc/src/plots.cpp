@@ -16,6 +16,7 @@
 #include "dynstab/atomic_file.hpp"
 #include "dynstab/errors.hpp"
 #include "dynstab/postproc.hpp"
+#include "dynstab/residual_history.hpp"
 #include "signal.hpp"
 
 namespace dynstab::postproc {
@@ -446,25 +447,14 @@ std::vector<fs::path> plot_vs_cg(const fs::path& stem, Quantity quantity, std::s
 
 std::vector<fs::path> plot_convergence(const fs::path& stem, const fs::path& residuals_csv, const std::string& title,
                                        bool png) {
-  std::ifstream in(residuals_csv);
-  if (!in) throw IoError(residuals_csv.string() + ": cannot open");
-  std::stringstream text;
-  text << in.rdbuf();
-  const std::string csv = text.str();
-  const std::string expected = "iteration,density,x_momentum,y_momentum,z_momentum,energy,cfl,load_change\n";
-  if (csv.compare(0, expected.size(), expected) != 0)
-    throw IoError(residuals_csv.string() + ": not a residual history (its header is not " + expected + ")");
-  if (std::count(csv.begin(), csv.end(), '\n') < 2) throw InputError(residuals_csv.string() + ": no iteration to plot");
+  // Read and checked by the contract's one reader; the plot's data is the file's own text.
+  const std::string csv = read_file(residuals_csv);
+  const io::ResidualHistory history = io::parse_residual_history(csv, residuals_csv.string());
+  if (history.rows.empty()) throw InputError(residuals_csv.string() + ": no iteration to plot");
   // The load change is empty until the convergence window is full: a short run has none,
   // and gnuplot refuses an axis without any point.
-  bool any_load_change = false;
-  std::istringstream rows(csv);
-  std::string row;
-  std::getline(rows, row);
-  while (!any_load_change && std::getline(rows, row)) {
-    const std::size_t last = row.rfind(',');
-    any_load_change = last != std::string::npos && last + 1 < row.size();
-  }
+  const bool any_load_change = std::any_of(history.rows.begin(), history.rows.end(),
+                                           [](const io::ResidualRow& r) { return r.load_change.has_value(); });
   const std::string data = gp_string(with_suffix(stem, ".csv").filename().string());
   std::ostringstream gp;
   gp << preamble(stem, "Convergence: residuals per equation and the load change");
