@@ -9,6 +9,7 @@
 
 #include "dynstab/errors.hpp"
 #include "dynstab/mesh_metrics.hpp"
+#include "dynstab/mesh_partition.hpp"
 
 namespace dynstab::solver {
 
@@ -25,24 +26,14 @@ int gather_face(const mesh::UnstructuredMesh& m, index_t c, int k, std::array<Ve
   return lf.n_nodes;
 }
 
-/// Reverse Cuthill–McKee order of the cell graph, whose edges are the internal faces
-/// (owner[i], neighbour[i]), i < neighbour.size(): new_of_old.
-std::vector<index_t> rcm_order(index_t n, const std::vector<index_t>& owner,
-                               const std::vector<index_t>& neighbour) {
-  std::vector<index_t> deg(static_cast<std::size_t>(n), 0);
-  for (std::size_t i = 0; i < neighbour.size(); ++i) {
-    ++deg[static_cast<std::size_t>(owner[i])];
-    ++deg[static_cast<std::size_t>(neighbour[i])];
-  }
-  std::vector<index_t> off(static_cast<std::size_t>(n) + 1, 0);
-  for (index_t i = 0; i < n; ++i) off[static_cast<std::size_t>(i) + 1] = off[static_cast<std::size_t>(i)] + deg[static_cast<std::size_t>(i)];
-  std::vector<index_t> adj(static_cast<std::size_t>(off.back()));
-  std::vector<index_t> fill(off.begin(), off.end() - 1);
-  for (std::size_t i = 0; i < neighbour.size(); ++i) {
-    const index_t a = owner[i], b = neighbour[i];
-    adj[static_cast<std::size_t>(fill[static_cast<std::size_t>(a)]++)] = b;
-    adj[static_cast<std::size_t>(fill[static_cast<std::size_t>(b)]++)] = a;
-  }
+/// Reverse Cuthill–McKee order of the cell graph: new_of_old. Each cell's neighbours are
+/// visited by ascending degree, then index.
+std::vector<index_t> rcm_order(const mesh::CellGraph& graph) {
+  const index_t n = graph.n_cells();
+  const std::vector<index_t>& off = graph.offsets;
+  std::vector<index_t> deg(static_cast<std::size_t>(n));
+  for (index_t i = 0; i < n; ++i) deg[static_cast<std::size_t>(i)] = off[static_cast<std::size_t>(i) + 1] - off[static_cast<std::size_t>(i)];
+  std::vector<index_t> adj = graph.neighbours;
   for (index_t i = 0; i < n; ++i)
     std::sort(adj.begin() + off[static_cast<std::size_t>(i)], adj.begin() + off[static_cast<std::size_t>(i) + 1],
               [&](index_t x, index_t y) {
@@ -120,7 +111,7 @@ FvMesh build_fv_mesh(const mesh::UnstructuredMesh& m, CellOrdering ordering) {
   fv.n_cells = n_cells;
   std::vector<index_t> new_of_old(static_cast<std::size_t>(n_cells));
   if (ordering == CellOrdering::reverse_cuthill_mckee)
-    new_of_old = rcm_order(n_cells, mf.owner, mf.neighbour);
+    new_of_old = rcm_order(mesh::cell_graph(n_cells, mf.owner, mf.neighbour));
   else
     std::iota(new_of_old.begin(), new_of_old.end(), 0);
   fv.cell_from_mesh.resize(static_cast<std::size_t>(n_cells));
