@@ -52,6 +52,7 @@
 #include "dynstab/mesher.hpp"
 #include "dynstab/solver/loads.hpp"
 #include "dynstab/solver/residual.hpp"
+#include "dynstab/solver/run_loop.hpp"
 #include "dynstab/solver/time_integrator.hpp"
 
 using namespace dynstab;
@@ -410,7 +411,7 @@ void explicit_steady_start(const Options& o, const solver::FvMesh& mesh, solver:
   const RigidFrame frame = RigidFrame::attitude(0, 0, ref.cg_body);
   const solver::RhsFunction rhs = [&](const State& v, double, State& d) { residual.evaluate(v, frame, d); };
   std::vector<double> dt;
-  std::vector<solver::Coefficients> window;
+  solver::LoadWindow window(static_cast<std::size_t>(o.steady.loads_window));
   double r0 = 0;
   const auto t1 = Clock::now();
   const double c1 = cpu_seconds();
@@ -419,9 +420,8 @@ void explicit_steady_start(const Options& o, const solver::FvMesh& mesh, solver:
     residual.evaluate(u, frame, dudt);
     const double r = solver::residual_norms(dudt)[0];
     if (k == 0) r0 = r;
-    window.push_back(solver::integrate_loads(mesh, u, fs, ref).total.coefficients);
-    if (window.size() > static_cast<std::size_t>(o.steady.loads_window)) window.erase(window.begin());
-    const double spread = window.size() == static_cast<std::size_t>(o.steady.loads_window) ? coefficient_spread(window) : 1.0;
+    window.push(solver::integrate_loads(mesh, u, fs, ref).total.coefficients);
+    const double spread = window.full() ? window.spread() : 1.0;
     if (o.verbose && k % 500 == 0) std::printf("    %6d drop %9.3e dC %9.3e\n", k, r / r0, spread);
     if (r <= o.steady.residual_drop * r0 && spread <= o.steady.loads_tolerance) break;
     residual.local_time_steps(o.cfl, dt);

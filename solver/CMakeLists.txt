@@ -10,6 +10,7 @@ dynstab_library(solver
           src/config.cpp
           src/output.cpp
           src/flow_reference.cpp
+          src/run_loop.cpp
           src/steady.cpp
           src/state_file.cpp
   PUBLIC dynstab::common dynstab::mesh dynstab::io Eigen3::Eigen OpenMP::OpenMP_CXX)

@@ -11,6 +11,7 @@
 
 #include "dynstab/solver/output.hpp"
 #include "dynstab/solver/residual.hpp"
+#include "dynstab/solver/run_loop.hpp"
 #include "dynstab/solver/time_integrator.hpp"
 
 namespace dynstab::solver {
@@ -28,6 +29,182 @@ std::string hms(double s) {
 }
 
 constexpr const char* checkpoint_magic = "dynstab steady checkpoint 1";
+
+/// What the steady stepper works on: the solve's state and its histories.
+struct SteadyContext {
+  Residual& residual;
+  const RigidFrame& frame;
+  const SolverConfig& cfg;
+  const SteadyUpdate& update;
+  bool use_update;
+  State& u;
+  State& u_frozen;  // the state the limiter was frozen at (its ψ are recorded there)
+  SolutionInfo& info;
+  io::LoadHistory& history;
+  const FvMesh& fv;
+  const FreeStream& fs;
+  const LoadReference& ref;
+  const FlowConfig& flow;
+  std::function<CheckError(long step, const BadStateError& e)> bad_state;
+};
+
+/// One step of the steady solve: the explicit time step (local or global Δt at the CFL
+/// number) or the caller's update from the residual evaluated last, the loads of the new
+/// state into the history, then the residual at the new state. Its first step only
+/// evaluates the state the run starts from.
+class SteadyStepper final : public Stepper {
+ public:
+  explicit SteadyStepper(SteadyContext c)
+      : c_(std::move(c)), integrator_(c_.cfg.time_integrator, c_.fs.gas, c_.fv.cell_from_mesh), dudt_(c_.fv.n_cells),
+        rhs_([this](const State& s, double, State& d) { c_.residual.evaluate(s, c_.frame, d); }), t_(c_.info.time) {}
+
+  /// Freeze the limiter after the next time step: the evaluation at the new state records ψ
+  /// (Residual::freeze_limiter).
+  void freeze_after_step() { freeze_pending_ = true; }
+  /// Whether the last evaluation recorded the frozen limiter's ψ (at the current state).
+  bool recorded_limiter() const { return recorded_; }
+
+  StepRecord advance(long) override {
+    if (evaluated_) step();
+    const bool recording = c_.residual.limiter_recording();  // after the step: the update may freeze it
+    try {
+      c_.residual.evaluate(c_.u, c_.frame, dudt_);
+      if (recording) c_.u_frozen = c_.u;  // for a checkpoint: ψ are a function of this state
+    } catch (const BadStateError& e) {
+      throw c_.bad_state(c_.info.step, e);
+    }
+    evaluated_ = true;
+    recorded_ = recording;
+    StepRecord r;
+    r.residual = residual_norms(dudt_);
+    r.cfl = !c_.use_update ? c_.cfg.cfl : c_.update.cfl ? c_.update.cfl() : std::numeric_limits<double>::quiet_NaN();
+    Coefficients total{};
+    for (std::size_t k = 0; k < total.size(); ++k) total[k] = c_.history.column(loads::coefficient_names[k]).back();
+    r.loads = {total};
+    return r;
+  }
+
+ private:
+  void step() {
+    const bool global_dt = !c_.use_update && !c_.cfg.local_time_stepping;
+    StepSize dt;
+    if (c_.use_update) {
+      // Pseudo-time iterations: no physical time passes.
+    } else if (c_.cfg.local_time_stepping) {
+      c_.residual.local_time_steps(c_.cfg.cfl, dt_local_);
+      dt.local = dt_local_;
+    } else {
+      dt.global = c_.residual.time_step(c_.cfg.cfl);
+    }
+    try {
+      if (c_.use_update) c_.update.advance(c_.residual, c_.frame, c_.u, dudt_);
+      else integrator_.step(c_.u, t_, dt, dudt_, rhs_);
+    } catch (const BadStateError& e) {
+      throw c_.bad_state(c_.info.step + 1, e);
+    }
+    if (freeze_pending_) {  // after the step: the next evaluation, at the new state, records ψ
+      c_.residual.freeze_limiter();  // (docs/performance.md, "Limiter freezing")
+      freeze_pending_ = false;
+    }
+    ++c_.info.step;
+    if (global_dt) t_ += dt.global;
+    c_.info.time = t_;
+    append_loads(c_.history, c_.info.step, t_, c_.flow.alpha_deg, c_.flow.phi_deg, 0, 0, 0,
+                 integrate_loads(c_.fv, c_.u, c_.fs, c_.ref));
+  }
+
+  SteadyContext c_;
+  TimeIntegrator integrator_;
+  State dudt_;
+  std::vector<double> dt_local_;
+  RhsFunction rhs_;
+  double t_;
+  bool evaluated_ = false;
+  bool freeze_pending_ = false;
+  bool recorded_ = false;
+};
+
+/// Each step's row of residuals.csv.
+class ResidualRows final : public StepObserver {
+ public:
+  explicit ResidualRows(io::ResidualHistory& residuals) : residuals_(residuals) {}
+  void after_step(const StepRecord& r, bool) override {
+    io::ResidualRow row;
+    row.iteration = r.step;
+    for (std::size_t k = 0; k < r.residual.size(); ++k) row.residual[k] = r.residual[k];
+    if (!std::isnan(r.cfl)) row.cfl = r.cfl;
+    if (!std::isinf(r.load_change)) row.load_change = r.load_change;
+    residuals_.append(row);
+  }
+
+ private:
+  io::ResidualHistory& residuals_;
+};
+
+/// The progress line every print_interval steps and at the last: residual drop, loads,
+/// their change, the cost per step and the time left, estimated from the criteria that do
+/// not hold yet at their recent rates (ConvergenceTrend).
+class SteadyProgress final : public StepObserver {
+ public:
+  SteadyProgress(std::FILE* log, const SolverConfig& cfg, long start_step, long first_step)
+      : log_(log), cfg_(cfg), start_step_(start_step), first_step_(first_step), loop_start_(Clock::now()) {}
+  void after_step(const StepRecord& r, bool last) override {
+    const long steps_run = r.step - start_step_;
+    if (!log_ || !(steps_run % cfg_.print_interval == 0 || last)) return;
+    const double elapsed = std::chrono::duration<double>(Clock::now() - loop_start_).count();
+    const bool full_window = !std::isinf(r.load_change);
+    const double load_change = full_window ? r.load_change : 0.0;
+    const bool residual_ok = cfg_.residual_drop <= 0.0 || r.residual_drop <= cfg_.residual_drop;
+    const bool loads_ok = cfg_.load_tolerance <= 0.0 || (full_window && load_change <= cfg_.load_tolerance);
+    trend_.add(r.step, std::log10(std::max(r.residual_drop, 1e-300)), elapsed);
+    if (full_window) load_trend_.add(r.step, std::log10(std::max(load_change, 1e-300)), elapsed);
+    // Steps until every criterion that does not hold yet would hold at its recent rate, at
+    // the recent cost per step.
+    const double recent_per_step = trend_.seconds_per_step();
+    const double per_step = recent_per_step > 0.0 ? recent_per_step : steps_run > 0 ? elapsed / double(steps_run) : 0.0;
+    long left = static_cast<long>(cfg_.max_steps) - (r.step - first_step_);
+    long needed = 0;
+    if (cfg_.residual_drop > 0.0 && !residual_ok) needed = std::max(needed, trend_.steps_to(std::log10(cfg_.residual_drop)));
+    if (cfg_.load_tolerance > 0.0 && !loads_ok)
+      needed = std::max(needed, full_window ? load_trend_.steps_to(std::log10(cfg_.load_tolerance))
+                                            : static_cast<long>(cfg_.load_window) - steps_run);
+    left = std::min(left, needed);
+    const Coefficients& c = r.loads.front();
+    std::fprintf(log_, "  step %7ld  res %.3e  CA %+.5f CN %+.5f Cm %+.5f  dC %.1e  %.3f s/step  left ~%s\n", r.step,
+                 r.residual_drop, c[0], c[2], c[4], load_change, per_step,
+                 hms(double(std::max(left, 0L)) * per_step).c_str());
+    std::fflush(log_);
+  }
+
+ private:
+  std::FILE* log_;
+  const SolverConfig& cfg_;
+  long start_step_, first_step_;
+  Clock::time_point loop_start_;
+  ConvergenceTrend trend_;       // log10 residual ratio at the print points
+  ConvergenceTrend load_trend_;  // log10 load change at the print points (full windows only)
+};
+
+/// Freezes the limiter once the density residual has fallen by freeze_limiter_drop (after
+/// the next step: SteadyStepper::freeze_after_step), to converge past its switching.
+class LimiterFreezeSwitch final : public StepObserver {
+ public:
+  LimiterFreezeSwitch(double drop, const Residual& residual, SteadyStepper& stepper, std::FILE* log)
+      : drop_(drop), residual_(residual), stepper_(stepper), log_(log) {}
+  void after_step(const StepRecord& r, bool last) override {
+    if (last || !(drop_ > 0.0) || residual_.limiter_frozen() || !(r.residual_drop <= drop_)) return;
+    stepper_.freeze_after_step();
+    if (log_)
+      std::fprintf(log_, "  step %7ld  limiter frozen (density residual %.3e <= freeze_limiter_drop)\n", r.step,
+                   r.residual_drop);
+  }
+
+ private:
+  double drop_;
+  const Residual& residual_;
+  SteadyStepper& stepper_;
+  std::FILE* log_;
+};
 
 }  // namespace
 
@@ -108,11 +285,12 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
   auto ends_at = [&](long step) {
     return history.n_rows() > 0 && history.column("step").back() == static_cast<double>(step);
   };
-  auto last_total = [&]() {
+  auto total_at = [&](std::size_t row) {
     Coefficients c{};
-    for (std::size_t k = 0; k < c.size(); ++k) c[k] = history.column(loads::coefficient_names[k]).back();
+    for (std::size_t k = 0; k < c.size(); ++k) c[k] = history.column(loads::coefficient_names[k])[row];
     return c;
   };
+  auto last_total = [&]() { return total_at(history.n_rows() - 1); };
   auto read_history = [&]() {
     std::error_code ec;
     if (!std::filesystem::exists(csv_path, ec)) return false;
@@ -184,38 +362,34 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
   }
   if (!ends_at(info.step))
     append_loads(history, info.step, info.time, in.flow.alpha_deg, in.flow.phi_deg, 0, 0, 0, integrate_loads(fv, u, fs, ref));
+  // The loads criterion: the change over load_window steps of this run, its two ends and the
+  // steps between (a continued run's rows from the step it started from).
+  Convergence convergence({cfg.residual_drop, cfg.load_tolerance}, static_cast<std::size_t>(cfg.load_window) + 1, 1);
+  if (resume) {
+    std::vector<Coefficients> earlier;  // before the step it continues from, which the loop evaluates again
+    for (std::size_t row = 0; row < history.n_rows(); ++row) {
+      const double step = history.column("step")[row];
+      if (step >= static_cast<double>(first_step) && step < static_cast<double>(info.step)) earlier.push_back(total_at(row));
+    }
+    convergence.restore(r0, {earlier});
+  }
 
-  TimeIntegrator integrator(cfg.time_integrator, fs.gas, fv.cell_from_mesh);
-  State dudt(fv.n_cells);
-  std::vector<double> dt_local;
-  const RhsFunction rhs = [&](const State& s, double, State& d) { residual.evaluate(s, frame, d); };
   auto save = [&]() {
     write_solution(sol_path, *in.mesh, fv, u, fs, dim, frame, info, in.solver.field_precision, &residuals);
     io::write_load_history(csv_path, history);
     io::write_residual_history(residuals_path, residuals);
   };
-  auto last_checkpoint = Clock::now();
-  auto save_checkpoint = [&]() {  // the histories first: a checkpoint never outruns them
-    io::write_load_history(csv_path, history);
-    io::write_residual_history(residuals_path, residuals);
-    const bool frozen = residual.limiter_frozen() && !residual.limiter_recording();
-    SteadyUpdate::Fields fields{{"fingerprint", fingerprint},
-                                {"step", std::to_string(info.step)},
-                                {"time", exact_number(info.time)},
-                                {"first_residual", exact_number(r0)},
-                                {"first_step", std::to_string(first_step)},
-                                {"limiter", frozen                          ? "frozen"
-                                            : residual.limiter_recording() ? "recording"
-                                                                           : "live"}};
-    if (use_update && in.update.save)
-      for (auto& f : in.update.save()) fields.push_back(std::move(f));
-    if (frozen) write_state_file(checkpoint_path, checkpoint_magic, fields, {&u, &u_frozen});
-    else write_state_file(checkpoint_path, checkpoint_magic, fields, {&u});
-    last_checkpoint = Clock::now();
-  };
   auto remove_checkpoint = [&]() {
     std::error_code ec;
     std::filesystem::remove(checkpoint_path, ec);
+  };
+  // A bad state ends the run with the last good one saved.
+  auto bad_state = [&](long step, const BadStateError& e) {
+    remove_checkpoint();
+    save();
+    return CheckError("solve: step " + std::to_string(step) + ": " + e.what() + "; the last good state (step " +
+                      std::to_string(info.step) + ") is saved in " + sol_path.string() +
+                      " (set [solver] restart = true to continue from it, e.g. with a smaller cfl)");
   };
   std::string stepping;
   if (use_update) {
@@ -231,135 +405,44 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
                  in.flow.mach, in.flow.alpha_deg, in.flow.phi_deg, std::string(flux_scheme_name(cfg.scheme.flux)).c_str(),
                  std::string(limiter_name(cfg.scheme.limiter)).c_str(), stepping.c_str(), max_threads());
 
-  double t = info.time;
-  ConvergenceTrend trend;       // log10 residual ratio at the print points
-  ConvergenceTrend load_trend;  // log10 load change at the print points (full windows only)
-  const auto loop_start = Clock::now();
-  long steps_run = 0;
-  rep.reason = "max_steps";
-  while (true) {
-    // 2. Residual at the current state, its norm, convergence.
-    const bool recording = residual.limiter_recording();
-    try {
-      residual.evaluate(u, frame, dudt);
-      if (recording) u_frozen = u;  // for a checkpoint: ψ are a function of this state
-    } catch (const BadStateError& e) {
-      remove_checkpoint();
-      save();
-      throw CheckError("solve: step " + std::to_string(info.step) + ": " + e.what() + "; the last good state (step " +
-                       std::to_string(info.step) + ") is saved in " + sol_path.string() +
-                       " (set [solver] restart = true to continue from it, e.g. with a smaller cfl)");
-    }
-    const std::array<double, 5> norms = residual_norms(dudt);
-    const double rn = norms[0];
-    if (r0 == 0.0) r0 = rn > 0.0 ? rn : 1.0;
-
-    rep.residual_ratio = rn / r0;
-    const std::size_t n_rows = history.n_rows();
-    rep.load_change = 0.0;
-    const long window = static_cast<long>(cfg.load_window);
-    const bool full_window = static_cast<long>(n_rows) > window && info.step - first_step >= window;
-    if (full_window) {
-      for (auto name : loads::coefficient_names) {
-        const std::vector<double>& total = history.column(name);
-        double lo = 1e300, hi = -1e300;
-        for (std::size_t i = n_rows - static_cast<std::size_t>(window) - 1; i < n_rows; ++i) {
-          lo = std::min(lo, total[i]);
-          hi = std::max(hi, total[i]);
-        }
-        rep.load_change = std::max(rep.load_change, hi - lo);
-      }
-    }
-    io::ResidualRow row;
-    row.iteration = info.step;
-    for (std::size_t k = 0; k < norms.size(); ++k) row.residual[k] = norms[k];
-    if (!use_update) row.cfl = cfg.cfl;
-    else if (in.update.cfl) row.cfl = in.update.cfl();
-    if (full_window) row.load_change = rep.load_change;
-    residuals.append(row);
-
-    // Converged when every criterion that is on holds: the residual has fallen enough and
-    // the loads have stopped moving.
-    const bool residual_ok = cfg.residual_drop <= 0.0 || rep.residual_ratio <= cfg.residual_drop;
-    const bool loads_ok = cfg.load_tolerance <= 0.0 || (full_window && rep.load_change <= cfg.load_tolerance);
-    if (residual_ok && loads_ok) {
-      rep.converged = true;
-      char b[160];
-      if (cfg.residual_drop > 0.0 && cfg.load_tolerance > 0.0)
-        std::snprintf(b, sizeof b, "density residual fell by %.2g and loads steady (max change %.2g over %ld steps)",
-                      rep.residual_ratio, rep.load_change, window);
-      else if (cfg.residual_drop > 0.0)
-        std::snprintf(b, sizeof b, "density residual fell by %.2g", rep.residual_ratio);
-      else
-        std::snprintf(b, sizeof b, "loads steady (max change %.2g over %ld steps)", rep.load_change, window);
-      rep.reason = b;
-    }
-
-    // 3. Progress.
-    const double elapsed = std::chrono::duration<double>(Clock::now() - loop_start).count();
-    const bool last = rep.converged || info.step - first_step >= cfg.max_steps;  // a resumed run counts from its start
-    if (log && (steps_run % cfg.print_interval == 0 || last)) {
-      const double lr = std::log10(std::max(rep.residual_ratio, 1e-300));
-      trend.add(info.step, lr, elapsed);
-      const double lc = std::log10(std::max(rep.load_change, 1e-300));
-      if (full_window) load_trend.add(info.step, lc, elapsed);
-      // Steps until every criterion that does not hold yet would hold at its recent rate, at
-      // the recent cost per step.
-      const double recent_per_step = trend.seconds_per_step();
-      const double per_step = recent_per_step > 0.0 ? recent_per_step : steps_run > 0 ? elapsed / double(steps_run) : 0.0;
-      long left = static_cast<long>(cfg.max_steps) - (info.step - first_step);
-      long needed = 0;
-      if (cfg.residual_drop > 0.0 && !residual_ok) needed = std::max(needed, trend.steps_to(std::log10(cfg.residual_drop)));
-      if (cfg.load_tolerance > 0.0 && !loads_ok)
-        needed = std::max(needed, full_window ? load_trend.steps_to(std::log10(cfg.load_tolerance))
-                                              : static_cast<long>(cfg.load_window) - steps_run);
-      left = std::min(left, needed);
-      const Coefficients c = last_total();
-      std::fprintf(log, "  step %7ld  res %.3e  CA %+.5f CN %+.5f Cm %+.5f  dC %.1e  %.3f s/step  left ~%s\n",
-                   info.step, rep.residual_ratio, c[0], c[2], c[4], rep.load_change, per_step,
-                   hms(double(std::max(left, 0L)) * per_step).c_str());
-      std::fflush(log);
-    }
-    if (last) break;
-    const bool freeze = cfg.freeze_limiter_drop > 0.0 && !residual.limiter_frozen() && rep.residual_ratio <= cfg.freeze_limiter_drop;
-
-    // 4. Time step.
-    StepSize dt;
-    if (use_update) {
-      // Pseudo-time iterations: no physical time passes.
-    } else if (cfg.local_time_stepping) {
-      residual.local_time_steps(cfg.cfl, dt_local);
-      dt.local = dt_local;
-    } else {
-      dt.global = residual.time_step(cfg.cfl);
-    }
-    try {
-      if (use_update)
-        in.update.advance(residual, frame, u, dudt);
-      else
-        integrator.step(u, t, dt, dudt, rhs);
-    } catch (const BadStateError& e) {
-      remove_checkpoint();
-      save();
-      throw CheckError("solve: step " + std::to_string(info.step + 1) + ": " + e.what() + "; the last good state (step " +
-                       std::to_string(info.step) + ") is saved in " + sol_path.string() +
-                       " (set [solver] restart = true to continue from it, e.g. with a smaller cfl)");
-    }
-    if (freeze) {  // after the step: the next evaluation, at the new state, records ψ
-      residual.freeze_limiter();  // (docs/performance.md, "Limiter freezing")
-      if (log) std::fprintf(log, "  step %7ld  limiter frozen (density residual %.3e <= freeze_limiter_drop)\n", info.step, rep.residual_ratio);
-    }
-    ++steps_run;
-    ++info.step;
-    if (!use_update && !cfg.local_time_stepping) t += dt.global;
-    info.time = t;
-    append_loads(history, info.step, t, in.flow.alpha_deg, in.flow.phi_deg, 0, 0, 0, integrate_loads(fv, u, fs, ref));
-    if (info.step % cfg.output_interval == 0) save();
+  // 2. The run loop: each step takes the time step (or the update) from the state the last
+  //    one evaluated, then evaluates the residual at the new state; the first step of a run
+  //    only evaluates the state it starts from.
+  const long start_step = info.step;
+  SteadyStepper stepper({residual, frame, cfg, in.update, use_update, u, u_frozen, info, history, fv, fs, ref,
+                         in.flow, bad_state});
+  ResidualRows rows(residuals);
+  SteadyProgress progress(log, cfg, start_step, first_step);
+  LimiterFreezeSwitch freeze(cfg.freeze_limiter_drop, residual, stepper, log);
+  auto last_checkpoint = Clock::now();
+  // solution.cgns and the histories every output_interval steps, the checkpoint every
+  // checkpoint interval and on a stop request (the histories first: a checkpoint never
+  // outruns them), and the stop.
+  ObserverFunction outputs([&](const StepRecord& r, bool last) {
+    if (last || r.step == start_step) return;  // the loop's end saves; the first step only evaluates
+    if (r.step % cfg.output_interval == 0) save();
     const bool stop = in.stop_requested && in.stop_requested();
     if (checkpoints && (stop || (in.checkpoint_interval_s > 0.0 &&
                                  std::chrono::duration<double>(Clock::now() - last_checkpoint).count() >=
-                                     in.checkpoint_interval_s)))
-      save_checkpoint();
+                                     in.checkpoint_interval_s))) {
+      io::write_load_history(csv_path, history);
+      io::write_residual_history(residuals_path, residuals);
+      // ψ recorded by the evaluation of this very state: "recording", so that a resumed run
+      // records them again in the same evaluation (a frozen one differs in the last digit).
+      const bool recording = residual.limiter_recording() || stepper.recorded_limiter();
+      const bool frozen = residual.limiter_frozen() && !recording;
+      SteadyUpdate::Fields fields{{"fingerprint", fingerprint},
+                                  {"step", std::to_string(info.step)},
+                                  {"time", exact_number(info.time)},
+                                  {"first_residual", exact_number(convergence.first_residual())},
+                                  {"first_step", std::to_string(first_step)},
+                                  {"limiter", frozen ? "frozen" : recording ? "recording" : "live"}};
+      if (use_update && in.update.save)
+        for (auto& f : in.update.save()) fields.push_back(std::move(f));
+      if (frozen) write_state_file(checkpoint_path, checkpoint_magic, fields, {&u, &u_frozen});
+      else write_state_file(checkpoint_path, checkpoint_magic, fields, {&u});
+      last_checkpoint = Clock::now();
+    }
     if (stop) {
       save();
       throw StoppedError("solve: stopped on request after step " + std::to_string(info.step) + "; the state is saved in " +
@@ -368,13 +451,34 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
                                             ": the same command continues from it"
                                       : std::string(" (set [solver] restart = true to continue from it)")));
     }
-  }
+  });
+  StepObserver* const observers[] = {&rows, &progress, &freeze, &outputs};
+  const auto loop_start = Clock::now();
+  const RunOutcome out = run_steps(stepper, convergence, start_step - 1, first_step + cfg.max_steps, observers);
   remove_checkpoint();
   save();
+
+  rep.converged = out.converged;
+  rep.residual_ratio = out.residual_drop;
+  rep.load_change = std::isinf(out.load_change) ? 0.0 : out.load_change;
+  rep.reason = "max_steps";
+  if (rep.converged) {
+    char b[160];
+    if (cfg.residual_drop > 0.0 && cfg.load_tolerance > 0.0)
+      std::snprintf(b, sizeof b, "density residual fell by %.2g and loads steady (max change %.2g over %ld steps)",
+                    rep.residual_ratio, rep.load_change, static_cast<long>(cfg.load_window));
+    else if (cfg.residual_drop > 0.0)
+      std::snprintf(b, sizeof b, "density residual fell by %.2g", rep.residual_ratio);
+    else
+      std::snprintf(b, sizeof b, "loads steady (max change %.2g over %ld steps)", rep.load_change,
+                    static_cast<long>(cfg.load_window));
+    rep.reason = b;
+  }
   rep.steps = info.step;
   rep.total = last_total();
   rep.wall_s = std::chrono::duration<double>(Clock::now() - t_start).count();
   const double loop_s = std::chrono::duration<double>(Clock::now() - loop_start).count();
+  const long steps_run = info.step - start_step;
   rep.us_per_cell_step = steps_run > 0 ? 1e6 * loop_s / (double(steps_run) * fv.n_cells) : 0.0;
   if (log)
     std::fprintf(log, "solve: %s after step %ld (%s); CA %.5f CN %.5f Cm %.5f; %.2f us per cell and step\n",

@@ -36,13 +36,5 @@ TEST(Method, RotatingFrameOnlyForRollAtZeroIncidenceAndTimeSpectralOnlyForHarmon
   EXPECT_THROW(check_method(Method::time_spectral, MotionType::constant_roll_rate, 0.0, "m"), InputError);
 }
 
-// The loads criterion's spread: max − min over the window of the watched coefficients.
-TEST(CoefficientSpread, IsTheLargestRangeOfTheWatchedCoefficients) {
-  const std::vector<solver::Coefficients> window{{0.5, 0, 1, -0.2, 3, 0}, {0.6, 0, 1, -0.2, 3.001, 0}};
-  EXPECT_NEAR(coefficient_spread(window), 0.1, 1e-15);  // CA moves most
-  EXPECT_NEAR(coefficient_spread(window, {false, false, false, false, true, false}), 0.001, 1e-12);
-  EXPECT_EQ(coefficient_spread(window, {false, false, false, true, false, false}), 0.0);  // Cl steady
-}
-
 }  // namespace
 }  // namespace dynstab::implicit

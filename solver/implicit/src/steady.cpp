@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "dynstab/errors.hpp"
+#include "pseudo_time_loop.hpp"
 
 namespace dynstab::implicit {
 
@@ -161,17 +162,74 @@ void PseudoTimeIterator::newton_krylov_solve(const solver::State& u, const Pseud
   last_krylov_ = gmres_->solve(jacobian_system, lusgs, r_, du_, nk_.forcing);
 }
 
-double coefficient_spread(const std::vector<solver::Coefficients>& window, const std::array<bool, 6>& watched) {
-  double spread = 0.0;
-  if (window.empty()) return spread;
-  for (std::size_t k = 0; k < window.front().size(); ++k) {
-    if (!watched[k]) continue;
-    double lo = window.front()[k], hi = lo;
-    for (const auto& c : window) lo = std::min(lo, c[k]), hi = std::max(hi, c[k]);
-    spread = std::max(spread, hi - lo);
+namespace {
+
+/// One pseudo-time iteration of one state per step.
+class SteadyStepper final : public solver::Stepper {
+ public:
+  SteadyStepper(PseudoTimeIterator& iterator, const solver::FreeStream& free_stream, const PseudoRhs& rhs,
+                solver::State& u, const solver::RigidFrame& frame, const solver::LoadReference& ref,
+                SteadyResult& result)
+      : it_(iterator), fs_(free_stream), rhs_(rhs), u_(u), frame_(frame), ref_(ref), res_(result) {}
+  solver::StepRecord advance(long) override {
+    solver::StepRecord r;
+    r.cfl = it_.cfl();
+    r.residual = it_.iterate(u_, frame_, rhs_, 0.0);
+    krylov_ = {};
+    if (it_.newton_krylov()) {
+      krylov_ = it_.last_krylov();
+      res_.krylov_iterations += krylov_.iterations;
+    }
+    res_.loads = solver::integrate_loads(it_.mesh(), u_, fs_, ref_);
+    r.loads = {res_.loads.total.coefficients};
+    return r;
   }
-  return spread;
-}
+  const KrylovResult* krylov() const { return &krylov_; }
+
+ private:
+  PseudoTimeIterator& it_;
+  const solver::FreeStream& fs_;
+  const PseudoRhs& rhs_;
+  solver::State& u_;
+  const solver::RigidFrame& frame_;
+  const solver::LoadReference& ref_;
+  SteadyResult& res_;
+  KrylovResult krylov_;
+};
+
+/// The method switches of SteadySettings after a step the solve goes on from: the limiter
+/// frozen once the residual has dropped by freeze_limiter_drop, Newton–Krylov from its
+/// switch on (freezing the limiter then).
+class MethodSwitch final : public solver::StepObserver {
+ public:
+  MethodSwitch(const SteadySettings& s, PseudoTimeIterator& iterator, solver::Residual* limiter, SteadyResult& result)
+      : s_(s), it_(iterator), limiter_(limiter), res_(result) {}
+  void after_step(const solver::StepRecord& r, bool last) override {
+    if (last || !limiter_) return;
+    const int k = static_cast<int>(r.step);
+    if (res_.limiter_frozen_at == 0 && r.residual_drop <= s_.freeze_limiter_drop) {
+      limiter_->freeze_limiter();  // from the next evaluation on
+      res_.limiter_frozen_at = k;
+    }
+    if (s_.newton_krylov.vectors > 0 && res_.newton_krylov_from == 0 &&
+        (r.residual_drop <= s_.newton_krylov_drop || k >= s_.newton_krylov_after)) {
+      if (res_.limiter_frozen_at == 0 && !(s_.freeze_limiter_drop > 0.0)) {
+        limiter_->freeze_limiter();
+        res_.limiter_frozen_at = k;
+      }
+      it_.set_newton_krylov(s_.newton_krylov);
+      res_.newton_krylov_from = k + 1;
+    }
+  }
+
+ private:
+  const SteadySettings& s_;
+  PseudoTimeIterator& it_;
+  solver::Residual* limiter_;
+  SteadyResult& res_;
+};
+
+}  // namespace
 
 SteadyResult solve_steady(const solver::FvMesh& mesh, const solver::FreeStream& free_stream, const PseudoRhs& rhs,
                           solver::State& u, const solver::RigidFrame& frame, const solver::LoadReference& ref,
@@ -202,63 +260,20 @@ SteadyResult solve_steady(const solver::FvMesh& mesh, const solver::FreeStream& 
   const auto t0 = Clock::now();
   PseudoTimeIterator it(mesh, free_stream.gas, s.pseudo);
   SteadyResult res;
-  PseudoTimeProgress progress;
-  progress.windows.resize(1);
-  if (resume.from) {
-    progress = *resume.from;
-    it.set_cfl(progress.cfl);
-    res.first_residual = progress.first_residual;
-    res.iterations = progress.iteration;
-  }
-  std::vector<solver::Coefficients>& window = progress.windows.front();
-  double r0 = s.residual_reference > 0.0 ? s.residual_reference : res.first_residual;
-  for (int k = progress.iteration + 1; k <= s.max_iterations; ++k) {
-    SteadyIteration rec;
-    rec.iteration = k;
-    rec.cfl = it.cfl();
-    rec.residual = it.iterate(u, frame, rhs, 0.0);
-    if (it.newton_krylov()) {
-      rec.krylov = it.last_krylov();
-      res.krylov_iterations += rec.krylov.iterations;
-    }
-    if (k == 1) {
-      res.first_residual = rec.residual[0];
-      r0 = s.residual_reference > 0.0 ? s.residual_reference : rec.residual[0];
-    }
-    rec.residual_drop = r0 > 0.0 ? rec.residual[0] / r0 : 0.0;
-    res.loads = solver::integrate_loads(mesh, u, free_stream, ref);
-    rec.coefficients = res.loads.total.coefficients;
-    window.push_back(rec.coefficients);
-    if (window.size() > static_cast<std::size_t>(s.loads_window)) window.erase(window.begin());
-    const bool full = window.size() == static_cast<std::size_t>(s.loads_window);
-    rec.loads_change = full ? coefficient_spread(window, s.loads_watched) : std::numeric_limits<double>::infinity();
-    res.iterations = k;
-    res.residual_drop = rec.residual_drop;
-    res.loads_change = rec.loads_change;
-    if (on_iteration) on_iteration(rec);
-    if (rec.residual_drop <= s.residual_drop && rec.loads_change <= s.loads_tolerance) {
-      res.converged = true;
-      break;
-    }
-    if (resume.after && k < s.max_iterations) {
-      progress.iteration = k;
-      progress.cfl = it.cfl();
-      progress.first_residual = res.first_residual;
-      resume.after(progress);
-    }
-    if (release.r && res.limiter_frozen_at == 0 && rec.residual_drop <= s.freeze_limiter_drop) {
-      release.r->freeze_limiter();  // from the next evaluation on
-      res.limiter_frozen_at = k;
-    }
-    if (newton_krylov && res.newton_krylov_from == 0 &&
-        (rec.residual_drop <= s.newton_krylov_drop || k >= s.newton_krylov_after)) {
-      if (res.limiter_frozen_at == 0 && !(s.freeze_limiter_drop > 0.0)) {
-        release.r->freeze_limiter();
-        res.limiter_frozen_at = k;
-      }
-      it.set_newton_krylov(s.newton_krylov);
-      res.newton_krylov_from = k + 1;
-    }
+  solver::Convergence convergence = pseudo_time_convergence(s, 1);
+  const long first = continue_from(resume, it, convergence);
+  SteadyStepper stepper(it, free_stream, rhs, u, frame, ref, res);
+  IterationReport report(on_iteration, stepper.krylov());
+  ProgressReport progress(resume, it, convergence);
+  MethodSwitch method_switch(s, it, release.r, res);
+  solver::StepObserver* const observers[] = {&report, &progress, &method_switch};
+  const solver::RunOutcome out = solver::run_steps(stepper, convergence, first, s.max_iterations, observers);
+  res.iterations = static_cast<int>(out.steps);
+  res.first_residual = convergence.first_residual();
+  if (out.steps > first) {
+    res.converged = out.converged;
+    res.residual_drop = out.residual_drop;
+    res.loads_change = out.load_change;
   }
   res.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
   res.timings = it.timings();

@@ -7,12 +7,71 @@
 #include <numbers>
 
 #include "dynstab/errors.hpp"
+#include "pseudo_time_loop.hpp"
 
 namespace dynstab::implicit {
 
 namespace {
 constexpr std::size_t sz(index_t i) { return static_cast<std::size_t>(i); }
 using Clock = std::chrono::steady_clock;
+
+/// One sweep of pseudo-time iterations over the N coupled instances per step: instance after
+/// instance, r_i = R(U_i; frame(t_i)) − Σ_{m≠i} d_im U_m with the others at their latest
+/// states (Gauss–Seidel in n); one Courant number for the sweep, the smallest any instance
+/// leaves for the next; the residual the rms over the instances.
+class TimeSpectralStepper final : public solver::Stepper {
+ public:
+  TimeSpectralStepper(PseudoTimeIterator& iterator, solver::Residual& residual, std::vector<solver::State>& instances,
+                      const std::vector<solver::RigidFrame>& frames, const std::vector<double>& d, double a,
+                      const solver::LoadReference& ref, std::vector<solver::Coefficients>& coefficients)
+      : it_(iterator), residual_(residual), instances_(instances), frames_(frames), d_(d), a_(a), ref_(ref),
+        coefficients_(coefficients) {}
+  solver::StepRecord advance(long) override {
+    const int n = static_cast<int>(instances_.size());
+    const solver::FvMesh& mesh = residual_.mesh();
+    const double cfl = it_.cfl();
+    double cfl_next = it_.settings().cfl_max;
+    std::array<double, 5> sumsq{};  // per equation, over the instances
+    for (int i = 0; i < n; ++i) {
+      const PseudoRhs rhs = [&](const solver::State& v, solver::State& r) {
+        residual_.evaluate(v, frames_[static_cast<std::size_t>(i)], r);
+        solver::parallel_for(mesh.n_cells, [&](index_t c) {
+          const std::size_t ci = sz(c);
+          for (int m = 0; m < n; ++m) {
+            if (m == i) continue;
+            const double w = d_[static_cast<std::size_t>(i * n + m)];
+            const solver::State& um = instances_[static_cast<std::size_t>(m)];
+            for (int q = 0; q < solver::State::n_vars; ++q)
+              (*r.vars()[static_cast<std::size_t>(q)])[ci] -= w * (*um.vars()[static_cast<std::size_t>(q)])[ci];
+          }
+        });
+      };
+      it_.set_cfl(cfl);
+      const auto norms = it_.iterate(instances_[static_cast<std::size_t>(i)], frames_[static_cast<std::size_t>(i)], rhs, a_);
+      cfl_next = std::min(cfl_next, it_.cfl());
+      for (std::size_t q = 0; q < norms.size(); ++q) sumsq[q] += norms[q] * norms[q];
+    }
+    it_.set_cfl(cfl_next);
+    solver::StepRecord r;
+    r.cfl = cfl;
+    for (std::size_t q = 0; q < sumsq.size(); ++q) r.residual[q] = std::sqrt(sumsq[q] / n);  // rms over instances
+    for (std::size_t i = 0; i < instances_.size(); ++i)
+      coefficients_[i] = solver::integrate_loads(mesh, instances_[i], residual_.free_stream(), ref_).total.coefficients;
+    r.loads = coefficients_;
+    return r;
+  }
+
+ private:
+  PseudoTimeIterator& it_;
+  solver::Residual& residual_;
+  std::vector<solver::State>& instances_;
+  const std::vector<solver::RigidFrame>& frames_;
+  const std::vector<double>& d_;
+  double a_;
+  const solver::LoadReference& ref_;
+  std::vector<solver::Coefficients>& coefficients_;
+};
+
 }  // namespace
 
 std::vector<double> spectral_derivative_matrix(int n, double period) {
@@ -64,75 +123,20 @@ TimeSpectralResult solve_time_spectral(solver::Residual& residual, std::vector<s
   const double omega = 2.0 * std::numbers::pi / period;
   const double a = ts.preconditioning * omega * (n - 1) / 2;  // spectral radius ωK
   PseudoTimeIterator it(mesh, residual.free_stream().gas, s.pseudo);
-  PseudoTimeProgress progress;
-  progress.windows.resize(static_cast<std::size_t>(n));
-  if (resume.from) {
-    progress = *resume.from;
-    it.set_cfl(progress.cfl);
-    res.iterations = progress.iteration;
-  }
-  std::vector<std::vector<solver::Coefficients>>& windows = progress.windows;
+  solver::Convergence convergence = pseudo_time_convergence(s, static_cast<std::size_t>(n));
+  const long first = continue_from(resume, it, convergence);
+  res.iterations = static_cast<int>(first);
   res.coefficients.assign(static_cast<std::size_t>(n), {});
-  double r0 = s.residual_reference > 0.0 ? s.residual_reference : progress.first_residual;
-  for (int k = progress.iteration + 1; k <= s.max_iterations; ++k) {
-    const double cfl = it.cfl();
-    double cfl_next = s.pseudo.cfl_max;
-    std::array<double, 5> sumsq{};  // per equation, over the instances
-    for (int i = 0; i < n; ++i) {
-      // r_i = R(U_i; frame(t_i)) − Σ_{m≠i} d_im U_m, the others at their latest states.
-      const PseudoRhs rhs = [&](const solver::State& v, solver::State& r) {
-        residual.evaluate(v, frames[static_cast<std::size_t>(i)], r);
-        solver::parallel_for(mesh.n_cells, [&](index_t c) {
-          const std::size_t ci = sz(c);
-          for (int m = 0; m < n; ++m) {
-            if (m == i) continue;
-            const double w = d[static_cast<std::size_t>(i * n + m)];
-            const solver::State& um = instances[static_cast<std::size_t>(m)];
-            for (int q = 0; q < solver::State::n_vars; ++q)
-              (*r.vars()[static_cast<std::size_t>(q)])[ci] -= w * (*um.vars()[static_cast<std::size_t>(q)])[ci];
-          }
-        });
-      };
-      it.set_cfl(cfl);
-      const auto norms = it.iterate(instances[static_cast<std::size_t>(i)], frames[static_cast<std::size_t>(i)], rhs, a);
-      cfl_next = std::min(cfl_next, it.cfl());
-      for (std::size_t q = 0; q < norms.size(); ++q) sumsq[q] += norms[q] * norms[q];
-    }
-    it.set_cfl(cfl_next);
-    SteadyIteration rec;
-    rec.iteration = k;
-    rec.cfl = cfl;
-    for (std::size_t q = 0; q < sumsq.size(); ++q) rec.residual[q] = std::sqrt(sumsq[q] / n);  // rms over instances
-    if (k == 1) {
-      progress.first_residual = rec.residual[0];
-      r0 = s.residual_reference > 0.0 ? s.residual_reference : rec.residual[0];
-    }
-    rec.residual_drop = r0 > 0.0 ? rec.residual[0] / r0 : 0.0;
-    rec.loads_change = 0.0;
-    for (int i = 0; i < n; ++i) {
-      const auto ii = static_cast<std::size_t>(i);
-      res.coefficients[ii] = solver::integrate_loads(mesh, instances[ii], residual.free_stream(), ref).total.coefficients;
-      auto& w = windows[ii];
-      w.push_back(res.coefficients[ii]);
-      if (w.size() > static_cast<std::size_t>(s.loads_window)) w.erase(w.begin());
-      rec.loads_change = w.size() == static_cast<std::size_t>(s.loads_window)
-                             ? std::max(rec.loads_change, coefficient_spread(w, s.loads_watched))
-                             : std::numeric_limits<double>::infinity();
-    }
-    rec.coefficients = res.coefficients.front();
-    res.iterations = k;
-    res.residual_drop = rec.residual_drop;
-    res.loads_change = rec.loads_change;
-    if (on_iteration) on_iteration(rec);
-    if (rec.residual_drop <= s.residual_drop && rec.loads_change <= s.loads_tolerance) {
-      res.converged = true;
-      break;
-    }
-    if (resume.after && k < s.max_iterations) {
-      progress.iteration = k;
-      progress.cfl = it.cfl();
-      resume.after(progress);
-    }
+  TimeSpectralStepper stepper(it, residual, instances, frames, d, a, ref, res.coefficients);
+  IterationReport report(on_iteration, nullptr);
+  ProgressReport progress(resume, it, convergence);
+  solver::StepObserver* const observers[] = {&report, &progress};
+  const solver::RunOutcome out = solver::run_steps(stepper, convergence, first, s.max_iterations, observers);
+  res.iterations = static_cast<int>(out.steps);
+  if (out.steps > first) {
+    res.converged = out.converged;
+    res.residual_drop = out.residual_drop;
+    res.loads_change = out.load_change;
   }
   res.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
   return res;

@@ -89,7 +89,7 @@ bool Checkpointer::due() const {
   return enabled_ && std::chrono::duration<double>(std::chrono::steady_clock::now() - last_).count() >= interval_s_;
 }
 
-void Checkpointer::save(const Checkpoint& c, std::initializer_list<const solver::State*> levels) {
+void Checkpointer::save(const Checkpoint& c, std::span<const solver::State* const> levels) {
   using solver::exact_number;
   for (const solver::State* u : levels)
     if (u->size() != n_cells_) throw InputError(path_.string() + ": checkpoint state does not match the mesh");
@@ -139,7 +139,7 @@ std::unique_ptr<Recorder> start_recorder(const Motion& motion, solver::Residual&
 
 void checkpoint_or_stop(const Motion& motion, const RunSettings& s, Checkpointer& checkpoints, Recorder& recorder,
                         RunStats& stats, long last_step, double wall_s, double dt_previous,
-                        std::initializer_list<const solver::State*> levels) {
+                        std::span<const solver::State* const> levels) {
   if (stats.steps >= last_step) return;  // the run ends here anyway
   const bool stop = s.stop_requested && s.stop_requested();
   if (checkpoints.enabled() && (stop || checkpoints.due())) {

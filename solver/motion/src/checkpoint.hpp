@@ -12,7 +12,6 @@
 
 #include <chrono>
 #include <functional>
-#include <initializer_list>
 #include <memory>
 #include <filesystem>
 #include <optional>
@@ -22,6 +21,7 @@
 
 #include "dynstab/implicit/steady.hpp"
 #include "dynstab/motion_run.hpp"
+#include "dynstab/solver/run_loop.hpp"
 #include "run_recorder.hpp"
 
 namespace dynstab::motion::detail {
@@ -49,7 +49,7 @@ class Checkpointer {
   bool due() const;
   /// Saves c's counters with the time levels `levels` (not c.levels: no copy of the state;
   /// the caller has flushed the history first).
-  void save(const Checkpoint& c, std::initializer_list<const solver::State*> levels);
+  void save(const Checkpoint& c, std::span<const solver::State* const> levels);
   /// Removes the file (the run completed), also one left by an earlier run.
   void remove() const;
 
@@ -76,7 +76,49 @@ std::unique_ptr<Recorder> start_recorder(const Motion& motion, solver::Residual&
 /// made Uⁿ) or when settings.stop_requested() says stop, and then throws StoppedError.
 void checkpoint_or_stop(const Motion& motion, const RunSettings& settings, Checkpointer& checkpoints,
                         Recorder& recorder, RunStats& stats, long last_step, double wall_s, double dt_previous,
-                        std::initializer_list<const solver::State*> levels);
+                        std::span<const solver::State* const> levels);
+
+/// A time-marching method (explicit, dual time) as the run loop's stepper, with what the
+/// outputs and a checkpoint need of its last step.
+class MarchingStepper : public solver::Stepper {
+ public:
+  /// The loads the step computed (null: the recorder integrates them) and its inner iterations.
+  virtual const solver::Loads* step_loads() const { return nullptr; }
+  virtual int inner_iterations() const { return 0; }
+  /// The time levels a checkpoint keeps (Uⁿ, and Uⁿ⁻¹ for BDF2) and the Δt that made Uⁿ.
+  virtual std::vector<const solver::State*> levels() const = 0;
+  virtual double dt_previous() const { return 0.0; }
+};
+
+/// The observer of a time-marching run: after each step its history row and frame, then a
+/// checkpoint when due, or the stop on request (checkpoint_or_stop).
+class MarchingOutputs final : public solver::StepObserver {
+ public:
+  MarchingOutputs(const Motion& motion, const RunSettings& settings, const solver::State& u, double dt,
+                  long last_step, const MarchingStepper& stepper, Recorder& recorder, Checkpointer& checkpoints,
+                  RunStats& stats, std::function<double()> wall_s)
+      : motion_(motion), settings_(settings), u_(u), dt_(dt), last_step_(last_step), stepper_(stepper),
+        recorder_(recorder), checkpoints_(checkpoints), stats_(stats), wall_s_(std::move(wall_s)) {}
+  void after_step(const solver::StepRecord& r, bool) override {
+    const double t = static_cast<double>(r.step) * dt_;
+    recorder_.record(r.step, t, motion_.at(t), u_, stepper_.step_loads(), stepper_.inner_iterations());
+    const std::vector<const solver::State*> levels = stepper_.levels();
+    checkpoint_or_stop(motion_, settings_, checkpoints_, recorder_, stats_, last_step_, wall_s_(),
+                       stepper_.dt_previous(), levels);
+  }
+
+ private:
+  const Motion& motion_;
+  const RunSettings& settings_;
+  const solver::State& u_;
+  double dt_;
+  long last_step_;
+  const MarchingStepper& stepper_;
+  Recorder& recorder_;
+  Checkpointer& checkpoints_;
+  RunStats& stats_;
+  std::function<double()> wall_s_;
+};
 
 /// A checkpoint of the iterative runs (time_spectral, rotating_frame): the solve's pseudo-
 /// time progress and its states (the instances, or the rotating-frame state in body axes).

@@ -68,6 +68,40 @@ std::function<void(const implicit::SteadyIteration&)> forward(const std::functio
   };
 }
 
+/// One BDF2 dual-time step of the motion per step (its inner pseudo-time iterations on the
+/// mesh placed at the new time).
+class DualTimeStepper final : public detail::MarchingStepper {
+ public:
+  DualTimeStepper(const Motion& motion, solver::Residual& residual, implicit::DualTimeIntegrator& dual, solver::State& u,
+                  const Eigen::Vector3d& cg, double dt, RunStats& stats)
+      : motion_(motion), residual_(residual), dual_(dual), u_(u), cg_(cg), dt_(dt), stats_(stats) {}
+  solver::StepRecord advance(long step) override {
+    const auto t0 = Clock::now();
+    const double t1 = static_cast<double>(step) * dt_;
+    last_ = dual_.step(u_, static_cast<double>(step - 1) * dt_, dt_, rigid_frame(motion_.at(t1), cg_));
+    stats_.max_courant = std::max(stats_.max_courant, dt_ / residual_.time_step(1.0));
+    stats_.step_s += seconds_since(t0);
+    stats_.inner_iterations += last_.inner_iterations;
+    if (!last_.converged) ++stats_.unconverged_steps;
+    ++stats_.steps;
+    return {};
+  }
+  const solver::Loads* step_loads() const override { return &last_.loads; }
+  int inner_iterations() const override { return last_.inner_iterations; }
+  std::vector<const solver::State*> levels() const override { return {&u_, &dual_.previous_level()}; }
+  double dt_previous() const override { return dual_.previous_step(); }
+
+ private:
+  const Motion& motion_;
+  solver::Residual& residual_;
+  implicit::DualTimeIntegrator& dual_;
+  solver::State& u_;
+  Eigen::Vector3d cg_;
+  double dt_;
+  RunStats& stats_;
+  implicit::DualTimeStep last_;
+};
+
 }  // namespace
 
 double dual_time_step(const Motion& m, const RunSettings& s, long* n_steps) {
@@ -111,20 +145,11 @@ RunStats run_dual_time(const Motion& motion, solver::Residual& residual, solver:
     dual.start_from_steady(u);  // the steady state fills both time levels: BDF2 from step one
     recorder->record(0, 0.0, motion.at(0.0), u);
   }
-  for (long k = stats.steps; k < n_steps; ++k) {
-    const auto t0 = Clock::now();
-    const double t1 = static_cast<double>(k + 1) * dt;
-    const Attitude a1 = motion.at(t1);
-    const implicit::DualTimeStep step = dual.step(u, static_cast<double>(k) * dt, dt, rigid_frame(a1, ref.cg_body));
-    stats.max_courant = std::max(stats.max_courant, dt / residual.time_step(1.0));
-    stats.step_s += seconds_since(t0);
-    stats.inner_iterations += step.inner_iterations;
-    if (!step.converged) ++stats.unconverged_steps;
-    ++stats.steps;
-    recorder->record(k + 1, t1, a1, u, &step.loads, step.inner_iterations);
-    checkpoint_or_stop(motion, s, checkpoints, *recorder, stats, n_steps, wall_before + seconds_since(t_start),
-                       dual.previous_step(), {&u, &dual.previous_level()});
-  }
+  DualTimeStepper stepper(motion, residual, dual, u, ref.cg_body, dt, stats);
+  MarchingOutputs outputs_after(motion, s, u, dt, n_steps, stepper, *recorder, checkpoints, stats,
+                                [&] { return wall_before + seconds_since(t_start); });
+  solver::StepObserver* const observers[] = {&outputs_after};
+  solver::run_steps(stepper, stats.steps, n_steps, observers);
   recorder->commit();
   checkpoints.remove();
   stats.wall_s = wall_before + seconds_since(t_start);

@@ -76,14 +76,45 @@ RunStats run_rotating_frame(const Motion&, solver::Residual&, solver::State&, co
 
 namespace {
 
+/// One explicit Runge–Kutta step of the motion per step, the mesh placed by the motion at
+/// each stage's time.
+class ExplicitMotionStepper final : public MarchingStepper {
+ public:
+  ExplicitMotionStepper(const Motion& motion, solver::Residual& residual, solver::State& u, const Eigen::Vector3d& cg,
+                        double dt, solver::TimeScheme scheme, RunStats& stats)
+      : residual_(residual), u_(u), dt_(dt), integrator_(scheme), dudt_(residual.mesh().n_cells), stats_(stats),
+        rhs_([&motion, &residual, cg](const solver::State& v, double tau, solver::State& dvdt) {
+          residual.evaluate(v, rigid_frame(motion.at(tau), cg), dvdt);
+        }) {}
+  solver::StepRecord advance(long step) override {
+    const auto t0 = Clock::now();
+    const double t = static_cast<double>(step - 1) * dt_;
+    rhs_(u_, t, dudt_);  // first stage, also the wave speeds of the Courant number
+    stats_.max_courant = std::max(stats_.max_courant, dt_ / residual_.time_step(1.0));
+    integrator_.step(u_, t, solver::StepSize{dt_, {}}, dudt_, rhs_);
+    stats_.step_s += seconds_since(t0);
+    ++stats_.steps;
+    return {};
+  }
+  std::vector<const solver::State*> levels() const override { return {&u_}; }
+
+ private:
+  solver::Residual& residual_;
+  solver::State& u_;
+  double dt_;
+  solver::TimeIntegrator integrator_;
+  solver::State dudt_;
+  RunStats& stats_;
+  solver::RhsFunction rhs_;
+};
+
 RunStats run_explicit(const Motion& motion, solver::Residual& residual, solver::State& u,
                       const solver::LoadReference& ref, const RunSettings& s, const RunOutputs& outputs,
                       const std::function<void(const StepRecord&)>& on_step) {
   const auto t_start = Clock::now();
   const solver::FvMesh& mesh = residual.mesh();
-  const Eigen::Vector3d cg = ref.cg_body;
   RunStats stats;
-  stats.dt = motion_time_step(motion, residual, u, cg, s, &stats.steps_planned);
+  stats.dt = motion_time_step(motion, residual, u, ref.cg_body, s, &stats.steps_planned);
   const double dt = stats.dt;
   const long n_steps = s.max_steps > 0 ? std::min(s.max_steps, stats.steps_planned) : stats.steps_planned;
   Checkpointer checkpoints(motion, s, outputs, dt, stats.steps_planned, mesh.n_cells);
@@ -91,25 +122,13 @@ RunStats run_explicit(const Motion& motion, solver::Residual& residual, solver::
   const auto recorder = start_recorder(motion, residual, ref, outputs, s, n_steps, stats, on_step, checkpoints, start);
   const double wall_before = stats.wall_s;  // of the run before its checkpoint
   if (start) u = std::move(start->levels[0]);
+  else recorder->record(0, 0.0, motion.at(0.0), u);
 
-  solver::TimeIntegrator integrator(s.time_scheme);
-  const solver::RhsFunction rhs = [&](const solver::State& v, double tau, solver::State& dvdt) {
-    residual.evaluate(v, rigid_frame(motion.at(tau), cg), dvdt);
-  };
-  solver::State dudt(mesh.n_cells);
-  if (!start) recorder->record(0, 0.0, motion.at(0.0), u);
-  for (long k = stats.steps; k < n_steps; ++k) {
-    const auto t0 = Clock::now();
-    const double t = static_cast<double>(k) * dt;
-    rhs(u, t, dudt);  // first stage, also the wave speeds of the Courant number
-    stats.max_courant = std::max(stats.max_courant, dt / residual.time_step(1.0));
-    integrator.step(u, t, solver::StepSize{dt, {}}, dudt, rhs);
-    stats.step_s += seconds_since(t0);
-    ++stats.steps;
-    const double t1 = static_cast<double>(k + 1) * dt;
-    recorder->record(k + 1, t1, motion.at(t1), u);
-    checkpoint_or_stop(motion, s, checkpoints, *recorder, stats, n_steps, wall_before + seconds_since(t_start), 0.0, {&u});
-  }
+  ExplicitMotionStepper stepper(motion, residual, u, ref.cg_body, dt, s.time_scheme, stats);
+  MarchingOutputs outputs_after(motion, s, u, dt, n_steps, stepper, *recorder, checkpoints, stats,
+                                [&] { return wall_before + seconds_since(t_start); });
+  solver::StepObserver* const observers[] = {&outputs_after};
+  solver::run_steps(stepper, stats.steps, n_steps, observers);
   recorder->commit();
   checkpoints.remove();
   stats.wall_s = wall_before + seconds_since(t_start);

@@ -12,9 +12,10 @@
 // A step that still leaves a cell with ρ ≤ 0 or p ≤ 0 is undone and retried at a quarter
 // of the Courant number.
 //
-// The steady solver iterates until the L2 density residual has dropped by residual_drop
-// from its first value and no load coefficient has changed by more than loads_tolerance
-// over the last loads_window iterations (both needed), or max_iterations.
+// The steady solver iterates in the run loop (dynstab/solver/run_loop.hpp) until the L2
+// density residual has dropped by residual_drop from its first value and no load
+// coefficient has changed by more than loads_tolerance over the last loads_window
+// iterations (both needed), or max_iterations.
 #pragma once
 
 #include <array>
@@ -82,6 +83,7 @@ class PseudoTimeIterator {
   const KrylovResult& last_krylov() const { return last_krylov_; }
   const solver::State& residual() const { return r_; }
   const PseudoTimeSettings& settings() const { return settings_; }
+  const solver::FvMesh& mesh() const { return mesh_; }
   const PseudoTimeTimings& timings() const { return timings_; }
   LuSgs& smoother() { return lusgs_; }
   std::size_t memory_bytes() const {
@@ -215,10 +217,5 @@ struct NewtonKrylovSwitch {
 /// CFL ramp, the iteration count and the switch, so that a resumed solve goes on exactly.
 solver::SteadyUpdate steady_update(const solver::FvMesh& mesh, solver::Gas gas, PseudoTimeSettings settings = {},
                                    NewtonKrylovSwitch newton_krylov = {});
-
-/// max − min of each coefficient over a window of coefficient sets, the largest of them
-/// (of the coefficients `watched`, all by default).
-double coefficient_spread(const std::vector<solver::Coefficients>& window,
-                          const std::array<bool, 6>& watched = {true, true, true, true, true, true});
 
 }  // namespace dynstab::implicit
