@@ -62,6 +62,13 @@ TEST(ShippedCases, PitchDampingSweepHasSixteenMachNumbersAndThreeRunsEach) {
   EXPECT_EQ(count_stage(pc, "motion"), 16u * 2u);
   EXPECT_EQ(count_stage(ph, "derive"), 16u);
   EXPECT_EQ(count_stage(pc, "derive"), 16u);
+  // Table 4.9 (CG 6.0 D) the same way, its CPRM at three rates.
+  const Case harmonic_cg60 = load_case(cases_dir() / "table_4_9_pitch_damping_cg60.toml", "");
+  const Case cprm_cg60 = load_case(cases_dir() / "table_4_9_pitch_damping_cg60_cprm.toml", "");
+  EXPECT_DOUBLE_EQ(harmonic_cg60.geometry.cg_x, 6.0);
+  EXPECT_DOUBLE_EQ(cprm_cg60.geometry.cg_x, 6.0);
+  EXPECT_EQ(count_stage(plan_case(harmonic_cg60, StageName::derive), "motion"), 16u);
+  EXPECT_EQ(count_stage(plan_case(cprm_cg60, StageName::derive), "motion"), 16u * 3u);
 }
 
 TEST(ShippedCases, QuickstartRunsStaticHarmonicPitchAndRollAtMach189Level1ByTheFastMethods) {
