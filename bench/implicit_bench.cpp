@@ -290,9 +290,10 @@ void print_jacobian_check(const solver::FvMesh& mesh, solver::Residual& residual
   const RigidFrame frame = RigidFrame::attitude(0, 0, ref.cg_body);
   const std::size_t n = static_cast<std::size_t>(mesh.n_cells);
   State r0(mesh.n_cells), scratch(mesh.n_cells);
-  residual.freeze_limiter();
-  residual.evaluate(u, frame, r0);  // records the limiter
-  residual.evaluate(u, frame, r0);
+  solver::LimiterFreeze frozen(residual);
+  frozen.freeze();
+  frozen.evaluate(u, frame, r0);  // records the limiter
+  frozen.evaluate(u, frame, r0);
   LuSgs lusgs(mesh, fs.gas, lusgs_settings);
   lusgs.linearise(u, frame);
   std::vector<double> inv_dtau(n);
@@ -310,7 +311,7 @@ void print_jacobian_check(const solver::FvMesh& mesh, solver::Residual& residual
     const auto zv = z.vars();
     for (std::size_t k = 0; k < 5; ++k)
       for (std::size_t c = 0; c < n; ++c) (*uv[k])[c] += eps * (*zv[k])[c];
-    residual.evaluate(ue, frame, jz);
+    frozen.evaluate(ue, frame, jz);
     auto jv = jz.vars();
     const auto rv = r0.vars();
     for (std::size_t k = 0; k < 5; ++k)
@@ -354,7 +355,6 @@ void print_jacobian_check(const solver::FvMesh& mesh, solver::Residual& residual
     const auto [f, o] = difference(jz, lin);
     std::printf("    linearity at 1e-7: |J(z1 + a z2) - J z1 - a J z2| / |J z1 + a J z2|  %.2e | %.2e\n", f, o);
   }
-  residual.release_limiter();
 }
 
 // Where the density residual of a steady state is: its share of Σ r² by x band and radius,
@@ -570,8 +570,9 @@ int main(int argc, char** argv) {
   const SteadySettings& ss = o.steady;
   t0 = Clock::now();
   const double c0 = cpu_seconds();
+  solver::LimiterFreeze limiter(residual);  // --freeze-at-iteration freezes it
   const auto progress = [&](const SteadyIteration& it) {
-    if (it.iteration == o.freeze_at_iteration) residual.freeze_limiter();  // from the next evaluation on
+    if (it.iteration == o.freeze_at_iteration) limiter.freeze();  // from the next evaluation on
     if (o.verbose && (it.iteration % 25 == 0 || it.krylov.iterations > 0))
       std::printf("    %5d cfl %8.3g drop %9.3e dC %9.3e CA %.8f Cl %.8f%s\n", it.iteration, it.cfl, it.residual_drop,
                   it.loads_change, it.coefficients[0], it.coefficients[3],
@@ -588,7 +589,7 @@ int main(int argc, char** argv) {
     std::printf("steady: loaded from %s (%d iterations); CA %.8f\n", campaign_file("steady.state").c_str(), sr.iterations,
                 sr.loads.total.coefficients[0]);
   } else {
-    sr = solve_steady(residual, steady, RigidFrame::attitude(0, 0, ref.cg_body), ref, ss, progress);
+    sr = solve_steady(limiter, steady, RigidFrame::attitude(0, 0, ref.cg_body), ref, ss, progress);
     if (!o.campaign.empty())
       save_state(campaign_file("steady.state"), campaign_tag, steady, {sr.first_residual, double(sr.iterations)});
   }
@@ -603,7 +604,7 @@ int main(int argc, char** argv) {
   }
   if (o.residual_map) print_residual_map(mesh, residual, steady, fs, ref);
   if (o.jacobian_check) print_jacobian_check(mesh, residual, steady, fs, ref, o.steady.pseudo.lusgs);
-  if (o.freeze_at_iteration > 0) residual.release_limiter();
+  if (o.freeze_at_iteration > 0) limiter.release();
   if (sr.newton_krylov_from > 0)
     std::printf("  Newton-Krylov from iteration %d: %ld Jacobian products (%.1f per iteration)\n", sr.newton_krylov_from,
                 sr.krylov_iterations, double(sr.krylov_iterations) / std::max(1, sr.iterations - sr.newton_krylov_from + 1));

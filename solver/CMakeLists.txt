@@ -5,6 +5,7 @@ dynstab_library(solver
   SOURCES src/parallel.cpp
           src/fv_mesh.cpp
           src/residual.cpp
+          src/limiter_freeze.cpp
           src/time_integrator.cpp
           src/loads.cpp
           src/config.cpp

@@ -48,18 +48,7 @@ Residual::Residual(const FvMesh& mesh, const FreeStream& free_stream, Scheme sch
 
 std::size_t Residual::memory_bytes() const {
   return (prim_.capacity() + bstate_.capacity() + flux_.capacity() + wave_sum_.capacity()) * sizeof(double) +
-         (grad_.capacity() + wave_.capacity()) * sizeof(float) + frozen_psi_.capacity() * sizeof(double);
-}
-
-void Residual::freeze_limiter() {
-  if (limiter_state_ != LimiterState::live) return;
-  frozen_psi_.assign(sz(mesh_.n_interior_faces) * 10, 0.0);
-  limiter_state_ = LimiterState::recording;
-}
-
-void Residual::release_limiter() {
-  limiter_state_ = LimiterState::live;
-  std::vector<double>().swap(frozen_psi_);
+         (grad_.capacity() + wave_.capacity()) * sizeof(float);
 }
 
 Primitive Residual::boundary_state(index_t b) const {
@@ -191,7 +180,7 @@ void Residual::gradients() {
 
 // 4. Interior faces: TVD face values on both sides (Eqs. 2.11–2.12), then the flux.
 template <class Lim, class FluxTag, bool Moving>
-void Residual::interior_faces(const Eigen::Vector3d& vo, const Eigen::Vector3d& om) {
+void Residual::interior_faces(const Eigen::Vector3d& vo, const Eigen::Vector3d& om, LimiterValues limiter) {
   const double g = free_stream_.gas.gamma, inv_g = 1.0 / g;
   const index_t* own = mesh_.owner.data();
   const index_t* nei = mesh_.neighbour.data();
@@ -203,8 +192,8 @@ void Residual::interior_faces(const Eigen::Vector3d& vo, const Eigen::Vector3d& 
   double* out = flux_.data();
   float* wave = wave_.data();
   const double vox = vo.x(), voy = vo.y(), voz = vo.z(), omx = om.x(), omy = om.y(), omz = om.z();
-  double* psi_out = limiter_state_ == LimiterState::recording ? frozen_psi_.data() : nullptr;
-  const double* psi_in = limiter_state_ == LimiterState::frozen ? frozen_psi_.data() : nullptr;
+  double* psi_out = limiter.record;
+  const double* psi_in = limiter.use;
   parallel_for(mesh_.n_interior_faces, [&](index_t fi) {
     const std::size_t f = sz(fi);
     const std::size_t o = sz(own[f]), n = sz(nei[f]);
@@ -317,7 +306,8 @@ void Residual::gather(const Eigen::Matrix3d& rm, State& dudt) {
   });
 }
 
-void Residual::evaluate(const State& u, const RigidFrame& frame, State& dudt) {
+void Residual::evaluate(const State& u, const RigidFrame& frame, State& dudt, LimiterValues limiter) {
+  if (limiter.record && limiter.use) throw InputError("solver: limiter values either recorded or used, not both");
   if (u.size() != mesh_.n_cells)
     throw InputError("solver: state has " + std::to_string(u.size()) + " cells, mesh " +
                      std::to_string(mesh_.n_cells));
@@ -338,20 +328,19 @@ void Residual::evaluate(const State& u, const RigidFrame& frame, State& dudt) {
   timings_.boundary_states += since(t0);
   t0 = Clock::now();
   // Unlimited interpolation and a frozen limiter need no gradients.
-  if (scheme_.limiter != Limiter::none && limiter_state_ != LimiterState::frozen) gradients();
+  if (scheme_.limiter != Limiter::none && !limiter.use) gradients();
   timings_.gradients += since(t0);
   t0 = Clock::now();
   dispatch_limiter(scheme_.limiter, [&](auto lim) {
     using L = decltype(lim);
     auto run = [&](auto flux_tag) {
       using F = decltype(flux_tag);
-      if (moving) interior_faces<L, F, true>(vo, om);
-      else interior_faces<L, F, false>(vo, om);
+      if (moving) interior_faces<L, F, true>(vo, om, limiter);
+      else interior_faces<L, F, false>(vo, om, limiter);
     };
     if (scheme_.flux == FluxScheme::kt) run(FluxKtTag{});
     else run(FluxKnpTag{});
   });
-  if (limiter_state_ == LimiterState::recording) limiter_state_ = LimiterState::frozen;
   timings_.faces += since(t0);
   t0 = Clock::now();
   boundary_faces(vo, om, moving);

@@ -32,7 +32,7 @@ constexpr const char* checkpoint_magic = "dynstab steady checkpoint 1";
 
 /// What the steady stepper works on: the solve's state and its histories.
 struct SteadyContext {
-  Residual& residual;
+  LimiterFreeze& residual;
   const RigidFrame& frame;
   const SolverConfig& cfg;
   const SteadyUpdate& update;
@@ -59,14 +59,14 @@ class SteadyStepper final : public Stepper {
         rhs_([this](const State& s, double, State& d) { c_.residual.evaluate(s, c_.frame, d); }), t_(c_.info.time) {}
 
   /// Freeze the limiter after the next time step: the evaluation at the new state records ψ
-  /// (Residual::freeze_limiter).
+  /// (LimiterFreeze::freeze).
   void freeze_after_step() { freeze_pending_ = true; }
   /// Whether the last evaluation recorded the frozen limiter's ψ (at the current state).
   bool recorded_limiter() const { return recorded_; }
 
   StepRecord advance(long) override {
     if (evaluated_) step();
-    const bool recording = c_.residual.limiter_recording();  // after the step: the update may freeze it
+    const bool recording = c_.residual.recording();  // after the step: the update may freeze it
     try {
       c_.residual.evaluate(c_.u, c_.frame, dudt_);
       if (recording) c_.u_frozen = c_.u;  // for a checkpoint: ψ are a function of this state
@@ -91,10 +91,10 @@ class SteadyStepper final : public Stepper {
     if (c_.use_update) {
       // Pseudo-time iterations: no physical time passes.
     } else if (c_.cfg.local_time_stepping) {
-      c_.residual.local_time_steps(c_.cfg.cfl, dt_local_);
+      c_.residual.residual().local_time_steps(c_.cfg.cfl, dt_local_);
       dt.local = dt_local_;
     } else {
-      dt.global = c_.residual.time_step(c_.cfg.cfl);
+      dt.global = c_.residual.residual().time_step(c_.cfg.cfl);
     }
     try {
       if (c_.use_update) c_.update.advance(c_.residual, c_.frame, c_.u, dudt_);
@@ -103,7 +103,7 @@ class SteadyStepper final : public Stepper {
       throw c_.bad_state(c_.info.step + 1, e);
     }
     if (freeze_pending_) {  // after the step: the next evaluation, at the new state, records ψ
-      c_.residual.freeze_limiter();  // (docs/performance.md, "Limiter freezing")
+      c_.residual.freeze();  // (limiter_freeze.hpp)
       freeze_pending_ = false;
     }
     ++c_.info.step;
@@ -189,10 +189,10 @@ class SteadyProgress final : public StepObserver {
 /// the next step: SteadyStepper::freeze_after_step), to converge past its switching.
 class LimiterFreezeSwitch final : public StepObserver {
  public:
-  LimiterFreezeSwitch(double drop, const Residual& residual, SteadyStepper& stepper, std::FILE* log)
+  LimiterFreezeSwitch(double drop, const LimiterFreeze& residual, SteadyStepper& stepper, std::FILE* log)
       : drop_(drop), residual_(residual), stepper_(stepper), log_(log) {}
   void after_step(const StepRecord& r, bool last) override {
-    if (last || !(drop_ > 0.0) || residual_.limiter_frozen() || !(r.residual_drop <= drop_)) return;
+    if (last || !(drop_ > 0.0) || residual_.frozen() || !(r.residual_drop <= drop_)) return;
     stepper_.freeze_after_step();
     if (log_)
       std::fprintf(log_, "  step %7ld  limiter frozen (density residual %.3e <= freeze_limiter_drop)\n", r.step,
@@ -201,7 +201,7 @@ class LimiterFreezeSwitch final : public StepObserver {
 
  private:
   double drop_;
-  const Residual& residual_;
+  const LimiterFreeze& residual_;
   SteadyStepper& stepper_;
   std::FILE* log_;
 };
@@ -261,7 +261,8 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
   // Everything else that fixes the sequence of states is in the caller's tag.
   const std::string fingerprint = single_line(in.checkpoint_tag) + "|cells " + std::to_string(fv.n_cells) + "|" +
                                   (use_update ? "update " + single_line(in.update_name) : "explicit");
-  Residual residual(fv, fs, cfg.scheme);
+  Residual live_residual(fv, fs, cfg.scheme);
+  LimiterFreeze residual(live_residual);  // the steady solve may freeze its limiter
   SteadyReport rep;
 
   // 1. Initial state: the free stream, the saved solution (restart), or the checkpoint of
@@ -338,7 +339,7 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
   }
   if (resume) {
     u = std::move(resume->levels[0]);
-    if (limiter != "live") residual.freeze_limiter();
+    if (limiter != "live") residual.freeze();
     if (limiter == "frozen") {  // ψ recorded again at the same state: the same values
       u_frozen = std::move(resume->levels[1]);
       State scratch(fv.n_cells);
@@ -429,8 +430,8 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
       io::write_residual_history(residuals_path, residuals);
       // ψ recorded by the evaluation of this very state: "recording", so that a resumed run
       // records them again in the same evaluation (a frozen one differs in the last digit).
-      const bool recording = residual.limiter_recording() || stepper.recorded_limiter();
-      const bool frozen = residual.limiter_frozen() && !recording;
+      const bool recording = residual.recording() || stepper.recorded_limiter();
+      const bool frozen = residual.frozen() && !recording;
       SteadyUpdate::Fields fields{{"fingerprint", fingerprint},
                                   {"step", std::to_string(info.step)},
                                   {"time", exact_number(info.time)},

@@ -1,4 +1,4 @@
-// Limiter freezing (solver::Residual::freeze_limiter, implicit::SteadySettings::
+// Limiter freezing (solver::LimiterFreeze, implicit::SteadySettings::
 // freeze_limiter_drop): the minmod limiter's switching leaves the steady iterations on the
 // Basic Finner in a limit cycle (density residual near 2e-7 of its first value); with the
 // limiter values frozen once the residual has fallen by 1e-5 the residual is smooth and the
@@ -10,6 +10,7 @@
 #include <cstdio>
 
 #include "dynstab/implicit/steady.hpp"
+#include "dynstab/solver/limiter_freeze.hpp"
 #include "steady_cases.hpp"
 #include "test_meshes.hpp"
 
@@ -45,25 +46,31 @@ TEST(LimiterFreeze, EqualsTheLiveResidualWhereFrozenAndIsLiveAgainWhenReleased) 
 
   State live(mesh.n_cells), frozen(mesh.n_cells), again(mesh.n_cells);
   residual.evaluate(u, frame, live);
-  ASSERT_FALSE(residual.limiter_frozen());
-  residual.freeze_limiter();
-  EXPECT_TRUE(residual.limiter_frozen());
-  residual.evaluate(u, frame, frozen);  // records ψ at u (with the live values)
+  solver::LimiterFreeze limiter(residual);
+  ASSERT_FALSE(limiter.frozen());
+  limiter.freeze();
+  EXPECT_TRUE(limiter.frozen());
+  EXPECT_TRUE(limiter.recording());
+  limiter.evaluate(u, frame, frozen);  // records ψ at u (with the live values)
+  EXPECT_FALSE(limiter.recording());
   EXPECT_EQ(max_deviation(frozen, live), 0.0);
-  residual.evaluate(u, frame, frozen);  // uses the recorded ψ
+  limiter.evaluate(u, frame, frozen);  // uses the recorded ψ
   EXPECT_LT(max_deviation(frozen, live), 1e-9 * max_abs(live));
+  EXPECT_GT(limiter.memory_bytes(), 0u);
 
   State v = u;  // another state: the live limiter would choose other values
   for (std::size_t i = 0; i < v.rho.size(); ++i) v.rho[i] *= 1.0 + 0.05 * std::sin(37.0 * double(i));
   Residual fresh(mesh, fs, solver::Scheme{});
   State live_v(mesh.n_cells), frozen_v(mesh.n_cells);
   fresh.evaluate(v, frame, live_v);
-  residual.evaluate(v, frame, frozen_v);
+  limiter.evaluate(v, frame, frozen_v);
   EXPECT_GT(max_deviation(frozen_v, live_v), 1e-3 * max_abs(live_v));
+  residual.evaluate(v, frame, again);  // the residual itself stays live
+  EXPECT_EQ(max_deviation(again, live_v), 0.0);
 
-  residual.release_limiter();
-  EXPECT_FALSE(residual.limiter_frozen());
-  residual.evaluate(v, frame, again);
+  limiter.release();
+  EXPECT_FALSE(limiter.frozen());
+  limiter.evaluate(v, frame, again);
   EXPECT_EQ(max_deviation(again, live_v), 0.0);
 }
 
@@ -90,7 +97,6 @@ TEST(LimiterFreeze, ConvergesTheBasicFinnerSteadyStateEightOrdersToTheSameLoads)
               rf.limiter_frozen_at, rf.iterations, rf.residual_drop);
   EXPECT_TRUE(rf.converged);
   EXPECT_GT(rf.limiter_frozen_at, 0);
-  EXPECT_FALSE(residual.limiter_frozen());  // released on return
   testing::expect_same_loads(rf.loads, rl.loads, 1e-6);
 }
 

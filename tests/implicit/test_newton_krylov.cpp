@@ -130,7 +130,6 @@ TEST(NewtonKrylov, ConvergesTheBasicFinnerSteadyStateEightOrdersToTheSameLoads) 
   EXPECT_GT(rn.newton_krylov_from, 0);
   EXPECT_GT(rn.limiter_frozen_at, rn.newton_krylov_from);  // Newton–Krylov ran on the live limiter first
   EXPECT_GT(rn.krylov_iterations, 0);
-  EXPECT_FALSE(residual.limiter_frozen());  // released on return
   testing::expect_same_loads(rn.loads, rl.loads, 1e-6);
 }
 

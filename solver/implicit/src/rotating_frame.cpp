@@ -11,7 +11,7 @@ namespace {
 constexpr std::size_t sz(index_t i) { return static_cast<std::size_t>(i); }
 }  // namespace
 
-RotatingFrameResidual::RotatingFrameResidual(solver::Residual& residual, const Eigen::Vector3d& omega_body,
+RotatingFrameResidual::RotatingFrameResidual(solver::LimiterFreeze& residual, const Eigen::Vector3d& omega_body,
                                              const Eigen::Vector3d& cg_body)
     : residual_(residual) {
   if (std::hypot(omega_body.y(), omega_body.z()) > 1e-12 * std::max(1.0, std::abs(omega_body.x())))
@@ -51,10 +51,11 @@ SteadyResult solve_rotating_frame(solver::Residual& residual, solver::State& u_b
                                   const solver::LoadReference& ref, const SteadySettings& settings,
                                   const std::function<void(const SteadyIteration&)>& on_iteration,
                                   const PseudoTimeResume& resume) {
-  RotatingFrameResidual rot(residual, roll_rate_omega(p_star, residual.free_stream().mach), ref.cg_body);
+  solver::LimiterFreeze limiter(residual);
+  RotatingFrameResidual rot(limiter, roll_rate_omega(p_star, residual.free_stream().mach), ref.cg_body);
   const PseudoRhs rhs = [&](const solver::State& v, solver::State& r) { rot.evaluate(v, r); };
   return solve_steady(residual.mesh(), residual.free_stream(), rhs, u_body, rot.frame(), ref, settings, on_iteration,
-                      &residual, resume);
+                      &limiter, resume);
 }
 
 }  // namespace dynstab::implicit

@@ -202,19 +202,19 @@ class SteadyStepper final : public solver::Stepper {
 /// switch on (freezing the limiter then).
 class MethodSwitch final : public solver::StepObserver {
  public:
-  MethodSwitch(const SteadySettings& s, PseudoTimeIterator& iterator, solver::Residual* limiter, SteadyResult& result)
+  MethodSwitch(const SteadySettings& s, PseudoTimeIterator& iterator, solver::LimiterFreeze* limiter, SteadyResult& result)
       : s_(s), it_(iterator), limiter_(limiter), res_(result) {}
   void after_step(const solver::StepRecord& r, bool last) override {
     if (last || !limiter_) return;
     const int k = static_cast<int>(r.step);
     if (res_.limiter_frozen_at == 0 && r.residual_drop <= s_.freeze_limiter_drop) {
-      limiter_->freeze_limiter();  // from the next evaluation on
+      limiter_->freeze();  // from the next evaluation on
       res_.limiter_frozen_at = k;
     }
     if (s_.newton_krylov.vectors > 0 && res_.newton_krylov_from == 0 &&
         (r.residual_drop <= s_.newton_krylov_drop || k >= s_.newton_krylov_after)) {
       if (res_.limiter_frozen_at == 0 && !(s_.freeze_limiter_drop > 0.0)) {
-        limiter_->freeze_limiter();
+        limiter_->freeze();
         res_.limiter_frozen_at = k;
       }
       it_.set_newton_krylov(s_.newton_krylov);
@@ -225,7 +225,7 @@ class MethodSwitch final : public solver::StepObserver {
  private:
   const SteadySettings& s_;
   PseudoTimeIterator& it_;
-  solver::Residual* limiter_;
+  solver::LimiterFreeze* limiter_;
   SteadyResult& res_;
 };
 
@@ -234,7 +234,7 @@ class MethodSwitch final : public solver::StepObserver {
 SteadyResult solve_steady(const solver::FvMesh& mesh, const solver::FreeStream& free_stream, const PseudoRhs& rhs,
                           solver::State& u, const solver::RigidFrame& frame, const solver::LoadReference& ref,
                           const SteadySettings& s, const std::function<void(const SteadyIteration&)>& on_iteration,
-                          solver::Residual* limiter, const PseudoTimeResume& resume) {
+                          solver::LimiterFreeze* limiter, const PseudoTimeResume& resume) {
   if (s.max_iterations < 1) throw InputError("implicit: steady max_iterations must be >= 1");
   if (s.loads_window < 2) throw InputError("implicit: steady loads_window must be >= 2");
   if (s.freeze_limiter_drop > 0.0 && !limiter)
@@ -252,9 +252,9 @@ SteadyResult solve_steady(const solver::FvMesh& mesh, const solver::FreeStream& 
                      std::to_string(resume.from->windows.size()));
   // The limiter is live again on every way out (a frozen residual must not reach a motion run).
   struct Release {
-    solver::Residual* r;
+    solver::LimiterFreeze* r;
     ~Release() {
-      if (r) r->release_limiter();
+      if (r) r->release();
     }
   } release{s.freeze_limiter_drop > 0.0 || newton_krylov ? limiter : nullptr};
   const auto t0 = Clock::now();
@@ -280,11 +280,19 @@ SteadyResult solve_steady(const solver::FvMesh& mesh, const solver::FreeStream& 
   return res;
 }
 
-SteadyResult solve_steady(solver::Residual& residual, solver::State& u, const solver::RigidFrame& frame,
+SteadyResult solve_steady(solver::LimiterFreeze& residual, solver::State& u, const solver::RigidFrame& frame,
                           const solver::LoadReference& ref, const SteadySettings& settings,
                           const std::function<void(const SteadyIteration&)>& on_iteration) {
   const PseudoRhs rhs = [&](const solver::State& v, solver::State& r) { residual.evaluate(v, frame, r); };
-  return solve_steady(residual.mesh(), residual.free_stream(), rhs, u, frame, ref, settings, on_iteration, &residual);
+  const solver::Residual& r = residual.residual();
+  return solve_steady(r.mesh(), r.free_stream(), rhs, u, frame, ref, settings, on_iteration, &residual);
+}
+
+SteadyResult solve_steady(solver::Residual& residual, solver::State& u, const solver::RigidFrame& frame,
+                          const solver::LoadReference& ref, const SteadySettings& settings,
+                          const std::function<void(const SteadyIteration&)>& on_iteration) {
+  solver::LimiterFreeze limiter(residual);
+  return solve_steady(limiter, u, frame, ref, settings, on_iteration);
 }
 
 solver::SteadyUpdate steady_update(const solver::FvMesh& mesh, solver::Gas gas, PseudoTimeSettings settings,
@@ -297,7 +305,7 @@ solver::SteadyUpdate steady_update(const solver::FvMesh& mesh, solver::Gas gas, 
   };
   auto counters = std::make_shared<Counters>();
   solver::SteadyUpdate update;
-  update.advance = [pseudo, nk, counters](solver::Residual& residual, const solver::RigidFrame& frame,
+  update.advance = [pseudo, nk, counters](solver::LimiterFreeze& residual, const solver::RigidFrame& frame,
                                           solver::State& u, const solver::State& dudt) {
     bool fresh = true;  // the first evaluation is at u itself: dudt; retries re-evaluate
     const PseudoRhs rhs = [&](const solver::State& v, solver::State& r) {
@@ -313,7 +321,7 @@ solver::SteadyUpdate steady_update(const solver::FvMesh& mesh, solver::Gas gas, 
     if (iterations == 1) counters->first = norm;
     if (nk.settings.vectors > 0 && !pseudo->newton_krylov() &&
         (norm <= nk.drop * counters->first || iterations >= nk.after)) {
-      if (nk.freeze) residual.freeze_limiter();
+      if (nk.freeze) residual.freeze();
       pseudo->set_newton_krylov(nk.settings);
     }
   };

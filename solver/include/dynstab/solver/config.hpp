@@ -76,7 +76,7 @@ struct SolverConfig {
                                       // the last load_window steps (0: off)
   std::int64_t load_window = 500;     // steps, ≥ 1 (implicit iterations: default 20)
   double freeze_limiter_drop = 0.0;   // > 0: freeze the limiter once the density residual has
-                                      // fallen by this (Residual::freeze_limiter), to converge
+                                      // fallen by this (LimiterFreeze), to converge
                                       // past its switching; 0: live limiter throughout
   int newton_krylov = 0;              // implicit only: > 0 switches the iterations to Newton–
                                       // Krylov with this many Krylov vectors (GMRES, LU-SGS

@@ -57,6 +57,16 @@ class BadStateError : public CheckError {
   double density, pressure;
 };
 
+/// The limiter values ψ(r) of every interior face, side and variable (Eq. 2.11; 10 per face:
+/// owner side ρ, u, v, w, T, then neighbour side) for one evaluation to record (with the live
+/// limiter) or to use in place of the limiter (no gradients then): a frozen limiter
+/// (limiter_freeze.hpp). Neither: the live limiter.
+struct LimiterValues {
+  double* record = nullptr;
+  const double* use = nullptr;
+  static constexpr int per_face = 10;
+};
+
 /// Seconds spent in each step of the recipe, summed over calls.
 struct ResidualTimings {
   double primitives = 0, boundary_states = 0, gradients = 0, faces = 0, boundary_faces = 0, gather = 0;
@@ -75,8 +85,10 @@ class Residual {
            std::vector<BoundaryCondition> patch_bc = {});
 
   /// dudt = dU/dt of every cell (resized to the mesh) at state u on the mesh placed by
-  /// `frame`. Also records the wave speeds for time_step()/local_time_steps().
-  void evaluate(const State& u, const RigidFrame& frame, State& dudt);
+  /// `frame`. Also records the wave speeds for time_step()/local_time_steps(). `limiter`:
+  /// record the limiter values ψ, or use recorded ones in place of the limiter
+  /// (limiter_freeze.hpp).
+  void evaluate(const State& u, const RigidFrame& frame, State& dudt, LimiterValues limiter = {});
 
   /// Largest global Δt at Courant number `cfl`, from the last evaluate():
   ///   Δt = cfl · min_c 2V_c / Σ_f λ_f|S_f|   (rhoCentralFoam's Courant number).
@@ -89,21 +101,6 @@ class Residual {
   std::span<const double> wave_sum() const { return wave_sum_; }
   /// Boundary face states of the last evaluate(): ρ, U (body axes), p [n_boundary_faces].
   Primitive boundary_state(index_t boundary_face) const;
-
-  /// Limiter freezing, for steady solves only: the minmod limiter's switching between its
-  /// branches leaves the residual a non-smooth function of u, and the steady iterations
-  /// end in a limit cycle (density residual stalls near 2e-7 relative on the Basic Finner,
-  /// docs/performance.md). freeze_limiter() records, at the next evaluate(), the limiter
-  /// value ψ(r) of every interior face, side and variable (Eq. 2.11) and uses those values
-  /// in every later evaluate(), which makes the residual smooth (the face values linear in
-  /// the cell values) and equal, at the state it was frozen at, to the live one (to
-  /// round-off; 80 bytes per interior face while frozen).
-  /// release_limiter() returns to the live limiter. Motion runs must not be frozen.
-  void freeze_limiter();
-  void release_limiter();
-  bool limiter_frozen() const { return limiter_state_ != LimiterState::live; }
-  /// Frozen, and the next evaluate() records ψ (at the state it is given).
-  bool limiter_recording() const { return limiter_state_ == LimiterState::recording; }
 
   const FvMesh& mesh() const { return mesh_; }
   const FreeStream& free_stream() const { return free_stream_; }
@@ -124,7 +121,7 @@ class Residual {
   void boundary_states(const Primitive& inf_body, const Eigen::Vector3d& vo, const Eigen::Vector3d& omega, bool moving);
   void gradients();
   template <class Limiter_, class Flux_, bool Moving>
-  void interior_faces(const Eigen::Vector3d& vo, const Eigen::Vector3d& omega);
+  void interior_faces(const Eigen::Vector3d& vo, const Eigen::Vector3d& omega, LimiterValues limiter);
   void boundary_faces(const Eigen::Vector3d& vo, const Eigen::Vector3d& omega, bool moving);
   void gather(const Eigen::Matrix3d& r, State& dudt);
 
@@ -142,9 +139,6 @@ class Residual {
   std::vector<double> flux_;      // [n_faces × n_flux]
   std::vector<float> wave_;       // [n_faces] λ|S| (for Δt only: single precision)
   std::vector<double> wave_sum_;  // [n_cells]
-  enum class LimiterState { live, recording, frozen };
-  LimiterState limiter_state_ = LimiterState::live;
-  std::vector<double> frozen_psi_;  // [n_interior_faces × 10] ψ owner side (5), neighbour side (5)
   ResidualTimings timings_;
 };
 

@@ -31,6 +31,7 @@
 #include "dynstab/solver/config.hpp"
 #include "dynstab/solver/fv_mesh.hpp"
 #include "dynstab/solver/loads.hpp"
+#include "dynstab/solver/limiter_freeze.hpp"
 #include "dynstab/solver/residual.hpp"
 #include "dynstab/solver/rigid_frame.hpp"
 #include "dynstab/solver/state_file.hpp"
@@ -43,9 +44,9 @@ inline constexpr const char* steady_checkpoint_file = "steady_checkpoint.bin";
 /// iteration, dynstab/implicit/steady.hpp), with what a checkpoint needs of its own state.
 struct SteadyUpdate {
   using Fields = std::vector<std::pair<std::string, std::string>>;
-  /// Advances u given dudt = R(u) just evaluated on the mesh placed by `frame`. Throws
-  /// BadStateError like the explicit step.
-  std::function<void(Residual& residual, const RigidFrame& frame, State& u, const State& dudt)> advance;
+  /// Advances u given dudt = R(u) just evaluated on the mesh placed by `frame`, evaluating
+  /// through `residual` (which it may freeze). Throws BadStateError like the explicit step.
+  std::function<void(LimiterFreeze& residual, const RigidFrame& frame, State& u, const State& dudt)> advance;
   /// Its state as checkpoint fields (keys "update.…"), and back from a checkpoint's fields
   /// (throws InputError when one is missing). Empty: the update has no state of its own.
   std::function<Fields()> save;

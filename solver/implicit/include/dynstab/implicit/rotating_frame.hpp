@@ -25,16 +25,17 @@ class RotatingFrameResidual {
  public:
   /// ω_body (rad per D/c∞) must be parallel to the free stream in the body frame at R = I,
   /// i.e. along x (throws InputError otherwise); cg_body the centre of rotation.
-  RotatingFrameResidual(solver::Residual& residual, const Eigen::Vector3d& omega_body, const Eigen::Vector3d& cg_body);
+  /// Evaluates through `residual` (whose limiter a steady solve may freeze).
+  RotatingFrameResidual(solver::LimiterFreeze& residual, const Eigen::Vector3d& omega_body, const Eigen::Vector3d& cg_body);
 
   /// The mesh placement of the body-frame problem: R = I, ω_body, the CG fixed.
   const solver::RigidFrame& frame() const { return frame_; }
   /// r = f(U_b) − ω × (ρU)_b, u_body with body-axis momentum [n_cells].
   void evaluate(const solver::State& u_body, solver::State& r);
-  solver::Residual& residual() { return residual_; }
+  solver::Residual& residual() { return residual_.residual(); }
 
  private:
-  solver::Residual& residual_;
+  solver::LimiterFreeze& residual_;
   solver::RigidFrame frame_;
 };
 

@@ -25,6 +25,7 @@
 
 #include "dynstab/implicit/krylov.hpp"
 #include "dynstab/implicit/lusgs.hpp"
+#include "dynstab/solver/limiter_freeze.hpp"
 #include "dynstab/solver/loads.hpp"
 #include "dynstab/solver/residual.hpp"
 #include "dynstab/solver/steady.hpp"
@@ -42,7 +43,7 @@ struct PseudoTimeSettings {
 /// Newton–Krylov variant of step 3: ΔU from right-preconditioned GMRES (krylov.hpp) on
 ///   (1/Δτ − ∂r/∂u) ΔU = r(u),   (∂r/∂u) z ≈ [r(u + εz) − r(u)]/ε,   P⁻¹ = the LU-SGS solve,
 /// ε = 1e-7 (1 + rms u)/rms z. The finite differences need a differentiable r: the
-/// solver's residual with its limiter frozen (solver::Residual::freeze_limiter).
+/// solver's residual with its limiter frozen (solver::LimiterFreeze).
 struct NewtonKrylovSettings {
   int vectors = 0;        // Krylov vectors (products with the Jacobian) per iteration; 0: off
   double forcing = 0.1;   // GMRES stops at this relative linear residual
@@ -122,8 +123,8 @@ struct SteadySettings {
   // a derivative may watch only its own (Cl for Clp: on level 2 at α 0 the base wake
   // keeps CA moving by 1e-3 while Cl is steady to 1.5e-7, docs/performance.md).
   std::array<bool, 6> loads_watched{true, true, true, true, true, true};
-  double freeze_limiter_drop = 0.0;  // > 0: freeze the limiter (solver::Residual::
-                                     // freeze_limiter) once the density residual has
+  double freeze_limiter_drop = 0.0;  // > 0: freeze the limiter (solver::LimiterFreeze)
+                                     // once the density residual has
                                      // dropped by this much, to converge past the limit
                                      // cycle of its switching; released on return
   // Newton–Krylov (newton_krylov.vectors > 0): the iterations switch to it once the density
@@ -184,20 +185,26 @@ struct PseudoTimeResume {
 };
 
 /// Converges u (in place) to a steady state of residual on the mesh fixed at `frame`
-/// (the steady start of a motion at its initial attitude). Loads about ref.
+/// (the steady start of a motion at its initial attitude). Loads about ref. The limiter is
+/// live again on return.
 SteadyResult solve_steady(solver::Residual& residual, solver::State& u, const solver::RigidFrame& frame,
+                          const solver::LoadReference& ref, const SteadySettings& settings,
+                          const std::function<void(const SteadyIteration&)>& on_iteration = {});
+/// The same through a limiter the caller may also freeze (e.g. from on_iteration).
+SteadyResult solve_steady(solver::LimiterFreeze& residual, solver::State& u, const solver::RigidFrame& frame,
                           const solver::LoadReference& ref, const SteadySettings& settings,
                           const std::function<void(const SteadyIteration&)>& on_iteration = {});
 
 /// The same for any right-hand side with the residual's Jacobian structure (e.g. the
 /// rotating-frame residual); `frame` places the mesh for the Jacobian's grid fluxes.
-/// `limiter` (optional) is the residual whose limiter settings.freeze_limiter_drop or the
-/// Newton–Krylov switch freezes (an InputError if either is set without one).
+/// `limiter` (optional) is the limiter of the residual rhs evaluates, which
+/// settings.freeze_limiter_drop or the Newton–Krylov switch freezes (an InputError if either
+/// is set without one).
 SteadyResult solve_steady(const solver::FvMesh& mesh, const solver::FreeStream& free_stream, const PseudoRhs& rhs,
                           solver::State& u, const solver::RigidFrame& frame, const solver::LoadReference& ref,
                           const SteadySettings& settings,
                           const std::function<void(const SteadyIteration&)>& on_iteration = {},
-                          solver::Residual* limiter = nullptr, const PseudoTimeResume& resume = {});
+                          solver::LimiterFreeze* limiter = nullptr, const PseudoTimeResume& resume = {});
 
 /// When the solver stage's iterations switch to Newton–Krylov (SteadySettings' rule): once
 /// the density residual of the loop has dropped by `drop` from its first value or after
