@@ -159,6 +159,33 @@ void checkpoint_or_stop(const Motion& motion, const RunSettings& s, Checkpointer
                                               : " (no checkpoint: it starts afresh)"));
 }
 
+RunStats march(const Motion& motion, solver::Residual& residual, const solver::LoadReference& ref,
+               const RunSettings& s, const RunOutputs& outputs, const std::function<void(const StepRecord&)>& on_step,
+               RunStats stats, std::size_t levels, std::chrono::steady_clock::time_point t_start,
+               const MakeStepper& make_stepper) {
+  auto wall_since = [&t_start] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count(); };
+  const double dt = stats.dt;
+  const long n_steps = s.max_steps > 0 ? std::min(s.max_steps, stats.steps_planned) : stats.steps_planned;
+  Checkpointer checkpoints(motion, s, outputs, dt, stats.steps_planned, residual.mesh().n_cells);
+  std::optional<Checkpoint> start = checkpoints.load(levels, stats.resume_note);
+  const auto recorder = start_recorder(motion, residual, ref, outputs, s, n_steps, stats, on_step, checkpoints, start);
+  const double wall_before = stats.wall_s;  // of the run before its checkpoint
+  const std::unique_ptr<MarchingStepper> stepper = make_stepper(start, *recorder, stats);
+  solver::ObserverFunction outputs_after([&](const solver::StepRecord& r, bool) {
+    const double t = static_cast<double>(r.step) * dt;
+    recorder->record(r.step, t, motion.at(t), stepper->state(), stepper->step_loads(), stepper->inner_iterations());
+    const std::vector<const solver::State*> time_levels = stepper->levels();
+    checkpoint_or_stop(motion, s, checkpoints, *recorder, stats, n_steps, wall_before + wall_since(),
+                       stepper->dt_previous(), time_levels);
+  });
+  solver::StepObserver* const observers[] = {&outputs_after};
+  solver::run_steps(*stepper, stats.steps, n_steps, observers);
+  recorder->commit();
+  checkpoints.remove();
+  stats.wall_s = wall_before + wall_since();
+  return stats;
+}
+
 IterationCheckpointer::IterationCheckpointer(const Motion& motion, const RunSettings& s, const RunOutputs& outputs,
                                              solver::index_t n_cells)
     : motion_(motion),

@@ -88,37 +88,25 @@ class MarchingStepper : public solver::Stepper {
   /// The time levels a checkpoint keeps (Uⁿ, and Uⁿ⁻¹ for BDF2) and the Δt that made Uⁿ.
   virtual std::vector<const solver::State*> levels() const = 0;
   virtual double dt_previous() const { return 0.0; }
+  /// Uⁿ, the state after the last step.
+  const solver::State& state() const { return *levels().front(); }
 };
 
-/// The observer of a time-marching run: after each step its history row and frame, then a
-/// checkpoint when due, or the stop on request (checkpoint_or_stop).
-class MarchingOutputs final : public solver::StepObserver {
- public:
-  MarchingOutputs(const Motion& motion, const RunSettings& settings, const solver::State& u, double dt,
-                  long last_step, const MarchingStepper& stepper, Recorder& recorder, Checkpointer& checkpoints,
-                  RunStats& stats, std::function<double()> wall_s)
-      : motion_(motion), settings_(settings), u_(u), dt_(dt), last_step_(last_step), stepper_(stepper),
-        recorder_(recorder), checkpoints_(checkpoints), stats_(stats), wall_s_(std::move(wall_s)) {}
-  void after_step(const solver::StepRecord& r, bool) override {
-    const double t = static_cast<double>(r.step) * dt_;
-    recorder_.record(r.step, t, motion_.at(t), u_, stepper_.step_loads(), stepper_.inner_iterations());
-    const std::vector<const solver::State*> levels = stepper_.levels();
-    checkpoint_or_stop(motion_, settings_, checkpoints_, recorder_, stats_, last_step_, wall_s_(),
-                       stepper_.dt_previous(), levels);
-  }
+/// Makes the stepper of a time-marching run where it starts: from the checkpoint `start`
+/// (its time levels moved into place), or, when there is none, from the steady state after
+/// recording step 0. The stepper counts its steps and times in `stats`, the run's.
+using MakeStepper = std::function<std::unique_ptr<MarchingStepper>(std::optional<Checkpoint>& start, Recorder& recorder,
+                                                                   RunStats& stats)>;
 
- private:
-  const Motion& motion_;
-  const RunSettings& settings_;
-  const solver::State& u_;
-  double dt_;
-  long last_step_;
-  const MarchingStepper& stepper_;
-  Recorder& recorder_;
-  Checkpointer& checkpoints_;
-  RunStats& stats_;
-  std::function<double()> wall_s_;
-};
+/// A time-marching run of stats.steps_planned steps of stats.dt (at most settings.max_steps)
+/// in the run loop: resumed from its checkpoint of `levels` time levels or started afresh,
+/// after each step its history row and frame, then a checkpoint when due or the stop on
+/// request (checkpoint_or_stop); the outputs committed at the end. t_start: when the run
+/// began (its wall time, over every resume).
+RunStats march(const Motion& motion, solver::Residual& residual, const solver::LoadReference& ref,
+               const RunSettings& settings, const RunOutputs& outputs,
+               const std::function<void(const StepRecord&)>& on_step, RunStats stats, std::size_t levels,
+               std::chrono::steady_clock::time_point t_start, const MakeStepper& make_stepper);
 
 /// A checkpoint of the iterative runs (time_spectral, rotating_frame): the solve's pseudo-
 /// time progress and its states (the instances, or the rotating-frame state in body axes).

@@ -72,9 +72,11 @@ std::function<void(const implicit::SteadyIteration&)> forward(const std::functio
 /// mesh placed at the new time).
 class DualTimeStepper final : public detail::MarchingStepper {
  public:
-  DualTimeStepper(const Motion& motion, solver::Residual& residual, implicit::DualTimeIntegrator& dual, solver::State& u,
-                  const Eigen::Vector3d& cg, double dt, RunStats& stats)
-      : motion_(motion), residual_(residual), dual_(dual), u_(u), cg_(cg), dt_(dt), stats_(stats) {}
+  DualTimeStepper(const Motion& motion, solver::Residual& residual, const implicit::DualTimeSettings& settings,
+                  solver::State& u, const solver::LoadReference& ref, double dt, RunStats& stats)
+      : motion_(motion), residual_(residual), dual_(residual, ref, settings), u_(u), cg_(ref.cg_body), dt_(dt),
+        stats_(stats) {}
+  implicit::DualTimeIntegrator& dual() { return dual_; }
   solver::StepRecord advance(long step) override {
     const auto t0 = Clock::now();
     const double t1 = static_cast<double>(step) * dt_;
@@ -94,7 +96,7 @@ class DualTimeStepper final : public detail::MarchingStepper {
  private:
   const Motion& motion_;
   solver::Residual& residual_;
-  implicit::DualTimeIntegrator& dual_;
+  implicit::DualTimeIntegrator dual_;
   solver::State& u_;
   Eigen::Vector3d cg_;
   double dt_;
@@ -127,33 +129,21 @@ RunStats run_dual_time(const Motion& motion, solver::Residual& residual, solver:
   const auto t_start = Clock::now();
   RunStats stats;
   stats.dt = dual_time_step(motion, s, &stats.steps_planned);
-  const double dt = stats.dt;
-  const long n_steps = s.max_steps > 0 ? std::min(s.max_steps, stats.steps_planned) : stats.steps_planned;
-  Checkpointer checkpoints(motion, s, outputs, dt, stats.steps_planned, residual.mesh().n_cells);
-  std::optional<Checkpoint> start = checkpoints.load(2, stats.resume_note);
-  const auto recorder = start_recorder(motion, residual, ref, outputs, s, n_steps, stats, on_step, checkpoints, start);
-  const double wall_before = stats.wall_s;  // of the run before its checkpoint
-
   implicit::DualTimeSettings ds;
   ds.max_inner = s.max_inner;
   ds.pseudo.lusgs = s.lusgs;
-  implicit::DualTimeIntegrator dual(residual, ref, ds);
-  if (start) {
-    dual.resume(start->levels[0], start->levels[1], start->dt_previous);
-    u = std::move(start->levels[0]);
-  } else {
-    dual.start_from_steady(u);  // the steady state fills both time levels: BDF2 from step one
-    recorder->record(0, 0.0, motion.at(0.0), u);
-  }
-  DualTimeStepper stepper(motion, residual, dual, u, ref.cg_body, dt, stats);
-  MarchingOutputs outputs_after(motion, s, u, dt, n_steps, stepper, *recorder, checkpoints, stats,
-                                [&] { return wall_before + seconds_since(t_start); });
-  solver::StepObserver* const observers[] = {&outputs_after};
-  solver::run_steps(stepper, stats.steps, n_steps, observers);
-  recorder->commit();
-  checkpoints.remove();
-  stats.wall_s = wall_before + seconds_since(t_start);
-  return stats;
+  return march(motion, residual, ref, s, outputs, on_step, stats, 2, t_start,
+               [&](std::optional<Checkpoint>& start, Recorder& recorder, RunStats& run) {
+                 auto stepper = std::make_unique<DualTimeStepper>(motion, residual, ds, u, ref, run.dt, run);
+                 if (start) {
+                   stepper->dual().resume(start->levels[0], start->levels[1], start->dt_previous);
+                   u = std::move(start->levels[0]);
+                 } else {
+                   stepper->dual().start_from_steady(u);  // the steady state fills both time levels: BDF2 from step one
+                   recorder.record(0, 0.0, motion.at(0.0), u);
+                 }
+                 return stepper;
+               });
 }
 
 RunStats run_time_spectral(const Motion& motion, solver::Residual& residual, solver::State& u,

@@ -112,27 +112,15 @@ RunStats run_explicit(const Motion& motion, solver::Residual& residual, solver::
                       const solver::LoadReference& ref, const RunSettings& s, const RunOutputs& outputs,
                       const std::function<void(const StepRecord&)>& on_step) {
   const auto t_start = Clock::now();
-  const solver::FvMesh& mesh = residual.mesh();
   RunStats stats;
   stats.dt = motion_time_step(motion, residual, u, ref.cg_body, s, &stats.steps_planned);
-  const double dt = stats.dt;
-  const long n_steps = s.max_steps > 0 ? std::min(s.max_steps, stats.steps_planned) : stats.steps_planned;
-  Checkpointer checkpoints(motion, s, outputs, dt, stats.steps_planned, mesh.n_cells);
-  std::optional<Checkpoint> start = checkpoints.load(1, stats.resume_note);
-  const auto recorder = start_recorder(motion, residual, ref, outputs, s, n_steps, stats, on_step, checkpoints, start);
-  const double wall_before = stats.wall_s;  // of the run before its checkpoint
-  if (start) u = std::move(start->levels[0]);
-  else recorder->record(0, 0.0, motion.at(0.0), u);
-
-  ExplicitMotionStepper stepper(motion, residual, u, ref.cg_body, dt, s.time_scheme, stats);
-  MarchingOutputs outputs_after(motion, s, u, dt, n_steps, stepper, *recorder, checkpoints, stats,
-                                [&] { return wall_before + seconds_since(t_start); });
-  solver::StepObserver* const observers[] = {&outputs_after};
-  solver::run_steps(stepper, stats.steps, n_steps, observers);
-  recorder->commit();
-  checkpoints.remove();
-  stats.wall_s = wall_before + seconds_since(t_start);
-  return stats;
+  return march(motion, residual, ref, s, outputs, on_step, stats, 1, t_start,
+               [&](std::optional<Checkpoint>& start, Recorder& recorder, RunStats& run) {
+                 if (start) u = std::move(start->levels[0]);
+                 else recorder.record(0, 0.0, motion.at(0.0), u);
+                 return std::make_unique<ExplicitMotionStepper>(motion, residual, u, ref.cg_body, run.dt, s.time_scheme,
+                                                                run);
+               });
 }
 
 }  // namespace
