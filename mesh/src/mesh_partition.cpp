@@ -7,6 +7,7 @@
 #include <string>
 
 #include "dynstab/errors.hpp"
+#include "dynstab/mesh_metrics.hpp"
 
 static_assert(sizeof(idx_t) == sizeof(dynstab::mesh::index_t),
               "METIS idx_t (IDXTYPEWIDTH) must match dynstab::mesh::index_t");
@@ -110,6 +111,103 @@ std::vector<PartExchange> part_exchanges(const CellGraph& graph, std::span<const
   }
   for (const auto& [p, c] : halo) ++out[static_cast<std::size_t>(p)].halo_cells;
   for (const auto& [p, q] : links) ++out[static_cast<std::size_t>(p)].neighbour_parts;
+  return out;
+}
+
+MeshPart extract_part(const UnstructuredMesh& mesh, const MeshFaces& faces, const CellGraph& graph,
+                      std::span<const index_t> part, index_t part_id, int halo_layers) {
+  const index_t n = mesh.n_cells();
+  if (static_cast<index_t>(part.size()) != n || graph.n_cells() != n)
+    throw InputError("mesh part: " + std::to_string(part.size()) + " part numbers and a graph of " +
+                     std::to_string(graph.n_cells()) + " cells for a mesh of " + std::to_string(n));
+  if (halo_layers < 0) throw InputError("mesh part: halo_layers must be >= 0, got " + std::to_string(halo_layers));
+  constexpr index_t none = -1;
+  std::vector<index_t> local(static_cast<std::size_t>(n), none);  // whole-mesh cell -> part cell
+  MeshPart out;
+  for (index_t c = 0; c < n; ++c)
+    if (part[static_cast<std::size_t>(c)] == part_id) {
+      local[static_cast<std::size_t>(c)] = static_cast<index_t>(out.global_cell.size());
+      out.global_cell.push_back(c);
+    }
+  if (out.global_cell.empty()) throw InputError("mesh part: no cell is in part " + std::to_string(part_id));
+  out.own_cells = static_cast<index_t>(out.global_cell.size());
+  out.layer_end.push_back(out.own_cells);
+  // The halo, layer by layer: the neighbours of the last layer not held yet, ascending.
+  std::size_t layer_begin = 0;
+  for (int k = 1; k <= halo_layers; ++k) {
+    std::vector<index_t> next;
+    for (std::size_t i = layer_begin; i < out.global_cell.size(); ++i) {
+      const index_t c = out.global_cell[i];
+      for (index_t e = graph.offsets[static_cast<std::size_t>(c)]; e < graph.offsets[static_cast<std::size_t>(c) + 1]; ++e) {
+        const index_t d = graph.neighbours[static_cast<std::size_t>(e)];
+        if (local[static_cast<std::size_t>(d)] == none) next.push_back(d);
+      }
+    }
+    std::sort(next.begin(), next.end());
+    next.erase(std::unique(next.begin(), next.end()), next.end());
+    layer_begin = out.global_cell.size();
+    for (index_t d : next) {
+      local[static_cast<std::size_t>(d)] = static_cast<index_t>(out.global_cell.size());
+      out.global_cell.push_back(d);
+    }
+    out.layer_end.push_back(static_cast<index_t>(out.global_cell.size()));
+  }
+
+  // Nodes: those the held cells use, in the whole mesh's order.
+  std::vector<index_t> node_local(static_cast<std::size_t>(mesh.n_nodes()), none);
+  for (index_t c : out.global_cell)
+    for (index_t i = mesh.cell_offsets[static_cast<std::size_t>(c)]; i < mesh.cell_offsets[static_cast<std::size_t>(c) + 1]; ++i)
+      node_local[static_cast<std::size_t>(mesh.cell_nodes[static_cast<std::size_t>(i)])] = 0;
+  UnstructuredMesh& m = out.mesh;
+  for (index_t v = 0; v < mesh.n_nodes(); ++v) {
+    if (node_local[static_cast<std::size_t>(v)] == none) continue;
+    node_local[static_cast<std::size_t>(v)] = m.n_nodes();
+    m.x.push_back(mesh.x[static_cast<std::size_t>(v)]);
+    m.y.push_back(mesh.y[static_cast<std::size_t>(v)]);
+    m.z.push_back(mesh.z[static_cast<std::size_t>(v)]);
+  }
+  for (index_t c : out.global_cell) {
+    for (index_t i = mesh.cell_offsets[static_cast<std::size_t>(c)]; i < mesh.cell_offsets[static_cast<std::size_t>(c) + 1]; ++i)
+      m.cell_nodes.push_back(node_local[static_cast<std::size_t>(mesh.cell_nodes[static_cast<std::size_t>(i)])]);
+    m.cell_offsets.push_back(static_cast<index_t>(m.cell_nodes.size()));
+  }
+  auto add_face = [&](Patch& patch, index_t f, bool reversed) {
+    const auto begin = faces.face_nodes.begin() + faces.face_offsets[static_cast<std::size_t>(f)];
+    const auto end = faces.face_nodes.begin() + faces.face_offsets[static_cast<std::size_t>(f) + 1];
+    std::vector<index_t> nodes(begin, end);
+    if (reversed) std::reverse(nodes.begin(), nodes.end());
+    for (index_t v : nodes) patch.face_nodes.push_back(node_local[static_cast<std::size_t>(v)]);
+    patch.face_offsets.push_back(static_cast<index_t>(patch.face_nodes.size()));
+  };
+
+  // The whole mesh's patches, restricted to the held cells' faces (the part's own first).
+  const index_t n_internal = faces.n_internal();
+  for (std::size_t p = 0; p < mesh.patches.size(); ++p) {
+    Patch patch;
+    patch.family = mesh.patches[p].family;
+    patch.kind = mesh.patches[p].kind;
+    const index_t first = n_internal + faces.patch_start[p], last = n_internal + faces.patch_start[p + 1];
+    index_t own = 0;
+    for (int pass = 0; pass < 2; ++pass)
+      for (index_t f = first; f < last; ++f) {
+        const index_t c = local[static_cast<std::size_t>(faces.owner[static_cast<std::size_t>(f)])];
+        if (c == none || (pass == 0) != (c < out.own_cells)) continue;
+        add_face(patch, f, false);
+        if (pass == 0) ++own;
+      }
+    out.own_patch_faces.push_back(own);
+    m.patches.push_back(std::move(patch));
+  }
+  // Where the halo ends: internal faces with one side held, the normal out of the held cell.
+  Patch cut;
+  cut.family = std::string(family_partition);
+  cut.kind = PatchKind::farfield;
+  for (index_t f = 0; f < n_internal; ++f) {
+    const bool owner_held = local[static_cast<std::size_t>(faces.owner[static_cast<std::size_t>(f)])] != none;
+    const bool neighbour_held = local[static_cast<std::size_t>(faces.neighbour[static_cast<std::size_t>(f)])] != none;
+    if (owner_held != neighbour_held) add_face(cut, f, neighbour_held);
+  }
+  if (cut.n_faces() > 0) m.patches.push_back(std::move(cut));
   return out;
 }
 

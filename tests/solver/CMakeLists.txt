@@ -1,6 +1,6 @@
 # Solver tests: unit tests of the kernels, verification against exact solutions.
 dynstab_add_test(test_solver_unit LABELS unit
-  SOURCES one_thread.cpp test_flux.cpp test_fv_mesh.cpp test_run_loop.cpp
+  SOURCES one_thread.cpp test_flux.cpp test_fv_mesh.cpp test_run_loop.cpp test_part_residual.cpp
   LIBS dynstab::solver)
 dynstab_add_test(test_solver_verification LABELS verification
   SOURCES one_thread.cpp test_freestream.cpp test_sod.cpp test_oblique_shock.cpp test_order.cpp test_conservation.cpp

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <span>
+#include <string_view>
 #include <vector>
 
 #include "dynstab/mesh.hpp"
@@ -47,5 +48,36 @@ struct PartExchange {
 /// Per part, from the graph and the parts of partition_cells (or any other assignment).
 /// Throws InputError when `part` has the wrong length or a value outside 0..n_parts − 1.
 std::vector<PartExchange> part_exchanges(const CellGraph& graph, std::span<const index_t> part, int n_parts);
+
+struct MeshFaces;
+
+/// The family of the patch where a part's halo ends (mesh faces to cells it does not hold).
+inline constexpr std::string_view family_partition = "partition";
+
+/// One part of a decomposed mesh as a mesh of its own, for a solver process: its own cells
+/// first (ascending in the whole mesh), then `halo_layers` layers of the cells around them
+/// (layer 1: the cells of other parts that share a face with its cells; layer 2: those that
+/// share a face with layer 1 and are not held yet; ...), the nodes they use, every patch face
+/// of those cells (its own cells' faces first in each patch), and one more patch,
+/// family_partition (kind farfield), of the faces where the halo ends, normals out of it.
+///
+/// Two layers make the second-order residual of the part's own cells that of the whole
+/// mesh: their faces need the limited gradients of the cells across them (layer 1), and
+/// those need the layer-1 cells' own neighbours (layer 2); what the cut at the halo's end
+/// changes reaches the layer-1 and layer-2 residuals only, which the part does not use.
+struct MeshPart {
+  UnstructuredMesh mesh;
+  index_t own_cells = 0;                // cells 0 .. own_cells − 1 are the part's
+  std::vector<index_t> global_cell;     // [mesh.n_cells()] each cell's index in the whole mesh
+  std::vector<index_t> layer_end;       // [halo_layers + 1] cells before the end of layer k
+                                        // (layer_end[0] = own_cells)
+  std::vector<index_t> own_patch_faces; // [patches of the whole mesh] faces of the part's own
+                                        // cells in each patch (they come first): its loads
+};
+/// Part `part_id` of `part` (partition_cells) with `halo_layers` ≥ 0 layers. `faces` and
+/// `graph` are the whole mesh's (build_faces, cell_graph of its internal faces). Throws
+/// InputError when `part` does not match the mesh or no cell is in part_id.
+MeshPart extract_part(const UnstructuredMesh& mesh, const MeshFaces& faces, const CellGraph& graph,
+                      std::span<const index_t> part, index_t part_id, int halo_layers);
 
 }  // namespace dynstab::mesh
