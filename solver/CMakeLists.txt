@@ -22,3 +22,5 @@ target_compile_options(dynstab_solver PRIVATE -fno-math-errno)
 add_subdirectory(implicit)
 # Rigid-body motions and the motion runs, by any of the methods.
 add_subdirectory(motion)
+# One solve over several MPI processes (Open MPI).
+add_subdirectory(distributed)

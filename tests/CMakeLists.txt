@@ -16,7 +16,7 @@ function(dynstab_add_test name)
                        DISCOVERY_TIMEOUT 60)
 endfunction()
 
-foreach(dir architecture common kinematics geometry mesh_io io mesher solver motion implicit postproc app install)
+foreach(dir architecture common kinematics geometry mesh_io io mesher solver motion implicit distributed postproc app install)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

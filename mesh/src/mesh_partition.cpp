@@ -114,44 +114,52 @@ std::vector<PartExchange> part_exchanges(const CellGraph& graph, std::span<const
   return out;
 }
 
+std::vector<index_t> halo_cells(const CellGraph& graph, std::span<const index_t> part, index_t part_id, int layers,
+                                std::vector<index_t>* layer_end) {
+  const index_t n = graph.n_cells();
+  if (static_cast<index_t>(part.size()) != n)
+    throw InputError("mesh part: " + std::to_string(part.size()) + " part numbers for a graph of " + std::to_string(n) +
+                     " cells");
+  if (layers < 0) throw InputError("mesh part: halo_layers must be >= 0, got " + std::to_string(layers));
+  std::vector<char> held(static_cast<std::size_t>(n), 0);
+  std::vector<index_t> last;  // the cells of the last layer (first: the part's own)
+  for (index_t c = 0; c < n; ++c)
+    if (part[static_cast<std::size_t>(c)] == part_id) held[static_cast<std::size_t>(c)] = 1, last.push_back(c);
+  if (last.empty()) throw InputError("mesh part: no cell is in part " + std::to_string(part_id));
+  std::vector<index_t> out;
+  if (layer_end) layer_end->assign(1, static_cast<index_t>(last.size()));
+  for (int k = 1; k <= layers; ++k) {
+    std::vector<index_t> next;  // the neighbours of the last layer not held yet, ascending
+    for (index_t c : last)
+      for (index_t e = graph.offsets[static_cast<std::size_t>(c)]; e < graph.offsets[static_cast<std::size_t>(c) + 1]; ++e) {
+        const index_t d = graph.neighbours[static_cast<std::size_t>(e)];
+        if (!held[static_cast<std::size_t>(d)]) next.push_back(d);
+      }
+    std::sort(next.begin(), next.end());
+    next.erase(std::unique(next.begin(), next.end()), next.end());
+    for (index_t d : next) held[static_cast<std::size_t>(d)] = 1;
+    out.insert(out.end(), next.begin(), next.end());
+    if (layer_end) layer_end->push_back(layer_end->front() + static_cast<index_t>(out.size()));
+    last = std::move(next);
+  }
+  return out;
+}
+
 MeshPart extract_part(const UnstructuredMesh& mesh, const MeshFaces& faces, const CellGraph& graph,
                       std::span<const index_t> part, index_t part_id, int halo_layers) {
   const index_t n = mesh.n_cells();
-  if (static_cast<index_t>(part.size()) != n || graph.n_cells() != n)
-    throw InputError("mesh part: " + std::to_string(part.size()) + " part numbers and a graph of " +
-                     std::to_string(graph.n_cells()) + " cells for a mesh of " + std::to_string(n));
-  if (halo_layers < 0) throw InputError("mesh part: halo_layers must be >= 0, got " + std::to_string(halo_layers));
+  if (graph.n_cells() != n)
+    throw InputError("mesh part: a graph of " + std::to_string(graph.n_cells()) + " cells for a mesh of " +
+                     std::to_string(n));
   constexpr index_t none = -1;
-  std::vector<index_t> local(static_cast<std::size_t>(n), none);  // whole-mesh cell -> part cell
   MeshPart out;
+  const std::vector<index_t> halo = halo_cells(graph, part, part_id, halo_layers, &out.layer_end);
   for (index_t c = 0; c < n; ++c)
-    if (part[static_cast<std::size_t>(c)] == part_id) {
-      local[static_cast<std::size_t>(c)] = static_cast<index_t>(out.global_cell.size());
-      out.global_cell.push_back(c);
-    }
-  if (out.global_cell.empty()) throw InputError("mesh part: no cell is in part " + std::to_string(part_id));
+    if (part[static_cast<std::size_t>(c)] == part_id) out.global_cell.push_back(c);
   out.own_cells = static_cast<index_t>(out.global_cell.size());
-  out.layer_end.push_back(out.own_cells);
-  // The halo, layer by layer: the neighbours of the last layer not held yet, ascending.
-  std::size_t layer_begin = 0;
-  for (int k = 1; k <= halo_layers; ++k) {
-    std::vector<index_t> next;
-    for (std::size_t i = layer_begin; i < out.global_cell.size(); ++i) {
-      const index_t c = out.global_cell[i];
-      for (index_t e = graph.offsets[static_cast<std::size_t>(c)]; e < graph.offsets[static_cast<std::size_t>(c) + 1]; ++e) {
-        const index_t d = graph.neighbours[static_cast<std::size_t>(e)];
-        if (local[static_cast<std::size_t>(d)] == none) next.push_back(d);
-      }
-    }
-    std::sort(next.begin(), next.end());
-    next.erase(std::unique(next.begin(), next.end()), next.end());
-    layer_begin = out.global_cell.size();
-    for (index_t d : next) {
-      local[static_cast<std::size_t>(d)] = static_cast<index_t>(out.global_cell.size());
-      out.global_cell.push_back(d);
-    }
-    out.layer_end.push_back(static_cast<index_t>(out.global_cell.size()));
-  }
+  out.global_cell.insert(out.global_cell.end(), halo.begin(), halo.end());
+  std::vector<index_t> local(static_cast<std::size_t>(n), none);  // whole-mesh cell -> part cell
+  for (std::size_t i = 0; i < out.global_cell.size(); ++i) local[static_cast<std::size_t>(out.global_cell[i])] = static_cast<index_t>(i);
 
   // Nodes: those the held cells use, in the whole mesh's order.
   std::vector<index_t> node_local(static_cast<std::size_t>(mesh.n_nodes()), none);

@@ -74,6 +74,12 @@ struct MeshPart {
   std::vector<index_t> own_patch_faces; // [patches of the whole mesh] faces of the part's own
                                         // cells in each patch (they come first): its loads
 };
+/// The halo of part `part_id` of `part`: `layers` ≥ 0 layers of cells around its cells (as
+/// MeshPart's), each layer ascending; `layer_end` (optional): as MeshPart's. Throws
+/// InputError when `part` does not match the graph or no cell is in part_id.
+std::vector<index_t> halo_cells(const CellGraph& graph, std::span<const index_t> part, index_t part_id, int layers,
+                                std::vector<index_t>* layer_end = nullptr);
+
 /// Part `part_id` of `part` (partition_cells) with `halo_layers` ≥ 0 layers. `faces` and
 /// `graph` are the whole mesh's (build_faces, cell_graph of its internal faces). Throws
 /// InputError when `part` does not match the mesh or no cell is in part_id.

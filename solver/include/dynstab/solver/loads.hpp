@@ -14,6 +14,7 @@
 #include <Eigen/Geometry>
 #include <array>
 #include <numbers>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -51,5 +52,9 @@ Coefficients load_coefficients(const Eigen::Vector3d& force, const Eigen::Vector
 /// Integrates the wall pressure of state u. Deterministic (serial over wall faces).
 Loads integrate_loads(const FvMesh& mesh, const State& u, const FreeStream& free_stream,
                       const LoadReference& ref);
+/// The same over the first faces_of_patch[k] faces of each patch k (all of a patch past the
+/// list's end): the faces of a mesh part's own cells (mesh::MeshPart::own_patch_faces).
+Loads integrate_loads(const FvMesh& mesh, const State& u, const FreeStream& free_stream, const LoadReference& ref,
+                      std::span<const index_t> faces_of_patch);
 
 }  // namespace dynstab::solver

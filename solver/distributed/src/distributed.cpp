@@ -1,0 +1,128 @@
+// One solve over several MPI processes (dynstab/distributed/distributed.hpp).
+#include "dynstab/distributed/distributed.hpp"
+
+#include <algorithm>
+#include <string>
+
+#include "dynstab/errors.hpp"
+#include "dynstab/mesh_metrics.hpp"
+
+namespace dynstab::distributed {
+
+namespace {
+constexpr int halo_layers = 2;  // the second-order residual of the own cells (mesh::MeshPart)
+constexpr int state_tag = 7;
+constexpr std::size_t sz(solver::index_t i) { return static_cast<std::size_t>(i); }
+}  // namespace
+
+Communicator::Communicator(MPI_Comm comm) : comm_(comm) {
+  MPI_Comm_rank(comm_, &rank_);
+  MPI_Comm_size(comm_, &size_);
+}
+
+double Communicator::min(double x) const {
+  double out = x;
+  MPI_Allreduce(&x, &out, 1, MPI_DOUBLE, MPI_MIN, comm_);
+  return out;
+}
+
+DistributedMesh::DistributedMesh(const mesh::UnstructuredMesh& whole, const Communicator& comm) : comm_(comm) {
+  const mesh::MeshFaces faces = mesh::build_faces(whole);
+  const mesh::CellGraph graph = mesh::cell_graph(whole.n_cells(), faces.owner, faces.neighbour);
+  const std::vector<solver::index_t> parts = mesh::partition_cells(graph, comm.size());
+  part_ = mesh::extract_part(whole, faces, graph, parts, comm.rank(), halo_layers);
+  fv_ = solver::build_fv_mesh(part_.mesh);
+  own_.assign(sz(fv_.n_cells), 0);
+  whole_cell_.resize(sz(fv_.n_cells));
+  std::vector<solver::index_t> fv_of_whole(sz(whole.n_cells()), -1);
+  for (solver::index_t i = 0; i < fv_.n_cells; ++i) {
+    const solver::index_t local = fv_.cell_from_mesh[sz(i)];
+    own_[sz(i)] = local < part_.own_cells;
+    whole_cell_[sz(i)] = part_.global_cell[sz(local)];
+    fv_of_whole[sz(whole_cell_[sz(i)])] = i;
+  }
+  // With every other process: what it needs of ours (our cells in its halo) and what we
+  // need of its (our halo cells it owns), both in whole-mesh order so that the two sides
+  // of a message agree on it.
+  for (int r = 0; r < comm.size(); ++r) {
+    if (r == comm.rank()) continue;
+    Link link;
+    link.rank = r;
+    for (solver::index_t g : mesh::halo_cells(graph, parts, r, halo_layers))
+      if (parts[sz(g)] == comm.rank()) link.send.push_back(g);
+    for (std::size_t k = sz(part_.own_cells); k < part_.global_cell.size(); ++k)
+      if (parts[sz(part_.global_cell[k])] == r) link.recv.push_back(part_.global_cell[k]);
+    if (link.send.empty() && link.recv.empty()) continue;
+    std::sort(link.send.begin(), link.send.end());
+    std::sort(link.recv.begin(), link.recv.end());
+    for (auto* list : {&link.send, &link.recv})
+      for (solver::index_t& g : *list) g = fv_of_whole[sz(g)];
+    links_.push_back(std::move(link));
+  }
+}
+
+void DistributedMesh::exchange(solver::State& u) const {
+  if (u.size() != fv_.n_cells)
+    throw InputError("distributed: a state of " + std::to_string(u.size()) + " cells for a part of " +
+                     std::to_string(fv_.n_cells));
+  constexpr std::size_t nv = solver::State::n_vars;
+  const auto vars = u.vars();
+  std::vector<std::vector<double>> out(links_.size()), in(links_.size());
+  std::vector<MPI_Request> requests;
+  requests.reserve(2 * links_.size());
+  for (std::size_t l = 0; l < links_.size(); ++l) {
+    in[l].resize(nv * links_[l].recv.size());
+    requests.emplace_back();
+    MPI_Irecv(in[l].data(), static_cast<int>(in[l].size()), MPI_DOUBLE, links_[l].rank, state_tag, comm_.comm(),
+              &requests.back());
+  }
+  for (std::size_t l = 0; l < links_.size(); ++l) {
+    out[l].reserve(nv * links_[l].send.size());
+    for (solver::index_t c : links_[l].send)
+      for (std::size_t v = 0; v < nv; ++v) out[l].push_back((*vars[v])[sz(c)]);
+    requests.emplace_back();
+    MPI_Isend(out[l].data(), static_cast<int>(out[l].size()), MPI_DOUBLE, links_[l].rank, state_tag, comm_.comm(),
+              &requests.back());
+  }
+  MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE);
+  for (std::size_t l = 0; l < links_.size(); ++l)
+    for (std::size_t k = 0; k < links_[l].recv.size(); ++k)
+      for (std::size_t v = 0; v < nv; ++v) (*vars[v])[sz(links_[l].recv[k])] = in[l][nv * k + v];
+}
+
+void DistributedMesh::zero_halo(solver::State& dudt) const {
+  for (auto* v : dudt.vars())
+    for (solver::index_t i = 0; i < fv_.n_cells; ++i)
+      if (!own_[sz(i)]) (*v)[sz(i)] = 0.0;
+}
+
+solver::Loads DistributedMesh::integrate_loads(const solver::State& u, const solver::FreeStream& fs,
+                                               const solver::LoadReference& ref) const {
+  solver::Loads own = solver::integrate_loads(fv_, u, fs, ref, part_.own_patch_faces);
+  // Every process's patch forces and moments, then their sums in rank order.
+  std::vector<double> mine;
+  for (const solver::PatchLoads& p : own.patches)
+    for (int k = 0; k < 3; ++k) mine.push_back(p.force[k]), mine.push_back(p.moment[k]);
+  std::vector<double> all(mine.size() * static_cast<std::size_t>(comm_.size()));
+  MPI_Allgather(mine.data(), static_cast<int>(mine.size()), MPI_DOUBLE, all.data(), static_cast<int>(mine.size()),
+                MPI_DOUBLE, comm_.comm());
+  solver::Loads out;
+  out.total.family = "total";
+  const double q = fs.dynamic_pressure();
+  for (std::size_t p = 0; p < own.patches.size(); ++p) {
+    solver::PatchLoads pl;
+    pl.family = own.patches[p].family;
+    for (int r = 0; r < comm_.size(); ++r) {
+      const double* x = &all[static_cast<std::size_t>(r) * mine.size() + 6 * p];
+      for (int k = 0; k < 3; ++k) pl.force[k] += x[2 * k], pl.moment[k] += x[2 * k + 1];
+    }
+    pl.coefficients = solver::load_coefficients(pl.force, pl.moment, q, ref);
+    out.total.force += pl.force;
+    out.total.moment += pl.moment;
+    out.patches.push_back(std::move(pl));
+  }
+  out.total.coefficients = solver::load_coefficients(out.total.force, out.total.moment, q, ref);
+  return out;
+}
+
+}  // namespace dynstab::distributed

@@ -1,0 +1,139 @@
+// One solve over several MPI processes (dynstab/distributed/distributed.hpp), run by ctest
+// under `mpirun -n 1, 2, 3`: on the level-0 Basic Finner at M 1.89, α 5°, 50 explicit SSP-RK2
+// steps from the free stream (a developing flow, shocks and limiter active) give every
+// process's own cells the state of the serial run and the loads summed over the processes
+// those of the serial run, both to 1e-12 relative (the order of each cell's face sums and
+// of the load sums differs: round-off, not bit for bit).
+#include <gtest/gtest.h>
+#include <mpi.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+
+#include "dynstab/distributed/distributed.hpp"
+#include "dynstab/mesher.hpp"
+#include "dynstab/solver/residual.hpp"
+#include "dynstab/solver/time_integrator.hpp"
+
+namespace dynstab::distributed {
+namespace {
+
+using solver::State;
+
+constexpr int steps = 50;
+
+struct Case {
+  solver::FreeStream fs{1.89, solver::Gas{1.4}};
+  solver::LoadReference ref;
+  solver::RigidFrame frame;
+  Case() {
+    ref.cg_body = Eigen::Vector3d(5.5, 0, 0);
+    frame = solver::RigidFrame::attitude(5.0 * std::numbers::pi / 180.0, 0.0, ref.cg_body);
+  }
+};
+
+mesh::UnstructuredMesh level0() {
+  mesher::MeshConfig mc;
+  mc.level = 0;
+  return mesher::build_mesh(geometry::GeometryConfig{}, mc).mesh;
+}
+
+TEST(Distributed, ExplicitStepsGiveTheSerialStateAndLoads) {
+  const Communicator comm;
+  const Case c;
+  const mesh::UnstructuredMesh whole = level0();
+
+  // The serial run (on every process: the reference and the time step).
+  const solver::FvMesh fv = solver::build_fv_mesh(whole);
+  solver::Residual residual(fv, c.fs, solver::Scheme{});
+  State u = solver::uniform_state(fv.n_cells, c.fs.inertial(), c.fs.gas), dudt(fv.n_cells);
+  const solver::RhsFunction rhs = [&](const State& s, double, State& d) { residual.evaluate(s, c.frame, d); };
+  residual.evaluate(u, c.frame, dudt);
+  const double dt = residual.time_step(0.5);
+  solver::TimeIntegrator integrator(solver::TimeScheme::ssp_rk2);
+  for (int k = 0; k < steps; ++k) {
+    if (k > 0) residual.evaluate(u, c.frame, dudt);
+    integrator.step(u, k * dt, solver::StepSize{dt, {}}, dudt, rhs);
+  }
+  const solver::Loads serial = solver::integrate_loads(fv, u, c.fs, c.ref);
+
+  // The same steps on this process's part.
+  const DistributedMesh dm(whole, comm);
+  EXPECT_EQ(dm.neighbours() > 0, comm.size() > 1);
+  solver::Residual part_residual(dm.fv(), c.fs, solver::Scheme{});
+  State up = solver::uniform_state(dm.fv().n_cells, c.fs.inertial(), c.fs.gas), dup(dm.fv().n_cells), scratch;
+  const solver::RhsFunction part_rhs = [&](const State& s, double, State& d) {
+    scratch = s;
+    dm.exchange(scratch);
+    part_residual.evaluate(scratch, c.frame, d);
+    dm.zero_halo(d);
+  };
+  // The global step the processes agree on equals the serial one.
+  part_residual.evaluate(up, c.frame, dup);
+  EXPECT_NEAR(comm.min(part_residual.time_step(0.5)), dt, 1e-14 * dt);
+  solver::TimeIntegrator part_integrator(solver::TimeScheme::ssp_rk2);
+  for (int k = 0; k < steps; ++k) {
+    dm.exchange(up);
+    part_rhs(up, k * dt, dup);
+    part_integrator.step(up, k * dt, solver::StepSize{dt, {}}, dup, part_rhs);
+  }
+  dm.exchange(up);
+
+  std::vector<solver::index_t> fv_of_whole(static_cast<std::size_t>(fv.n_cells));
+  for (solver::index_t i = 0; i < fv.n_cells; ++i)
+    fv_of_whole[static_cast<std::size_t>(fv.cell_from_mesh[static_cast<std::size_t>(i)])] = i;
+  double worst = 0.0, scale = 0.0;
+  for (solver::index_t i = 0; i < dm.fv().n_cells; ++i) {  // own and halo cells alike, after the exchange
+    const std::size_t g = static_cast<std::size_t>(fv_of_whole[static_cast<std::size_t>(dm.whole_cell(i))]);
+    for (int v = 0; v < State::n_vars; ++v) {
+      const double a = (*up.vars()[v])[static_cast<std::size_t>(i)], b = (*u.vars()[v])[g];
+      worst = std::max(worst, std::abs(a - b));
+      scale = std::max(scale, std::abs(b));
+    }
+  }
+  EXPECT_LT(worst, 1e-12 * scale) << "rank " << comm.rank() << " of " << comm.size();
+  const double worst_all = -comm.min(-worst);
+  if (comm.rank() == 0)
+    std::printf("%d processes, %zu cells: largest state difference from serial %.2e (of %.3g) after %d steps\n",
+                comm.size(), static_cast<std::size_t>(fv.n_cells), worst_all, scale, steps);
+
+  const solver::Loads parallel = dm.integrate_loads(up, c.fs, c.ref);
+  ASSERT_EQ(parallel.patches.size(), serial.patches.size());
+  // Relative to the largest coefficient: the side loads (CY, Cn) are zero by symmetry, to
+  // the round-off of their sums.
+  double largest = 0.0;
+  for (double x : serial.total.coefficients) largest = std::max(largest, std::abs(x));
+  for (std::size_t q = 0; q < 6; ++q) {
+    const double s = serial.total.coefficients[q], p = parallel.total.coefficients[q];
+    EXPECT_LT(std::abs(p - s), 1e-12 * largest) << "coefficient " << q << ": " << p << " against " << s;
+  }
+  EXPECT_GT(std::abs(serial.total.coefficients[2]), 0.1);  // CN at 5°: a load that is there
+  if (comm.rank() == 0)
+    std::printf("  CA %.15f against %.15f, CN %.15f against %.15f, Cm %.15f against %.15f\n",
+                parallel.total.coefficients[0], serial.total.coefficients[0], parallel.total.coefficients[2],
+                serial.total.coefficients[2], parallel.total.coefficients[4], serial.total.coefficients[4]);
+  // Every process has the same loads (summed in rank order).
+  double cn = parallel.total.coefficients[2], cn_min = cn, cn_max = cn;
+  MPI_Allreduce(&cn, &cn_min, 1, MPI_DOUBLE, MPI_MIN, comm.comm());
+  MPI_Allreduce(&cn, &cn_max, 1, MPI_DOUBLE, MPI_MAX, comm.comm());
+  EXPECT_EQ(cn_min, cn_max);
+}
+
+}  // namespace
+}  // namespace dynstab::distributed
+
+// Every process runs the tests; rank 0 prints; the exit status is the worst of all.
+int main(int argc, char** argv) {
+  MPI_Init(&argc, &argv);
+  ::testing::InitGoogleTest(&argc, argv);
+  int rank = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  if (rank != 0) delete ::testing::UnitTest::GetInstance()->listeners().Release(
+      ::testing::UnitTest::GetInstance()->listeners().default_result_printer());
+  int rc = RUN_ALL_TESTS(), worst = rc;
+  MPI_Allreduce(&rc, &worst, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+  MPI_Finalize();
+  return worst;
+}
