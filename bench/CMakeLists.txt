@@ -30,3 +30,10 @@ endif()
 # dynstab's half of the side-by-side run with rhoCentralFoam (bench/solver_vs_rhocentralfoam.sh).
 add_executable(bench_solver_fixed_dt solver_fixed_dt.cpp)
 target_link_libraries(bench_solver_fixed_dt PRIVATE dynstab::solver dynstab_options)
+
+# One solve over several MPI processes, the residual and halo exchange per process:
+# mpirun -n P bench_distributed [--level L] (bench/distributed_scaling.sh runs 1 and 2).
+if(TARGET dynstab::distributed AND TARGET dynstab::mesher)
+  add_executable(bench_distributed distributed_bench.cpp)
+  target_link_libraries(bench_distributed PRIVATE dynstab::distributed dynstab::mesher dynstab_options)
+endif()
