@@ -12,6 +12,7 @@
 #include "dynstab/errors.hpp"
 #include "dynstab/version.hpp"
 #include "plan.hpp"
+#include "slurm.hpp"
 #include "stages.hpp"
 #include "stop_request.hpp"
 
@@ -27,6 +28,10 @@ struct Args {
   int jobs = 1;
   int threads = 0;
   double max_cpu_hours = 200.0;
+  int task = -1;  // --task: this task of the plan alone
+  // dynstab slurm:
+  int ranks = 1;
+  std::string partition, time_limit, account, script_dir;
 };
 
 void add_case_options(CLI::App* cmd, Args& a) {
@@ -103,6 +108,14 @@ int run_pipeline(dynstab::app::Pipeline p, const dynstab::app::Case& c, const Ar
   // Tasks of every case under runs/ are shared through one index; a case written with
   // --out elsewhere keeps to itself.
   if (a.out.empty()) p.set_task_index(c.out_dir.parent_path() / ".task_index");
+  if (a.task >= 0) {  // this task alone: every other one is only read if it is done
+    if (a.task >= static_cast<int>(p.tasks().size()))
+      throw dynstab::InputError("--task " + std::to_string(a.task) + ": the plan has tasks 0.." +
+                                std::to_string(p.tasks().size() - 1));
+    for (int i = 0; i < static_cast<int>(p.tasks().size()); ++i)
+      if (i != a.task) p.task(i).deferred = true;
+    p.task(a.task).wanted = true;
+  }
   p.set_result_store(a.store.empty() ? c.store : std::filesystem::path(a.store));
   std::set<std::string> force(a.force.begin(), a.force.end());
   if (force.count("")) {  // bare --force: the stage the subcommand names
@@ -151,6 +164,36 @@ int run_pipeline(dynstab::app::Pipeline p, const dynstab::app::Case& c, const Ar
   return r.ok() ? 0 : 1;
 }
 
+/// `dynstab slurm`: the scripts of the plan's tasks that would run; returns the exit code.
+int write_slurm(const dynstab::app::Case& c, const Args& a) {
+  namespace fs = std::filesystem;
+  if (!c.flow) throw dynstab::InputError(a.case_path + ": dynstab slurm needs a [flow] table");
+  dynstab::app::Pipeline p = dynstab::app::plan_case(c, dynstab::app::StageName::derive, a.members);
+  p.set_result_store(a.store.empty() ? c.store : fs::path(a.store));
+  const std::set<std::string> force(a.force.begin(), a.force.end());
+  const auto plan = p.plan(force);
+  dynstab::app::SlurmOptions o;
+  o.threads = a.threads > 0 ? a.threads : 1;
+  o.ranks = a.ranks;
+  o.partition = a.partition;
+  o.time_limit = a.time_limit;
+  o.account = a.account;
+  o.dynstab = fs::canonical("/proc/self/exe");
+  o.run_arguments = {fs::absolute(a.case_path).string(), "--out", fs::absolute(c.out_dir).string()};
+  if (!a.store.empty()) o.run_arguments.insert(o.run_arguments.end(), {"--store", fs::absolute(a.store).string()});
+  const fs::path dir = a.script_dir.empty() ? c.out_dir / "slurm" : fs::path(a.script_dir);
+  const auto waves = dynstab::app::write_slurm_scripts(p, plan, "dynstab-" + c.name, o, dir);
+  if (waves.empty()) {
+    std::printf("nothing to run: every task of %s is up to date; no script written\n", a.case_path.c_str());
+    return 0;
+  }
+  std::size_t n = 0;
+  for (const auto& w : waves) n += w.size();
+  std::printf("%zu tasks in %zu waves: %s/wave0.sbatch .. wave%zu.sbatch; submit them with\n  %s/submit.sh\n", n,
+              waves.size(), dir.c_str(), waves.size() - 1, dir.c_str());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -164,7 +207,17 @@ int main(int argc, char** argv) {
   auto* solve = cli.add_subcommand("solve", "solve the Euler equations (steady start and motions)");
   auto* derive = cli.add_subcommand("derive", "derive the stability derivatives from the load histories");
   auto* run = cli.add_subcommand("run", "run the whole chain, skipping stages that are up to date");
-  for (auto* cmd : {geometry, mesh, solve, derive, run}) add_case_options(cmd, a);
+  auto* slurm = cli.add_subcommand("slurm", "write batch scripts that run the chain on a Slurm cluster: one job "
+                                            "array per wave of independent tasks, each after the last");
+  for (auto* cmd : {geometry, mesh, solve, derive, run, slurm}) add_case_options(cmd, a);
+  run->add_option("--task", a.task, "run this task of the plan alone (its index; what it reads must be done): "
+                                    "the job-array element of `dynstab slurm`")
+      ->check(CLI::NonNegativeNumber);
+  slurm->add_option("--ranks", a.ranks, "MPI processes per task (1 for now)")->check(CLI::PositiveNumber);
+  slurm->add_option("--partition", a.partition, "Slurm partition (default: the cluster's)");
+  slurm->add_option("--time", a.time_limit, "time limit of each array element, HH:MM:SS (default: the partition's)");
+  slurm->add_option("--account", a.account, "Slurm account");
+  slurm->add_option("--script-dir", a.script_dir, "where the scripts go (default: <output folder>/slurm)");
 
   try {
     cli.parse(argc, argv);
@@ -175,6 +228,7 @@ int main(int argc, char** argv) {
   app::install_stop_handlers();
   try {
     const app::Case c = app::load_case(a.case_path, a.out);
+    if (slurm->parsed()) return write_slurm(c, a);
     if (geometry->parsed()) {
       return run_pipeline(app::plan_case(c, app::StageName::geometry, a.members), c, a, "geometry");
     } else if (mesh->parsed()) {

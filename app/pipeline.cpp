@@ -128,6 +128,8 @@ std::vector<TaskDecision> Pipeline::plan(const std::set<std::string>& force) con
   std::vector<bool> needed(n, true);
   for (const auto& t : tasks_)
     for (int d : t.deps) needed[static_cast<std::size_t>(d)] = false;
+  for (std::size_t i = 0; i < n; ++i)
+    if (tasks_[i].wanted) needed[i] = true;  // asked for by name (--task)
   for (std::size_t j = n; j-- > 0;) {
     if (!needed[j] || out[j].source != TaskSource::run) continue;
     for (int d : tasks_[j].deps) needed[static_cast<std::size_t>(d)] = true;

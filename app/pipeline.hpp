@@ -76,6 +76,9 @@ struct Task {
   /// Not asked for this time (a sweep member outside --members): it does not run, and
   /// what depends on it does not either, unless it is up to date, linked or stored.
   bool deferred = false;
+  /// Asked for by name (`dynstab run --task`): it runs unless up to date, linked or stored,
+  /// even though what reads it does not run now.
+  bool wanted = false;
   /// Small files outside the folder kept in the store with it: (file, name in the store).
   std::vector<std::pair<std::filesystem::path, std::string>> store_extras;
   std::function<void(const TaskContext&)> action;  // writes the outputs atomically; throws on failure

@@ -1,5 +1,5 @@
 dynstab_add_test(test_pipeline LABELS pipeline
-  SOURCES test_pipeline.cpp test_sweep.cpp test_cases.cpp test_output_estimate.cpp test_task_log.cpp
+  SOURCES test_pipeline.cpp test_sweep.cpp test_cases.cpp test_output_estimate.cpp test_task_log.cpp test_slurm.cpp
   LIBS dynstab_app)
 
 # A sweep end to end through the real solver (level 0, a few iterations per run).
@@ -21,3 +21,11 @@ dynstab_add_test(test_case_fuzz LABELS unit
   SOURCES test_case_fuzz.cpp
   LIBS dynstab_app)
 add_dependencies(test_case_fuzz dynstab)
+
+# `dynstab slurm` on a real Slurm started by the test (munge, slurmctld, slurmd on this
+# machine): a level-0 two-member sweep's summary equals `dynstab run`'s. Skipped (77) where
+# Slurm is not installed or the test is not root.
+add_test(NAME Slurm.SweepSummaryEqualsTheOneOfDynstabRun
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm_sweep.sh $<TARGET_FILE:dynstab>)
+set_tests_properties(Slurm.SweepSummaryEqualsTheOneOfDynstabRun PROPERTIES
+  LABELS pipeline TIMEOUT 900 SKIP_RETURN_CODE 77 PROCESSORS 2)
