@@ -13,6 +13,7 @@
 #include <numbers>
 
 #include "dynstab/distributed/distributed.hpp"
+#include "dynstab/implicit/steady.hpp"
 #include "dynstab/mesher.hpp"
 #include "dynstab/solver/residual.hpp"
 #include "dynstab/solver/time_integrator.hpp"
@@ -119,6 +120,52 @@ TEST(Distributed, ExplicitStepsGiveTheSerialStateAndLoads) {
   MPI_Allreduce(&cn, &cn_min, 1, MPI_DOUBLE, MPI_MIN, comm.comm());
   MPI_Allreduce(&cn, &cn_max, 1, MPI_DOUBLE, MPI_MAX, comm.comm());
   EXPECT_EQ(cn_min, cn_max);
+}
+
+// The implicit steady solve (LU-SGS pseudo-time iterations, the default): each process
+// sweeps its part, halo included, and takes its halo from the others before every
+// iteration (block Jacobi across processes); residual norms, loads and the choice of the
+// Courant number are the processes' together. Converged tightly (loads steady to 1e-9 over
+// 20 iterations), the loads are the serial solve's to 1e-6 relative.
+TEST(Distributed, ImplicitSteadySolveGivesTheSerialLoads) {
+  const Communicator comm;
+  const Case c;
+  const mesh::UnstructuredMesh whole = level0();
+  implicit::SteadySettings s;
+  s.residual_drop = 1e-8;
+  s.loads_tolerance = 1e-9;
+  s.loads_window = 20;
+  s.max_iterations = 1500;
+
+  const solver::FvMesh fv = solver::build_fv_mesh(whole);
+  solver::Residual residual(fv, c.fs, solver::Scheme{});
+  State u = solver::uniform_state(fv.n_cells, c.fs.inertial(), c.fs.gas);
+  const implicit::SteadyResult serial = implicit::solve_steady(residual, u, c.frame, c.ref, s);
+  ASSERT_TRUE(serial.converged);
+
+  const DistributedMesh dm(whole, comm);
+  solver::Residual part_residual(dm.fv(), c.fs, solver::Scheme{});
+  State up = solver::uniform_state(dm.fv().n_cells, c.fs.inertial(), c.fs.gas);
+  implicit::SteadySettings sp = s;
+  sp.pseudo.processes = dm.process_sums(c.fs, c.ref);
+  const implicit::SteadyResult parallel = implicit::solve_steady(dm.fv(), c.fs, dm.pseudo_rhs(part_residual, c.frame), up,
+                                                                 c.frame, c.ref, sp);
+  EXPECT_TRUE(parallel.converged);
+  if (comm.rank() == 0)
+    std::printf("implicit steady: serial %d iterations, %d processes %d; CN %.10f against %.10f, Cm %.10f against %.10f\n",
+                serial.iterations, comm.size(), parallel.iterations, parallel.loads.total.coefficients[2],
+                serial.loads.total.coefficients[2], parallel.loads.total.coefficients[4],
+                serial.loads.total.coefficients[4]);
+  double largest = 0.0;
+  for (double x : serial.loads.total.coefficients) largest = std::max(largest, std::abs(x));
+  for (std::size_t q = 0; q < 6; ++q)
+    EXPECT_LT(std::abs(parallel.loads.total.coefficients[q] - serial.loads.total.coefficients[q]), 1e-6 * largest)
+        << "coefficient " << q;
+  // The processes agree on the iterations (the same decisions from the same sums).
+  int iterations = parallel.iterations, lo = 0, hi = 0;
+  MPI_Allreduce(&iterations, &lo, 1, MPI_INT, MPI_MIN, comm.comm());
+  MPI_Allreduce(&iterations, &hi, 1, MPI_INT, MPI_MAX, comm.comm());
+  EXPECT_EQ(lo, hi);
 }
 
 }  // namespace

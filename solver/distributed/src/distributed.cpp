@@ -2,6 +2,7 @@
 #include "dynstab/distributed/distributed.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "dynstab/errors.hpp"
@@ -123,6 +124,44 @@ solver::Loads DistributedMesh::integrate_loads(const solver::State& u, const sol
   }
   out.total.coefficients = solver::load_coefficients(out.total.force, out.total.moment, q, ref);
   return out;
+}
+
+std::array<double, 5> DistributedMesh::residual_norms(const solver::State& r) const {
+  double sums[6] = {0, 0, 0, 0, 0, 0};  // Σ r² per component over the own cells, and their count
+  const auto vars = r.vars();
+  for (solver::index_t i = 0; i < fv_.n_cells; ++i) {
+    if (!own_[sz(i)]) continue;
+    for (std::size_t v = 0; v < 5; ++v) sums[v] += (*vars[v])[sz(i)] * (*vars[v])[sz(i)];
+    sums[5] += 1.0;
+  }
+  std::vector<double> all(6 * static_cast<std::size_t>(comm_.size()));
+  MPI_Allgather(sums, 6, MPI_DOUBLE, all.data(), 6, MPI_DOUBLE, comm_.comm());
+  double total[6] = {0, 0, 0, 0, 0, 0};
+  for (int p = 0; p < comm_.size(); ++p)  // in rank order: the same on every process
+    for (std::size_t k = 0; k < 6; ++k) total[k] += all[6 * static_cast<std::size_t>(p) + k];
+  std::array<double, 5> out{};
+  for (std::size_t v = 0; v < 5; ++v) out[v] = std::sqrt(total[v] / std::max(total[5], 1.0));
+  return out;
+}
+
+implicit::ProcessSums DistributedMesh::process_sums(const solver::FreeStream& fs, const solver::LoadReference& ref) const {
+  implicit::ProcessSums p;
+  p.exchange = [this](solver::State& u) { exchange(u); };
+  p.residual_norms = [this](const solver::State& r) { return residual_norms(r); };
+  p.all = [this](bool x) {
+    int mine = x ? 1 : 0, every = 0;
+    MPI_Allreduce(&mine, &every, 1, MPI_INT, MPI_MIN, comm_.comm());
+    return every == 1;
+  };
+  p.loads = [this, fs, ref](const solver::State& u) { return integrate_loads(u, fs, ref); };
+  return p;
+}
+
+implicit::PseudoRhs DistributedMesh::pseudo_rhs(solver::Residual& residual, const solver::RigidFrame& frame) const {
+  return [this, &residual, frame](const solver::State& v, solver::State& r) {
+    residual.evaluate(v, frame, r);
+    zero_halo(r);
+  };
 }
 
 }  // namespace dynstab::distributed

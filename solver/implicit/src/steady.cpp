@@ -42,8 +42,10 @@ std::array<double, 5> PseudoTimeIterator::iterate(solver::State& u, const solver
     tic = now;
   };
   ++timings_.iterations;
+  const ProcessSums& processes = settings_.processes;
+  if (processes) processes.exchange(u);
   rhs(u, r_);
-  const std::array<double, 5> norms = solver::residual_norms(r_);
+  const std::array<double, 5> norms = processes ? processes.residual_norms(r_) : solver::residual_norms(r_);
   toc(timings_.rhs);
   // 2. The first-order operator at u.
   lusgs_.linearise(u, frame);
@@ -78,7 +80,8 @@ std::array<double, 5> PseudoTimeIterator::iterate(solver::State& u, const solver
       const double p1 = gas_.pressure(rho1, mx, my, mz, u.energy[i] + th * du_.energy[i]);
       return (rho1 > 0.0 && p1 > 0.0) ? std::numeric_limits<double>::infinity() : static_cast<double>(c);
     });
-    if (bad == std::numeric_limits<double>::infinity()) {
+    const bool valid = bad == std::numeric_limits<double>::infinity();
+    if (processes ? processes.all(valid) : valid) {  // every process takes the same Courant number
       solver::parallel_for(n, [&](index_t c) {
         const std::size_t i = sz(c);
         const double th = theta_[i];
@@ -96,6 +99,8 @@ std::array<double, 5> PseudoTimeIterator::iterate(solver::State& u, const solver
     toc(timings_.update);
     cfl_ *= 0.25;
     if (cfl_ < 1e-6 * settings_.cfl_start) {
+      if (valid) throw solver::BadStateError("implicit: no pseudo-time step keeps another process's cells valid", -1,
+                                             0.0, 0.0);
       const std::size_t i = static_cast<std::size_t>(bad);
       const index_t orig = mesh_.cell_from_mesh[i];
       const solver::Primitive q = u.primitive(static_cast<index_t>(i), gas_);
@@ -180,7 +185,8 @@ class SteadyStepper final : public solver::Stepper {
       krylov_ = it_.last_krylov();
       res_.krylov_iterations += krylov_.iterations;
     }
-    res_.loads = solver::integrate_loads(it_.mesh(), u_, fs_, ref_);
+    const ProcessSums& processes = it_.settings().processes;
+    res_.loads = processes ? processes.loads(u_) : solver::integrate_loads(it_.mesh(), u_, fs_, ref_);
     r.loads = {res_.loads.total.coefficients};
     return r;
   }
@@ -241,6 +247,8 @@ SteadyResult solve_steady(const solver::FvMesh& mesh, const solver::FreeStream& 
     throw InputError("implicit: freeze_limiter_drop is set but no residual's limiter is given to freeze");
   check(s.newton_krylov);
   const bool newton_krylov = s.newton_krylov.vectors > 0;
+  if (newton_krylov && s.pseudo.processes)  // its dot products are one process's
+    throw InputError("implicit: Newton-Krylov does not run over several processes yet");
   if (newton_krylov && !limiter)
     throw InputError("implicit: Newton-Krylov is set but no residual's limiter is given to freeze");
   // A frozen limiter's ψ belong to the state it was frozen at, which a progress does not keep.

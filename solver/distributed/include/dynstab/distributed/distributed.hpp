@@ -12,8 +12,10 @@
 
 #include <mpi.h>
 
+#include <array>
 #include <vector>
 
+#include "dynstab/implicit/steady.hpp"
 #include "dynstab/mesh_partition.hpp"
 #include "dynstab/solver/fv_mesh.hpp"
 #include "dynstab/solver/loads.hpp"
@@ -61,6 +63,14 @@ class DistributedMesh {
   /// in rank order, patch by patch (the same on every process).
   solver::Loads integrate_loads(const solver::State& u, const solver::FreeStream& free_stream,
                                 const solver::LoadReference& ref) const;
+  /// L2 norm of each component of a residual over the own cells of every process,
+  /// sqrt(Σ r² / N) over the whole mesh (the same on every process).
+  std::array<double, 5> residual_norms(const solver::State& r) const;
+  /// What the pseudo-time iterations of a solve on this mesh agree on (implicit::ProcessSums).
+  implicit::ProcessSums process_sums(const solver::FreeStream& free_stream, const solver::LoadReference& ref) const;
+  /// The right-hand side of the pseudo-time iterations on this part: the residual of the
+  /// state they have exchanged (ProcessSums::exchange), its halo entries zeroed.
+  implicit::PseudoRhs pseudo_rhs(solver::Residual& residual, const solver::RigidFrame& frame) const;
 
  private:
   struct Link {

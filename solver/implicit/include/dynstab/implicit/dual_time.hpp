@@ -26,7 +26,7 @@
 namespace dynstab::implicit {
 
 struct DualTimeSettings {
-  PseudoTimeSettings pseudo{.cfl_start = 50.0, .cfl_max = 1.0e4, .cfl_growth = 2.0, .max_change = 0.25, .lusgs = {}};
+  PseudoTimeSettings pseudo{.cfl_start = 50.0, .cfl_max = 1.0e4, .cfl_growth = 2.0, .max_change = 0.25, .lusgs = {}, .processes = {}};
   int min_inner = 2;              // inner iterations at least
   int max_inner = 50;             // inner iterations at most
   double inner_drop = 1.0e-2;     // density norm of r* relative to its first value

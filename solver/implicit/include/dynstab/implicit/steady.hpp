@@ -32,12 +32,24 @@
 
 namespace dynstab::implicit {
 
+/// What the processes of a solve split over several (dynstab/distributed) agree on: the
+/// residual norms and the loads over all of them, and whether an update leaves every
+/// process's cells valid. Empty: one process, the local values.
+struct ProcessSums {
+  std::function<void(solver::State& u)> exchange;  // the halo of u from its owners, before each iteration
+  std::function<std::array<double, 5>(const solver::State& r)> residual_norms;
+  std::function<bool(bool)> all;  // true when it is true on every process
+  std::function<solver::Loads(const solver::State& u)> loads;
+  explicit operator bool() const { return static_cast<bool>(residual_norms); }
+};
+
 struct PseudoTimeSettings {
   double cfl_start = 5.0;     // Courant number of the first iteration
   double cfl_max = 1.0e4;     // ramp ceiling
   double cfl_growth = 1.25;   // factor per successful iteration (1: no ramp)
   double max_change = 0.25;   // largest relative change of ρ and p per cell and iteration
   LuSgsSettings lusgs;
+  ProcessSums processes;      // a solve over several processes (empty: one)
 };
 
 /// Newton–Krylov variant of step 3: ΔU from right-preconditioned GMRES (krylov.hpp) on
