@@ -4,6 +4,7 @@
 # the two OMPI_ALLOW_RUN_AS_ROOT variables).
 add_executable(test_distributed test_distributed.cpp)
 target_link_libraries(test_distributed PRIVATE dynstab::distributed dynstab::mesher GTest::gtest dynstab_options)
+target_include_directories(test_distributed PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 foreach(ranks 1 2 3)
   add_test(NAME Distributed.AgreesWithTheSerialSolver.ranks${ranks}
            COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${ranks} --oversubscribe ${MPIEXEC_PREFLAGS}

@@ -13,8 +13,12 @@
 #include <numbers>
 
 #include "dynstab/distributed/distributed.hpp"
+#include "dynstab/implicit/rotating_frame.hpp"
 #include "dynstab/implicit/steady.hpp"
+#include "dynstab/implicit/time_spectral.hpp"
+#include "dynstab/kinematics.hpp"
 #include "dynstab/mesher.hpp"
+#include "implicit/test_meshes.hpp"
 #include "dynstab/solver/residual.hpp"
 #include "dynstab/solver/time_integrator.hpp"
 
@@ -30,7 +34,7 @@ struct Case {
   solver::LoadReference ref;
   solver::RigidFrame frame;
   Case() {
-    ref.cg_body = Eigen::Vector3d(5.5, 0, 0);
+    ref.cg_body = Eigen::Vector3d(5.5, 0, 0);  // the Basic Finner's; the finned test body's is set below
     frame = solver::RigidFrame::attitude(5.0 * std::numbers::pi / 180.0, 0.0, ref.cg_body);
   }
 };
@@ -148,8 +152,7 @@ TEST(Distributed, ImplicitSteadySolveGivesTheSerialLoads) {
   State up = solver::uniform_state(dm.fv().n_cells, c.fs.inertial(), c.fs.gas);
   implicit::SteadySettings sp = s;
   sp.pseudo.processes = dm.process_sums(c.fs, c.ref);
-  const implicit::SteadyResult parallel = implicit::solve_steady(dm.fv(), c.fs, dm.pseudo_rhs(part_residual, c.frame), up,
-                                                                 c.frame, c.ref, sp);
+  const implicit::SteadyResult parallel = implicit::solve_steady(part_residual, up, c.frame, c.ref, sp);
   EXPECT_TRUE(parallel.converged);
   if (comm.rank() == 0)
     std::printf("implicit steady: serial %d iterations, %d processes %d; CN %.10f against %.10f, Cm %.10f against %.10f\n",
@@ -166,6 +169,77 @@ TEST(Distributed, ImplicitSteadySolveGivesTheSerialLoads) {
   MPI_Allreduce(&iterations, &lo, 1, MPI_INT, MPI_MIN, comm.comm());
   MPI_Allreduce(&iterations, &hi, 1, MPI_INT, MPI_MAX, comm.comm());
   EXPECT_EQ(lo, hi);
+}
+
+// Time-spectral harmonic pitch (k = 0.1, 1°, 5 instances) and the rotating-frame roll
+// (p* = 0.02) at α 0 from the free stream, converged tightly (loads to 1e-8 and 1e-9):
+// Cmα, Cmq + Cmα̇ and Clp of the processes against the serial solver's, 1e-6 relative. On
+// the small finned body of the implicit tests (the level-0 Basic Finner takes two minutes
+// here; the steady test above runs on it).
+TEST(Distributed, TimeSpectralAndRotatingFrameGiveTheSerialDerivatives) {
+  const Communicator comm;
+  if (comm.size() == 1) GTEST_SKIP() << "one process: the serial solver itself";
+  Case c;
+  implicit::testing::BodySpec spec;
+  spec.fins = true;
+  const mesh::UnstructuredMesh whole = implicit::testing::body_mesh(spec);
+  c.ref.cg_body = Eigen::Vector3d(1.5, 0, 0);
+  const solver::FvMesh fv = solver::build_fv_mesh(whole);
+  const DistributedMesh dm(whole, comm);
+  solver::Residual residual(fv, c.fs, solver::Scheme{}), part_residual(dm.fv(), c.fs, solver::Scheme{});
+
+  implicit::TimeSpectralSettings ts;
+  ts.iterations.residual_drop = 1e-6;
+  ts.iterations.loads_tolerance = 1e-8;
+  ts.iterations.loads_window = 20;
+  const double k = 0.1, amplitude = std::numbers::pi / 180.0;
+  const double omega = 2.0 * k * c.fs.mach, period = 2.0 * std::numbers::pi / omega;
+  const implicit::FrameAtTime frame_at = [&](double t) {
+    const double alpha = amplitude * std::sin(omega * t), q = amplitude * omega * std::cos(omega * t);
+    solver::RigidFrame f = solver::RigidFrame::attitude(alpha, 0.0, c.ref.cg_body);
+    f.omega_body = Eigen::Vector3d(0.0, q, 0.0);
+    return f;
+  };
+  auto derivatives = [&](const implicit::TimeSpectralResult& r) {
+    std::vector<double> cm;
+    for (const auto& x : r.coefficients) cm.push_back(x[4]);
+    return implicit::pitch_derivatives(kinematics::first_harmonic(cm), amplitude, k);
+  };
+  std::vector<State> serial_instances, part_instances;
+  const State start = solver::uniform_state(fv.n_cells, c.fs.inertial(), c.fs.gas);
+  const auto serial = implicit::solve_time_spectral(residual, serial_instances, start, period, frame_at, c.ref, ts);
+  implicit::TimeSpectralSettings tsp = ts;
+  tsp.iterations.pseudo.processes = dm.process_sums(c.fs, c.ref);
+  const State part_start = solver::uniform_state(dm.fv().n_cells, c.fs.inertial(), c.fs.gas);
+  const auto parallel =
+      implicit::solve_time_spectral(part_residual, part_instances, part_start, period, frame_at, c.ref, tsp);
+  ASSERT_TRUE(serial.converged);
+  EXPECT_TRUE(parallel.converged);
+  const auto ds = derivatives(serial), dp = derivatives(parallel);
+  EXPECT_NEAR(dp.cm_alpha, ds.cm_alpha, 1e-6 * std::abs(ds.cm_alpha));
+  EXPECT_NEAR(dp.cm_q_plus_cm_alpha_dot, ds.cm_q_plus_cm_alpha_dot, 1e-6 * std::abs(ds.cm_q_plus_cm_alpha_dot));
+
+  implicit::SteadySettings rf;
+  rf.residual_drop = 1e-6;
+  rf.loads_tolerance = 1e-9;
+  rf.loads_window = 20;
+  rf.loads_watched = {false, false, false, true, false, false};
+  const double p_star = 0.02;
+  State u = start, up = part_start;
+  const auto serial_roll = implicit::solve_rotating_frame(residual, u, p_star, c.ref, rf);
+  implicit::SteadySettings rfp = rf;
+  rfp.pseudo.processes = dm.process_sums(c.fs, c.ref);
+  const auto parallel_roll = implicit::solve_rotating_frame(part_residual, up, p_star, c.ref, rfp);
+  ASSERT_TRUE(serial_roll.converged);
+  EXPECT_TRUE(parallel_roll.converged);
+  const double clp = serial_roll.loads.total.coefficients[3] / p_star;
+  const double clp_parallel = parallel_roll.loads.total.coefficients[3] / p_star;
+  EXPECT_NEAR(clp_parallel, clp, 1e-6 * std::abs(clp));
+  if (comm.rank() == 0)
+    std::printf("time-spectral: Cmq + Cmad %.9f against %.9f (%d, %d iterations); rotating frame: Clp %.9f against %.9f "
+                "(%d, %d iterations)\n",
+                dp.cm_q_plus_cm_alpha_dot, ds.cm_q_plus_cm_alpha_dot, parallel.iterations, serial.iterations,
+                clp_parallel, clp, parallel_roll.iterations, serial_roll.iterations);
 }
 
 }  // namespace

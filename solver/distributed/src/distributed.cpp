@@ -147,6 +147,7 @@ std::array<double, 5> DistributedMesh::residual_norms(const solver::State& r) co
 implicit::ProcessSums DistributedMesh::process_sums(const solver::FreeStream& fs, const solver::LoadReference& ref) const {
   implicit::ProcessSums p;
   p.exchange = [this](solver::State& u) { exchange(u); };
+  p.mask = [this](solver::State& r) { zero_halo(r); };
   p.residual_norms = [this](const solver::State& r) { return residual_norms(r); };
   p.all = [this](bool x) {
     int mine = x ? 1 : 0, every = 0;
@@ -155,13 +156,6 @@ implicit::ProcessSums DistributedMesh::process_sums(const solver::FreeStream& fs
   };
   p.loads = [this, fs, ref](const solver::State& u) { return integrate_loads(u, fs, ref); };
   return p;
-}
-
-implicit::PseudoRhs DistributedMesh::pseudo_rhs(solver::Residual& residual, const solver::RigidFrame& frame) const {
-  return [this, &residual, frame](const solver::State& v, solver::State& r) {
-    residual.evaluate(v, frame, r);
-    zero_halo(r);
-  };
 }
 
 }  // namespace dynstab::distributed

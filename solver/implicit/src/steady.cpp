@@ -45,6 +45,7 @@ std::array<double, 5> PseudoTimeIterator::iterate(solver::State& u, const solver
   const ProcessSums& processes = settings_.processes;
   if (processes) processes.exchange(u);
   rhs(u, r_);
+  if (processes) processes.mask(r_);
   const std::array<double, 5> norms = processes ? processes.residual_norms(r_) : solver::residual_norms(r_);
   toc(timings_.rhs);
   // 2. The first-order operator at u.

@@ -66,11 +66,11 @@ class DistributedMesh {
   /// L2 norm of each component of a residual over the own cells of every process,
   /// sqrt(Σ r² / N) over the whole mesh (the same on every process).
   std::array<double, 5> residual_norms(const solver::State& r) const;
-  /// What the pseudo-time iterations of a solve on this mesh agree on (implicit::ProcessSums).
+  /// What the pseudo-time iterations of a solve on this mesh agree on (implicit::ProcessSums):
+  /// set it in PseudoTimeSettings::processes of a steady, time-spectral or rotating-frame
+  /// solve on fv(), and the solve is the whole mesh's.
   implicit::ProcessSums process_sums(const solver::FreeStream& free_stream, const solver::LoadReference& ref) const;
-  /// The right-hand side of the pseudo-time iterations on this part: the residual of the
-  /// state they have exchanged (ProcessSums::exchange), its halo entries zeroed.
-  implicit::PseudoRhs pseudo_rhs(solver::Residual& residual, const solver::RigidFrame& frame) const;
+
 
  private:
   struct Link {

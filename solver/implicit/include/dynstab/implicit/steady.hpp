@@ -37,6 +37,7 @@ namespace dynstab::implicit {
 /// process's cells valid. Empty: one process, the local values.
 struct ProcessSums {
   std::function<void(solver::State& u)> exchange;  // the halo of u from its owners, before each iteration
+  std::function<void(solver::State& r)> mask;      // zeroes the halo's entries of r(u) (not this process's)
   std::function<std::array<double, 5>(const solver::State& r)> residual_norms;
   std::function<bool(bool)> all;  // true when it is true on every process
   std::function<solver::Loads(const solver::State& u)> loads;
