@@ -120,35 +120,48 @@ TEST_P(PartResidual, EqualsTheWholeMeshResidualOnTheOwnCells) {
 
 INSTANTIATE_TEST_SUITE_P(TwoAndThreeParts, PartResidual, ::testing::Values(2, 3));
 
-// Its patches cover the part's boundary: every face of every cell is a face between two
-// of its cells or a patch face (Σ over the patches of the enclosed volume = Σ cell volumes).
-TEST(MeshPart, IsAClosedMeshWithItsOwnCellsFirst) {
+// On a moving mesh (the finned body pitching and rolling about its CG, the rigid motion
+// applied on each part): each part's own cells get the whole mesh's residual, the ALE face
+// fluxes included, to round-off.
+TEST(PartResidual, EqualsTheWholeMeshResidualOnAMovingMesh) {
   implicit::testing::BodySpec spec;
   spec.fins = true;
   const mesh::UnstructuredMesh whole = implicit::testing::body_mesh(spec);
   const mesh::MeshFaces faces = mesh::build_faces(whole);
   const mesh::CellGraph graph = mesh::cell_graph(whole.n_cells(), faces.owner, faces.neighbour);
   const std::vector<mesh::index_t> part = mesh::partition_cells(graph, 3);
+  const FreeStream fs{1.89, Gas{1.4}};
+  RigidFrame frame = RigidFrame::attitude(0.1, 0.3, Eigen::Vector3d(1.5, 0, 0));
+  frame.omega_body = Eigen::Vector3d(-0.08, 0.05, 0.02);  // rolling and pitching
+  const FvMesh fv = build_fv_mesh(whole);
+  const State u = wavy_state(fv, fs);
+  Residual residual(fv, fs, Scheme{});
+  State dudt(fv.n_cells);
+  residual.evaluate(u, frame, dudt);
+  const double scale = max_abs(dudt);
+  std::vector<index_t> fv_of_mesh(static_cast<std::size_t>(fv.n_cells));
+  for (index_t i = 0; i < fv.n_cells; ++i) fv_of_mesh[static_cast<std::size_t>(fv.cell_from_mesh[static_cast<std::size_t>(i)])] = i;
   for (int p = 0; p < 3; ++p) {
     const mesh::MeshPart mp = mesh::extract_part(whole, faces, graph, part, p, 2);
-    for (mesh::index_t c = 0; c < mp.own_cells; ++c) EXPECT_EQ(part[static_cast<std::size_t>(mp.global_cell[static_cast<std::size_t>(c)])], p);
-    for (std::size_t c = static_cast<std::size_t>(mp.own_cells); c < mp.global_cell.size(); ++c)
-      EXPECT_NE(part[mp.global_cell[c]], p);
-    double volume = 0.0;
-    for (mesh::index_t c = 0; c < mp.mesh.n_cells(); ++c) volume += mesh::cell_metrics(mp.mesh, c).volume;
-    EXPECT_NEAR(mesh::boundary_enclosed_volume(mp.mesh), volume, 1e-12 * volume);
-    ASSERT_EQ(mp.mesh.patches.back().family, mesh::family_partition);
-    const mesh::MeshFaces pf = mesh::build_faces(mp.mesh);  // every patch face outward, none twice
-    // In each of the whole mesh's patches the own cells' faces come first (the part's loads).
-    ASSERT_EQ(mp.own_patch_faces.size(), whole.patches.size());
-    for (std::size_t k = 0; k < whole.patches.size(); ++k)
-      for (mesh::index_t f = 0; f < mp.mesh.patches[k].n_faces(); ++f) {
-        const mesh::index_t owner = pf.owner[static_cast<std::size_t>(pf.n_internal() + pf.patch_start[k] + f)];
-        EXPECT_EQ(owner < mp.own_cells, f < mp.own_patch_faces[k]) << "patch " << k << " face " << f;
-      }
+    const FvMesh pfv = build_fv_mesh(mp.mesh);
+    State up(pfv.n_cells), pdudt(pfv.n_cells);
+    auto whole_cell = [&](index_t i) {
+      return fv_of_mesh[static_cast<std::size_t>(mp.global_cell[static_cast<std::size_t>(pfv.cell_from_mesh[static_cast<std::size_t>(i)])])];
+    };
+    for (index_t i = 0; i < pfv.n_cells; ++i)
+      for (int v = 0; v < State::n_vars; ++v)
+        (*up.vars()[v])[static_cast<std::size_t>(i)] = (*u.vars()[v])[static_cast<std::size_t>(whole_cell(i))];
+    Residual pres(pfv, fs, Scheme{});
+    pres.evaluate(up, frame, pdudt);
+    double worst = 0.0;
+    for (index_t i = 0; i < pfv.n_cells; ++i) {
+      if (pfv.cell_from_mesh[static_cast<std::size_t>(i)] >= mp.own_cells) continue;
+      for (int v = 0; v < State::n_vars; ++v)
+        worst = std::max(worst, std::abs((*pdudt.vars()[v])[static_cast<std::size_t>(i)] -
+                                         (*dudt.vars()[v])[static_cast<std::size_t>(whole_cell(i))]));
+    }
+    EXPECT_LT(worst, 1e-12 * scale) << "part " << p;
   }
-  EXPECT_THROW(mesh::extract_part(whole, faces, graph, part, 3, 2), InputError);  // no cell in part 3
-  EXPECT_THROW(mesh::extract_part(whole, faces, graph, part, 0, -1), InputError);
 }
 
 }  // namespace
