@@ -44,6 +44,8 @@
 #include <utility>
 #include <vector>
 
+#include <unistd.h>
+
 #include "dynstab/atomic_file.hpp"
 #include "dynstab/implicit/dual_time.hpp"
 #include "dynstab/implicit/rotating_frame.hpp"
@@ -52,7 +54,7 @@
 #include "dynstab/mesher.hpp"
 #include "dynstab/solver/loads.hpp"
 #include "dynstab/solver/residual.hpp"
-#include "dynstab/solver/run_loop.hpp"
+#include "dynstab/solver/steady.hpp"
 #include "dynstab/solver/time_integrator.hpp"
 
 using namespace dynstab;
@@ -403,34 +405,39 @@ void print_residual_map(const solver::FvMesh& mesh, solver::Residual& residual, 
 }
 
 // The explicit local-time-stepping steady start (at most o.explicit_steady steps, to the
-// implicit solve's criteria), for comparison with the implicit one.
-void explicit_steady_start(const Options& o, const solver::FvMesh& mesh, solver::Residual& residual,
+// implicit solve's criteria), for comparison with the implicit one: the solver stage's own
+// steady solve (solver::solve_steady, the run loop of `dynstab solve`) with steady_method
+// "explicit", writing its files into a temporary folder. Its loads window spans
+// loads_window steps (loads_window + 1 load sets, the solve stage's convention).
+void explicit_steady_start(const Options& o, const mesh::UnstructuredMesh& um, const solver::FvMesh& mesh,
                            const solver::FreeStream& fs, const solver::LoadReference& ref) {
-  State u = solver::uniform_state(mesh.n_cells, fs.inertial(), fs.gas), dudt(mesh.n_cells);
-  solver::TimeIntegrator integrator(o.scheme);
-  const RigidFrame frame = RigidFrame::attitude(0, 0, ref.cg_body);
-  const solver::RhsFunction rhs = [&](const State& v, double, State& d) { residual.evaluate(v, frame, d); };
-  std::vector<double> dt;
-  solver::LoadWindow window(static_cast<std::size_t>(o.steady.loads_window));
-  double r0 = 0;
+  solver::SteadyInputs in;
+  in.mesh = &um;
+  in.fv = &mesh;
+  in.flow.mach = fs.mach;
+  in.flow.gamma = fs.gas.gamma;
+  in.solver.steady_method = solver::SteadyMethod::explicit_time;
+  in.solver.time_integrator = o.scheme;
+  in.solver.cfl = o.cfl;
+  in.solver.local_time_stepping = true;
+  in.solver.max_steps = o.explicit_steady;
+  in.solver.residual_drop = o.steady.residual_drop;
+  in.solver.load_tolerance = o.steady.loads_tolerance;
+  in.solver.load_window = o.steady.loads_window;
+  in.solver.print_interval = o.verbose ? 500 : 1000000000;
+  in.solver.output_interval = 1000000000;
+  in.cg_body = ref.cg_body;
+  in.out_dir = std::filesystem::temp_directory_path() / ("bench_implicit_explicit_steady_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(in.out_dir);
   const auto t1 = Clock::now();
   const double c1 = cpu_seconds();
-  int k = 0;
-  for (; k < o.explicit_steady; ++k) {
-    residual.evaluate(u, frame, dudt);
-    const double r = solver::residual_norms(dudt)[0];
-    if (k == 0) r0 = r;
-    window.push(solver::integrate_loads(mesh, u, fs, ref).total.coefficients);
-    const double spread = window.full() ? window.spread() : 1.0;
-    if (o.verbose && k % 500 == 0) std::printf("    %6d drop %9.3e dC %9.3e\n", k, r / r0, spread);
-    if (r <= o.steady.residual_drop * r0 && spread <= o.steady.loads_tolerance) break;
-    residual.local_time_steps(o.cfl, dt);
-    integrator.step(u, 0.0, solver::StepSize{0.0, dt}, dudt, rhs);
-  }
-  std::printf("steady (explicit %s LTS, CFL %.2f): %d steps, %.1f s (CPU %.1f s); CA %.5f\n",
-              std::string(solver::time_scheme_name(o.scheme)).c_str(), o.cfl, k, since(t1), cpu_seconds() - c1,
-              solver::integrate_loads(mesh, u, fs, ref).total.coefficients[0]);
+  const solver::SteadyReport r = solver::solve_steady(in, o.verbose ? stdout : nullptr);
+  std::printf("steady (explicit %s LTS, CFL %.2f): %ld steps, %.1f s (CPU %.1f s)%s; CA %.5f\n",
+              std::string(solver::time_scheme_name(o.scheme)).c_str(), o.cfl, r.steps, since(t1), cpu_seconds() - c1,
+              r.converged ? "" : " (NOT converged)", r.total[0]);
   std::fflush(stdout);
+  std::error_code ec;
+  std::filesystem::remove_all(in.out_dir, ec);
 }
 
 // The command line (see the header); exits with status 2 on a bad option.
@@ -547,7 +554,8 @@ int main(int argc, char** argv) {
   mc.level = o.level;
   if (o.downstream_length > 0.0) mc.downstream_length = o.downstream_length;
   if (o.wake_max_spacing >= 0.0) mc.wake_max_spacing = o.wake_max_spacing;
-  const solver::FvMesh mesh = solver::build_fv_mesh(mesher::build_mesh(geo, mc).mesh);
+  const mesh::UnstructuredMesh um = mesher::build_mesh(geo, mc).mesh;
+  const solver::FvMesh mesh = solver::build_fv_mesh(um);
   const double mesh_s = since(t0);
   const solver::FreeStream fs{o.mach, solver::Gas{1.4}};
   solver::LoadReference ref;
@@ -615,7 +623,7 @@ int main(int argc, char** argv) {
                 sr.limiter_frozen_at, solver::residual_norms(d)[0], solver::residual_norms(d)[0] / sr.first_residual);
   }
   std::fflush(stdout);
-  if (o.explicit_steady > 0) explicit_steady_start(o, mesh, residual, fs, ref);
+  if (o.explicit_steady > 0) explicit_steady_start(o, um, mesh, fs, ref);
   if (o.only == "steady") return 0;
 
   std::vector<Row> rows;
