@@ -30,6 +30,13 @@ std::string hms(double s) {
 
 constexpr const char* checkpoint_magic = "dynstab steady checkpoint 1";
 
+/// CA … Cn of one row of a loads history.
+Coefficients coefficients_at(const io::LoadHistory& history, std::size_t row) {
+  Coefficients c{};
+  for (std::size_t k = 0; k < c.size(); ++k) c[k] = history.column(loads::coefficient_names[k])[row];
+  return c;
+}
+
 /// What the steady stepper works on: the solve's state and its histories.
 struct SteadyContext {
   LimiterFreeze& residual;
@@ -78,9 +85,7 @@ class SteadyStepper final : public Stepper {
     StepRecord r;
     r.residual = residual_norms(dudt_);
     r.cfl = !c_.use_update ? c_.cfg.cfl : c_.update.cfl ? c_.update.cfl() : std::numeric_limits<double>::quiet_NaN();
-    Coefficients total{};
-    for (std::size_t k = 0; k < total.size(); ++k) total[k] = c_.history.column(loads::coefficient_names[k]).back();
-    r.loads = {total};
+    r.loads = {coefficients_at(c_.history, c_.history.n_rows() - 1)};
     return r;
   }
 
@@ -286,12 +291,7 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
   auto ends_at = [&](long step) {
     return history.n_rows() > 0 && history.column("step").back() == static_cast<double>(step);
   };
-  auto total_at = [&](std::size_t row) {
-    Coefficients c{};
-    for (std::size_t k = 0; k < c.size(); ++k) c[k] = history.column(loads::coefficient_names[k])[row];
-    return c;
-  };
-  auto last_total = [&]() { return total_at(history.n_rows() - 1); };
+  auto last_total = [&]() { return coefficients_at(history, history.n_rows() - 1); };
   auto read_history = [&]() {
     std::error_code ec;
     if (!std::filesystem::exists(csv_path, ec)) return false;
@@ -370,7 +370,7 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
     std::vector<Coefficients> earlier;  // before the step it continues from, which the loop evaluates again
     for (std::size_t row = 0; row < history.n_rows(); ++row) {
       const double step = history.column("step")[row];
-      if (step >= static_cast<double>(first_step) && step < static_cast<double>(info.step)) earlier.push_back(total_at(row));
+      if (step >= static_cast<double>(first_step) && step < static_cast<double>(info.step)) earlier.push_back(coefficients_at(history, row));
     }
     convergence.restore(r0, {earlier});
   }

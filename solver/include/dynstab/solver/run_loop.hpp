@@ -91,7 +91,6 @@ class Convergence {
   void restore(double first_residual, const std::vector<std::vector<Coefficients>>& windows);
   double first_residual() const { return first_residual_; }
   std::vector<std::vector<Coefficients>> windows() const;
-  const ConvergenceTest& test() const { return test_; }
 
  private:
   ConvergenceTest test_;
