@@ -68,27 +68,26 @@ void DistributedMesh::exchange(solver::State& u) const {
                      std::to_string(fv_.n_cells));
   constexpr std::size_t nv = solver::State::n_vars;
   const auto vars = u.vars();
-  std::vector<std::vector<double>> out(links_.size()), in(links_.size());
-  std::vector<MPI_Request> requests;
-  requests.reserve(2 * links_.size());
-  for (std::size_t l = 0; l < links_.size(); ++l) {
-    in[l].resize(nv * links_[l].recv.size());
-    requests.emplace_back();
-    MPI_Irecv(in[l].data(), static_cast<int>(in[l].size()), MPI_DOUBLE, links_[l].rank, state_tag, comm_.comm(),
-              &requests.back());
+  requests_.clear();
+  requests_.reserve(2 * links_.size());
+  for (const Link& link : links_) {
+    link.recv_buffer.resize(nv * link.recv.size());
+    requests_.emplace_back();
+    MPI_Irecv(link.recv_buffer.data(), static_cast<int>(link.recv_buffer.size()), MPI_DOUBLE, link.rank, state_tag,
+              comm_.comm(), &requests_.back());
   }
-  for (std::size_t l = 0; l < links_.size(); ++l) {
-    out[l].reserve(nv * links_[l].send.size());
-    for (solver::index_t c : links_[l].send)
-      for (std::size_t v = 0; v < nv; ++v) out[l].push_back((*vars[v])[sz(c)]);
-    requests.emplace_back();
-    MPI_Isend(out[l].data(), static_cast<int>(out[l].size()), MPI_DOUBLE, links_[l].rank, state_tag, comm_.comm(),
-              &requests.back());
+  for (const Link& link : links_) {
+    link.send_buffer.clear();
+    for (solver::index_t c : link.send)
+      for (std::size_t v = 0; v < nv; ++v) link.send_buffer.push_back((*vars[v])[sz(c)]);
+    requests_.emplace_back();
+    MPI_Isend(link.send_buffer.data(), static_cast<int>(link.send_buffer.size()), MPI_DOUBLE, link.rank, state_tag,
+              comm_.comm(), &requests_.back());
   }
-  MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE);
-  for (std::size_t l = 0; l < links_.size(); ++l)
-    for (std::size_t k = 0; k < links_[l].recv.size(); ++k)
-      for (std::size_t v = 0; v < nv; ++v) (*vars[v])[sz(links_[l].recv[k])] = in[l][nv * k + v];
+  MPI_Waitall(static_cast<int>(requests_.size()), requests_.data(), MPI_STATUSES_IGNORE);
+  for (const Link& link : links_)
+    for (std::size_t k = 0; k < link.recv.size(); ++k)
+      for (std::size_t v = 0; v < nv; ++v) (*vars[v])[sz(link.recv[k])] = link.recv_buffer[nv * k + v];
 }
 
 void DistributedMesh::zero_halo(solver::State& dudt) const {

@@ -77,6 +77,7 @@ class DistributedMesh {
     int rank = 0;
     std::vector<solver::index_t> send;  // FvMesh cells of ours in its halo, by whole-mesh index
     std::vector<solver::index_t> recv;  // our halo cells it owns, by whole-mesh index
+    mutable std::vector<double> send_buffer, recv_buffer;  // kept between exchanges
   };
   const Communicator& comm_;
   mesh::MeshPart part_;
@@ -84,6 +85,7 @@ class DistributedMesh {
   std::vector<char> own_;
   std::vector<solver::index_t> whole_cell_;
   std::vector<Link> links_;
+  mutable std::vector<MPI_Request> requests_;
 };
 
 }  // namespace dynstab::distributed
