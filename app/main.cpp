@@ -102,6 +102,13 @@ const char* action_word(const dynstab::app::TaskDecision& d) {
   return "?";
 }
 
+/// The stages --force names; a bare --force is the one the subcommand names.
+std::set<std::string> forced_stages(const Args& a, const std::string& stage_of_bare_force) {
+  std::set<std::string> force(a.force.begin(), a.force.end());
+  if (force.erase("")) force.insert(stage_of_bare_force);
+  return force;
+}
+
 /// Runs `p` (or prints its plan); returns the exit code.
 int run_pipeline(dynstab::app::Pipeline p, const dynstab::app::Case& c, const Args& a,
                  const std::string& stage_of_bare_force) {
@@ -117,11 +124,7 @@ int run_pipeline(dynstab::app::Pipeline p, const dynstab::app::Case& c, const Ar
     p.task(a.task).wanted = true;
   }
   p.set_result_store(a.store.empty() ? c.store : std::filesystem::path(a.store));
-  std::set<std::string> force(a.force.begin(), a.force.end());
-  if (force.count("")) {  // bare --force: the stage the subcommand names
-    force.erase("");
-    force.insert(stage_of_bare_force);
-  }
+  const std::set<std::string> force = forced_stages(a, stage_of_bare_force);
   if (a.dry_run) {
     const auto plan = p.plan(force);
     std::uint64_t total = 0;
@@ -169,9 +172,14 @@ int write_slurm(const dynstab::app::Case& c, const Args& a) {
   namespace fs = std::filesystem;
   if (!c.flow) throw dynstab::InputError(a.case_path + ": dynstab slurm needs a [flow] table");
   dynstab::app::Pipeline p = dynstab::app::plan_case(c, dynstab::app::StageName::derive, a.members);
+  // Each element plans the case again and runs its task when it is not up to date: a task
+  // forced here would be forced again in every element after it, whose upstream then
+  // never counts as done.
+  if (!a.force.empty())
+    throw dynstab::InputError("dynstab slurm: --force is not supported; rerun the stage with `dynstab run --force` "
+                              "first, or delete its folder, then write the scripts");
   p.set_result_store(a.store.empty() ? c.store : fs::path(a.store));
-  const std::set<std::string> force(a.force.begin(), a.force.end());
-  const auto plan = p.plan(force);
+  const auto plan = p.plan({});
   dynstab::app::SlurmOptions o;
   o.threads = a.threads > 0 ? a.threads : 1;
   o.ranks = a.ranks;

@@ -75,6 +75,11 @@ mach = 2.0
 [sweep.flow]
 mach = [2.0, 2.5]
 CASE
+# --force is refused (every element would force it again): exit 2, nothing written.
+status=0
+"$dynstab" slurm "$work/case/sweep.toml" --out "$work/out" --force mesh 2> "$work/force.err" || status=$?
+[ "$status" -eq 2 ] && grep -q -- "--force is not supported" "$work/force.err" && [ ! -e "$work/out/slurm" ] ||
+  { echo "dynstab slurm --force: exit $status, $(cat "$work/force.err")"; exit 1; }
 "$dynstab" slurm "$work/case/sweep.toml" --out "$work/out" --threads 1
 ids=$("$work/out/slurm/submit.sh")
 echo "submitted jobs $ids"
