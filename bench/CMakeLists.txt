@@ -23,9 +23,9 @@ if(TARGET dynstab::mesher)
 endif()
 
 # Wall time to Cmq + Cmad and Clp, explicit vs the fast paths: bench_implicit --help.
-if(TARGET dynstab::implicit AND TARGET dynstab::mesher)
+if(TARGET dynstab::motion AND TARGET dynstab::mesher)
   add_executable(bench_implicit implicit_bench.cpp)
-  target_link_libraries(bench_implicit PRIVATE dynstab::implicit dynstab::mesher dynstab_options)
+  target_link_libraries(bench_implicit PRIVATE dynstab::motion dynstab::mesher dynstab_options)
 endif()
 # dynstab's half of the side-by-side run with rhoCentralFoam (bench/solver_vs_rhocentralfoam.sh).
 add_executable(bench_solver_fixed_dt solver_fixed_dt.cpp)

@@ -8,7 +8,7 @@
 //                  [--explicit-max-steps N] [--spp N,N,..] [--steps-per-deg X,X,..]
 //                  [--instances N,N,..] [--only steady|pitch|roll] [--threads T] [--verbose]
 //                  [--sweeps N] [--beta B] [--block N] [--lines ASPECT] [--cfl-max C] [--residual-drop R]
-//                  [--max-iterations N] [--inner-drop R] [--inner-cfl C] [--max-inner N]
+//                  [--max-iterations N] [--max-inner N]
 //                  [--limiter minmod|van_leer|van_albada|superbee|none] [--freeze-limiter DROP] [--residual-map] [--jacobian-check]
 //                  [--freeze-at-iteration N] [--newton-krylov VECTORS] [--newton-krylov-after N]
 //                  [--newton-krylov-drop R] [--krylov-forcing F] [--krylov-perturbation E]
@@ -18,19 +18,26 @@
 //
 // The Basic Finner mesh of level L is built in memory by the mesher (dynstab::mesher).
 // Every method starts from the same implicit steady state at α = 0 (timed separately).
-// The explicit run takes Δt at Courant number C, rounded to whole steps per T/100 (pitch)
-// or to divide the roll time; with --explicit-max-steps it stops early and its wall time
-// to the end of the motion is extrapolated from the time per step (marked "extrapolated").
+// The explicit and dual-time runs are the library's motion runs (motion::run_motion, as the
+// solver's motion stage runs them) of its motions (dynstab/motion.hpp). The explicit run takes
+// Δt at Courant number C, rounded to whole steps per T/100 (pitch) or to divide the roll
+// time; with --explicit-max-steps it stops early and its wall time to the end of the motion
+// is extrapolated from the time per step (marked "extrapolated"). The dual-time runs' inner
+// iterations are the library's but for --max-inner and the LU-SGS options (--sweeps, --beta,
+// --block, --lines): --inner-drop, --inner-cfl, --inner-loads and --extra-inner, which set
+// criteria its motion runs do not take, are refused.
 // Derivatives come from the last period (pitch: Fourier, paper Eq. 3.9) and the last
 // rolling moment (Clp = C̄l/p*, Eq. 3.17). --explicit-from-time-spectral P replaces the
 // explicit pitch run from the steady state by one over P periods from the first
 // time-spectral solution's instance at t = 0 (it checks that solution against the explicit
 // scheme without the start-up transient: one period from the steady state is 3.5 % off on
 // level 0). --campaign DIR keeps a run that outlasts one invocation: the steady state, the first
-// time-spectral solution (instance 0 and its table row) and a checkpoint of each explicit
-// run (every --checkpoint-minutes: step, state, samples, wall and CPU seconds so far) are
-// saved in DIR, and the same command run again loads them instead of recomputing, the
-// explicit run continuing from its checkpoint (its times are the sums over the runs).
+// time-spectral solution (instance 0 and its table row) and of each explicit run the motion
+// run's checkpoint (every --checkpoint-minutes, 0: none) and load history, then its wall and
+// CPU seconds once finished, are saved in DIR, and the same command run again loads them
+// instead of recomputing, the explicit run continuing from its checkpoint. Its wall time is
+// the sum over the invocations; its CPU time, which the checkpoint does not keep, that of the
+// last invocation per step times the steps.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -51,7 +58,9 @@
 #include "dynstab/implicit/rotating_frame.hpp"
 #include "dynstab/implicit/steady.hpp"
 #include "dynstab/implicit/time_spectral.hpp"
+#include "dynstab/load_history.hpp"
 #include "dynstab/mesher.hpp"
+#include "dynstab/motion_run.hpp"
 #include "dynstab/solver/loads.hpp"
 #include "dynstab/solver/residual.hpp"
 #include "dynstab/solver/steady.hpp"
@@ -86,12 +95,11 @@ struct Options {
   std::string only;
   int threads = 0;
   bool verbose = false;
-  // Fast-path settings (defaults: the library's).
+  // Fast-path settings (defaults: the library's). The dual-time runs are motion runs, whose
+  // settings fix the inner iterations' limit and smoother only.
   SteadySettings steady;
-  DualTimeSettings dual;
-  // Extra inner criteria (drop, loads tolerance) to run every dual-time setting with, and
-  // extra loads tolerances for the time-spectral and rotating-frame solves.
-  std::vector<std::pair<double, double>> extra_inner;
+  motion::RunSettings dual;
+  // Extra loads tolerances for the time-spectral and rotating-frame solves.
   std::vector<double> extra_loads;
   solver::Scheme scheme_space;  // flux and limiter (solver defaults)
   bool residual_map = false;  // print where the steady result's density residual is
@@ -108,28 +116,6 @@ struct Options {
   // and are picked up again by the same command (empty: none).
   std::string campaign;
   double checkpoint_minutes = 10.0;  // campaign: wall minutes between explicit checkpoints
-};
-
-// Harmonic pitch about the CG: α = αA sin ωt, R = R_y(α), ω_body = α̇ e_y.
-struct Pitch {
-  double amplitude, omega;
-  Eigen::Vector3d cg;
-  RigidFrame operator()(double t) const {
-    RigidFrame f = RigidFrame::attitude(amplitude * std::sin(omega * t), 0.0, cg);
-    f.omega_body = Eigen::Vector3d(0, amplitude * omega * std::cos(omega * t), 0);
-    return f;
-  }
-};
-
-// CRRM at α = 0: φ = pt, R = R_x(−φ), ω_body = −p e_x.
-struct Roll {
-  double p;
-  Eigen::Vector3d cg;
-  RigidFrame operator()(double t) const {
-    RigidFrame f = RigidFrame::attitude(0.0, p * t, cg);
-    f.omega_body = Eigen::Vector3d(-p, 0, 0);
-    return f;
-  }
 };
 
 std::vector<double> parse_list(const char* s) {
@@ -473,22 +459,24 @@ Options parse_options(int argc, char** argv) {
     else if (a == "--only") o.only = next();
     else if (a == "--threads") o.threads = std::atoi(next());
     else if (a == "--verbose") o.verbose = true;
-    else if (a == "--sweeps") o.steady.pseudo.lusgs.sweeps = o.dual.pseudo.lusgs.sweeps = std::atoi(next());
-    else if (a == "--beta") o.steady.pseudo.lusgs.dissipation = o.dual.pseudo.lusgs.dissipation = std::atof(next());
-    else if (a == "--block") o.steady.pseudo.lusgs.block_cells = o.dual.pseudo.lusgs.block_cells = std::atoi(next());
-    else if (a == "--lines") o.steady.pseudo.lusgs.line_aspect = o.dual.pseudo.lusgs.line_aspect = std::atof(next());
+    else if (a == "--sweeps") o.steady.pseudo.lusgs.sweeps = o.dual.lusgs.sweeps = std::atoi(next());
+    else if (a == "--beta") o.steady.pseudo.lusgs.dissipation = o.dual.lusgs.dissipation = std::atof(next());
+    else if (a == "--block") o.steady.pseudo.lusgs.block_cells = o.dual.lusgs.block_cells = std::atoi(next());
+    else if (a == "--lines") o.steady.pseudo.lusgs.line_aspect = o.dual.lusgs.line_aspect = std::atof(next());
     else if (a == "--cfl-max") o.steady.pseudo.cfl_max = std::atof(next());
     else if (a == "--residual-drop") o.steady.residual_drop = std::atof(next());
     else if (a == "--max-iterations") o.steady.max_iterations = std::atoi(next());
-    else if (a == "--inner-drop") o.dual.inner_drop = std::atof(next());
-    else if (a == "--inner-cfl") o.dual.pseudo.cfl_start = std::atof(next());
+    else if (a == "--inner-drop" || a == "--inner-cfl" || a == "--inner-loads" || a == "--extra-inner") {
+      std::fprintf(stderr,
+                   "bench_implicit: %s is no longer supported: the dual-time runs are the library's motion runs "
+                   "(motion::run_motion), whose settings fix only the inner iterations' limit (--max-inner) and "
+                   "LU-SGS smoother\n",
+                   a.c_str());
+      std::exit(2);
+    }
     else if (a == "--max-inner") o.dual.max_inner = std::atoi(next());
-    else if (a == "--inner-loads") o.dual.loads_tolerance = std::atof(next());
     else if (a == "--loads-tolerance") o.steady.loads_tolerance = std::atof(next());
-    else if (a == "--extra-inner") {  // drop:loads,drop:loads
-      const auto v = parse_list(next());  // ':' ends a number like ','
-      for (std::size_t j = 0; j + 1 < v.size(); j += 2) o.extra_inner.push_back({v[j], v[j + 1]});
-    } else if (a == "--extra-loads") o.extra_loads = parse_list(next());
+    else if (a == "--extra-loads") o.extra_loads = parse_list(next());
     else if (a == "--explicit-steady") o.explicit_steady = std::atoi(next());
     else if (a == "--freeze-limiter") o.steady.freeze_limiter_drop = std::atof(next());
     else if (a == "--freeze-at-iteration") o.freeze_at_iteration = std::atoi(next());
@@ -627,81 +615,125 @@ int main(int argc, char** argv) {
   if (o.only == "steady") return 0;
 
   std::vector<Row> rows;
-  auto explicit_run = [&](const std::function<RigidFrame(double)>& frame, double dt, long n_steps, int sample_every,
-                          int coefficient, std::vector<double>& samples, Row& row, const State* start = nullptr) {
-    State u = start ? *start : steady, dudt(mesh.n_cells);
-    solver::TimeIntegrator integrator(o.scheme);
-    const solver::RhsFunction rhs = [&](const State& v, double t, State& d) { residual.evaluate(v, frame(t), d); };
-    samples = {solver::integrate_loads(mesh, u, fs, ref).total.coefficients[static_cast<std::size_t>(coefficient)]};
+  // The explicit run of motion m in n_steps steps (motion::run_motion), from `start` (the
+  // steady state by default), sampling `coefficient` every `sample_every` steps from step 0;
+  // false when --explicit-max-steps ends it early (its times extrapolated).
+  auto explicit_run = [&](const motion::Motion& m, long n_steps, long sample_every, int coefficient,
+                          std::vector<double>& samples, Row& row, const State* start = nullptr) {
+    motion::RunSettings rs;
+    rs.method = implicit::Method::explicit_time;
+    rs.time_scheme = o.scheme;
+    rs.time_step = m.duration() / static_cast<double>(n_steps);  // the library takes round(duration / Δt) steps of it
+    rs.frames = 0;
+    rs.max_steps = o.explicit_max_steps;
     const long run = o.explicit_max_steps > 0 ? std::min(o.explicit_max_steps, n_steps) : n_steps;
-    const auto t1 = Clock::now();
-    const double c1 = cpu_seconds();
-    // A campaign's checkpoint: {step, wall s, CPU s, samples...} after the state.
+    // A campaign keeps the run in DIR: the library's checkpoint and load history (the samples
+    // of every invocation) and, once it has finished, its times {wall s, CPU s}, which the same
+    // command then only prints.
     char name[96];
-    std::snprintf(name, sizeof name, "explicit_c%d_dt%.9e_%ld.state", coefficient, dt, n_steps);
-    const std::string checkpoint = campaign_file(name);
-    long k0 = 0;
-    double wall_before = 0.0, cpu_before = 0.0;
-    std::vector<double> saved;
-    if (!checkpoint.empty() && load_state(checkpoint, campaign_tag, u, saved) && saved.size() >= 3) {
-      k0 = static_cast<long>(saved[0]), wall_before = saved[1], cpu_before = saved[2];
-      samples.assign(saved.begin() + 3, saved.end());
-      std::printf("    explicit run resumed from %s at step %ld of %ld (%.0f CPU s so far)\n", checkpoint.c_str(), k0, run,
-                  cpu_before);
-      std::fflush(stdout);
+    std::snprintf(name, sizeof name, "explicit_c%d_dt%.9e_%ld", coefficient, rs.time_step, n_steps);
+    const std::string files = campaign_file(name);
+    motion::RunOutputs out;
+    if (!files.empty()) {
+      out.forces_csv = files + "_forces.csv";
+      out.checkpoint = files + ".checkpoint";
+      out.checkpoint_tag = campaign_tag;
+      rs.checkpoint_interval_s = 60.0 * o.checkpoint_minutes;
     }
-    auto last_save = Clock::now();
-    for (long k = k0; k < run; ++k) {
+    const auto samples_of_history = [&] {
+      const io::LoadHistory history = io::read_load_history(out.forces_csv);
+      const std::vector<double>& steps = history.column("step");
+      const std::vector<double>& values = history.column(loads::coefficient_names[static_cast<std::size_t>(coefficient)]);
+      samples.clear();
+      for (std::size_t i = 0; i < steps.size(); ++i)
+        if (std::lround(steps[i]) % sample_every == 0) samples.push_back(values[i]);
+    };
+    State no_state;  // a finished run's file holds its times alone
+    std::vector<double> finished;
+    double wall = 0.0, cpu = 0.0;
+    if (!files.empty() && load_state(files + ".done", campaign_tag, no_state, finished) && finished.size() == 2 &&
+        std::filesystem::exists(out.forces_csv)) {
+      wall = finished[0], cpu = finished[1];
+      samples_of_history();
+      std::printf("    explicit run finished in an earlier invocation: %s\n", out.forces_csv.c_str());
+    } else {
+      State u = start ? *start : steady;
+      long resumed_from = 0, last_step = 0;
+      bool first_record = true;
+      const auto t1 = Clock::now();
+      const double c1 = cpu_seconds();
+      const auto on_step = [&](const motion::StepRecord& r) {
+        if (first_record && r.step > 0) {  // a fresh run records step 0 first, a resumed one the step after its checkpoint
+          resumed_from = r.step - 1;
+          std::printf("    explicit run resumed from %s at step %ld of %ld\n", out.checkpoint.c_str(), resumed_from, run);
+          std::fflush(stdout);
+        }
+        first_record = false;
+        last_step = r.step;
+        const double value = r.loads->total.coefficients[static_cast<std::size_t>(coefficient)];
+        if (r.step % sample_every == 0) samples.push_back(value);
+        if (o.verbose && r.step > 0 && r.step % (r.step <= 1000 ? 100 : 1000) == 0)  // a long run's progress
+          std::printf("    explicit step %ld of %ld, t %.4f, coefficient %.8f, %.0f CPU s, %.1f h left\n", r.step, run,
+                      r.time, value, cpu_seconds() - c1,
+                      since(t1) / double(r.step - resumed_from) * double(run - r.step) / 3600.0);  // at this invocation's pace
+      };
+      motion::RunStats stats;
       try {
-        rhs(u, k * dt, dudt);
-        integrator.step(u, k * dt, solver::StepSize{dt, {}}, dudt, rhs);
+        stats = motion::run_motion(m, residual, u, ref, rs, out, on_step);
       } catch (const solver::BadStateError& e) {  // where and when, for the log
         index_t c = 0;
         while (c < mesh.n_cells && mesh.cell_from_mesh[static_cast<std::size_t>(c)] != e.cell) ++c;
         const std::size_t i = static_cast<std::size_t>(std::min(c, mesh.n_cells - 1));
-        std::printf("  explicit run failed at step %ld of %ld (t %.5f): %s; cell at x %.4f, r %.4f D\n", k + 1, run,
-                    (k + 1) * dt, e.what(), mesh.cx[i], std::hypot(mesh.cy[i], mesh.cz[i]));
+        std::printf("  explicit run failed at step %ld of %ld (t %.5f): %s; cell at x %.4f, r %.4f D\n", last_step + 1, run,
+                    double(last_step + 1) * rs.time_step, e.what(), mesh.cx[i], std::hypot(mesh.cy[i], mesh.cz[i]));
         throw;
       }
-      if ((k + 1) % sample_every == 0)
-        samples.push_back(solver::integrate_loads(mesh, u, fs, ref).total.coefficients[static_cast<std::size_t>(coefficient)]);
-      if (o.verbose && (k + 1) % (k < 1000 ? 100 : 1000) == 0)  // a long run's progress, and its history if it is cut short
-        std::printf("    explicit step %ld of %ld, t %.4f, coefficient %.8f, %.0f CPU s, %.1f h left\n", k + 1, run,
-                    (k + 1) * dt, samples.back(), cpu_before + cpu_seconds() - c1,
-                    since(t1) / double(k + 1 - k0) * double(run - k - 1) / 3600.0);  // at this invocation's pace
-      if (!checkpoint.empty() && k + 1 < run && since(last_save) >= 60.0 * o.checkpoint_minutes) {
-        std::vector<double> extra{double(k + 1), wall_before + since(t1), cpu_before + cpu_seconds() - c1};
-        extra.insert(extra.end(), samples.begin(), samples.end());
-        save_state(checkpoint, campaign_tag, u, extra);
-        last_save = Clock::now();
+      if (!stats.resume_note.empty()) std::printf("    %s\n", stats.resume_note.c_str());
+      // The library's checkpoint keeps the wall time of the invocations before, not their CPU
+      // time: a resumed run's CPU time is this invocation's per step.
+      const long stepped = std::max(1L, stats.steps - resumed_from);
+      wall = stats.wall_s;
+      cpu = (cpu_seconds() - c1) * double(stats.steps) / double(stepped);
+      if (resumed_from > 0)
+        std::printf("    explicit run: %ld steps in this invocation, %.3f CPU s per step\n", stepped,
+                    (cpu_seconds() - c1) / double(stepped));
+      if (!files.empty()) {
+        samples_of_history();  // the steps of the invocations before too
+        save_state(files + ".done", campaign_tag, no_state, {wall, cpu});
       }
     }
-    if (!checkpoint.empty() && k0 < run) {  // the finished run too: the same command then only prints it
-      std::vector<double> extra{double(run), wall_before + since(t1), cpu_before + cpu_seconds() - c1};
-      extra.insert(extra.end(), samples.begin(), samples.end());
-      save_state(checkpoint, campaign_tag, u, extra);
-    }
-    const long stepped = std::max(1L, run - k0);  // in this process; a resumed run adds the invocations before
-    row.seconds = (wall_before + since(t1)) * double(n_steps) / double(run);
-    row.cpu = (cpu_before + cpu_seconds() - c1) * double(n_steps) / double(run);
-    if (k0 > 0 && run > k0)
-      std::printf("    explicit run: %ld steps in this invocation, %.3f CPU s per step\n", stepped,
-                  (cpu_seconds() - c1) / double(stepped));
+    row.seconds = wall * double(n_steps) / double(run);
+    row.cpu = cpu * double(n_steps) / double(run);
     row.extrapolated = run < n_steps;
     row.cost = std::to_string(n_steps) + " steps";
     return run == n_steps;
   };
-
-  std::vector<DualTimeSettings> duals{o.dual};
-  for (const auto& [drop, tol] : o.extra_inner) {
-    duals.push_back(o.dual);
-    duals.back().inner_drop = drop, duals.back().loads_tolerance = tol;
-  }
-  auto inner_label = [](const DualTimeSettings& d) {
+  // A dual-time run of motion m from the steady state (motion::run_motion, the inner
+  // iterations as o.dual sets them): `coefficient` at every step from step 0.
+  auto dual_time_run = [&](const motion::Motion& m, motion::RunSettings rs, int coefficient, Row& row) {
+    rs.method = implicit::Method::dual_time;
+    rs.frames = 0;
+    State u = steady;
+    std::vector<double> samples;
+    const double c1 = cpu_seconds();
+    const motion::RunStats stats = motion::run_motion(m, residual, u, ref, rs, {}, [&](const motion::StepRecord& r) {
+      samples.push_back(r.loads->total.coefficients[static_cast<std::size_t>(coefficient)]);
+      if (o.verbose && r.step > 0)
+        std::printf("    step %ld: %d inner, %s %.8f\n", r.step, r.inner_iterations,
+                    std::string(loads::coefficient_names[static_cast<std::size_t>(coefficient)]).c_str(), samples.back());
+    });
+    row.seconds = stats.wall_s;
+    row.cpu = cpu_seconds() - c1;
+    row.cost = std::to_string(stats.steps) + " steps, " + std::to_string(stats.inner_iterations) + " inner";
+    return samples;
+  };
+  // The inner criteria of the library's dual-time runs (its DualTimeSettings).
+  const std::string inner_label = [] {
+    const DualTimeSettings d;
     char b[64];
     std::snprintf(b, sizeof b, ", inner %.0e/%.0e", d.inner_drop, d.loads_tolerance);
     return std::string(b);
-  };
+  }();
   std::vector<SteadySettings> steadies{o.steady};
   for (double tol : o.extra_loads) {
     steadies.push_back(o.steady);
@@ -715,9 +747,15 @@ int main(int argc, char** argv) {
 
   // 2. Harmonic pitch: α = αA sin ωt, ω = 2kM (Eq. 3.1–3.2).
   if (o.only.empty() || o.only == "pitch") {
-    const double amp = o.amplitude_deg * deg, omega = 2 * o.k * o.mach, period = 2 * std::numbers::pi / omega;
-    const Pitch pitch{amp, omega, ref.cg_body};
+    const double amp = o.amplitude_deg * deg;
     const int n_periods = static_cast<int>(std::lround(o.periods));
+    const auto pitch_over = [&](int periods) {
+      return motion::Motion("harmonic_pitch",
+                            kinematics::harmonic_pitch(0.0, amp, o.k, periods, kinematics::speed_of_mach(o.mach)));
+    };
+    const motion::Motion pitch = pitch_over(n_periods);
+    const double period = kinematics::period_of(pitch.pitch().omega);
+    const auto pitch_frame = [&](double t) { return motion::rigid_frame(pitch.at(t), ref.cg_body); };
     std::printf("harmonic pitch: k %.3f, amplitude %.2f deg, period %.3f D/c, %d periods\n", o.k, o.amplitude_deg,
                 period, n_periods);
     auto derive = [&](const std::vector<double>& cm, int spp, Row& row) {
@@ -729,43 +767,27 @@ int main(int argc, char** argv) {
     auto explicit_pitch = [&](int periods, const State* start, const std::string& label) {
       Row row{"explicit " + std::string(solver::time_scheme_name(o.scheme)) + label, "", 0, 0, false, NAN, NAN, ""};
       State dudt(mesh.n_cells);
-      residual.evaluate(steady, pitch(0.0), dudt);  // t = 0: largest pitch rate
+      residual.evaluate(steady, pitch_frame(0.0), dudt);  // t = 0: largest pitch rate
       const double dt_cfl = residual.time_step(o.cfl);
       const int spp = 100;  // samples per period
       const long per_sample = static_cast<long>(std::ceil(period / spp / dt_cfl));
-      const double dt = period / spp / per_sample;
-      row.setting = "CFL " + std::to_string(o.cfl).substr(0, 4) + ", dt " + std::to_string(dt);
+      const motion::Motion m = pitch_over(periods);
+      const long n_steps = per_sample * spp * periods;
+      row.setting = "CFL " + std::to_string(o.cfl).substr(0, 4) + ", dt " + std::to_string(m.duration() / double(n_steps));
       std::vector<double> cm;
-      if (explicit_run(pitch, dt, per_sample * spp * periods, static_cast<int>(per_sample), 4, cm, row, start))
-        derive(cm, spp, row);
+      if (explicit_run(m, n_steps, per_sample, 4, cm, row, start)) derive(cm, spp, row);
       rows.insert(rows.begin() + static_cast<std::ptrdiff_t>(pitch_first), row);
       std::printf("  explicit%s: %.1f s%s\n", label.c_str(), row.seconds, row.extrapolated ? " (extrapolated)" : "");
       std::fflush(stdout);
     };
     if (o.explicit_from_time_spectral == 0) explicit_pitch(n_periods, nullptr, "");
     State ts_start;  // instance 0 (t = 0) of the first time-spectral solution
-    for (const DualTimeSettings& dts : duals)
     for (const double spp_d : o.spp) {
       const int spp = static_cast<int>(spp_d);
-      Row row{"dual time BDF2", std::to_string(spp) + " steps/period" + inner_label(dts), 0, 0, false, NAN, NAN, ""};
-      State u = steady;
-      DualTimeIntegrator dual(residual, ref, dts);
-      dual.start_from_steady(u);
-      const double dt = period / spp;
-      std::vector<double> cm{solver::integrate_loads(mesh, u, fs, ref).total.coefficients[4]};
-      const auto t1 = Clock::now();
-      const double c1 = cpu_seconds();
-      for (int k = 0; k < spp * n_periods; ++k) {
-        const DualTimeStep st = dual.step(u, k * dt, dt, pitch((k + 1) * dt));
-        cm.push_back(st.loads.total.coefficients[4]);
-        if (o.verbose)
-          std::printf("    step %d: %d inner, drop %.2e, dC %.2e, Cm %.8f\n", k + 1, st.inner_iterations,
-                      st.residual_drop, st.loads_change, cm.back());
-      }
-      row.seconds = since(t1);
-      row.cpu = cpu_seconds() - c1;
-      derive(cm, spp, row);
-      row.cost = std::to_string(dual.steps()) + " steps, " + std::to_string(dual.inner_iterations()) + " inner";
+      Row row{"dual time BDF2", std::to_string(spp) + " steps/period" + inner_label, 0, 0, false, NAN, NAN, ""};
+      motion::RunSettings rs = o.dual;
+      rs.steps_per_period = spp;
+      derive(dual_time_run(pitch, rs, 4, row), spp, row);
       rows.push_back(row);
       std::printf("  dual time %d: %.1f s\n", spp, row.seconds);
       std::fflush(stdout);
@@ -796,7 +818,7 @@ int main(int argc, char** argv) {
       }
       std::vector<State> inst;
       const double c1 = cpu_seconds();
-      const TimeSpectralResult r = solve_time_spectral(residual, inst, steady, period, pitch, ref, ts);
+      const TimeSpectralResult r = solve_time_spectral(residual, inst, steady, period, pitch_frame, ref, ts);
       row.cpu = cpu_seconds() - c1;
       if (ts_start.size() == 0) ts_start = inst.front();
       std::vector<double> cm;
@@ -821,18 +843,18 @@ int main(int argc, char** argv) {
 
   // 3. Constant roll rate at α = 0: φ = pt, p = 2p*M (Eqs. 3.14–3.15), through roll_deg.
   if (o.only.empty() || o.only == "roll") {
-    const double p = 2 * o.p_star * o.mach, duration = o.roll_deg * deg / p;
-    const Roll roll{p, ref.cg_body};
+    const motion::Motion roll("constant_roll_rate", kinematics::constant_roll_rate(0.0, 0.0, o.roll_deg * deg, o.p_star,
+                                                                                   kinematics::speed_of_mach(o.mach)));
+    const double duration = roll.duration();
     std::printf("constant roll rate: p* %.4f, %.0f deg in %.3f D/c\n", o.p_star, o.roll_deg, duration);
     {
       Row row{"explicit " + std::string(solver::time_scheme_name(o.scheme)), "", 0, 0, false, NAN, NAN, ""};
       State dudt(mesh.n_cells);
-      residual.evaluate(steady, roll(0.0), dudt);
+      residual.evaluate(steady, motion::rigid_frame(roll.at(0.0), ref.cg_body), dudt);
       const long n = static_cast<long>(std::ceil(duration / residual.time_step(o.cfl)));
-      const double dt = duration / n;
-      row.setting = "CFL " + std::to_string(o.cfl).substr(0, 4) + ", dt " + std::to_string(dt);
+      row.setting = "CFL " + std::to_string(o.cfl).substr(0, 4) + ", dt " + std::to_string(duration / n);
       std::vector<double> cl;
-      if (explicit_run(roll, dt, n, 1, 3, cl, row)) {
+      if (explicit_run(roll, n, 1, 3, cl, row)) {
         row.value = cl.back() / o.p_star;
         // The roll angle after which Cl stays within 0.5 % of its final value: a shorter
         // explicit run gives the same Clp to that accuracy (docs/performance.md).
@@ -845,28 +867,11 @@ int main(int argc, char** argv) {
       std::printf("  explicit: %.1f s%s\n", row.seconds, row.extrapolated ? " (extrapolated)" : "");
       std::fflush(stdout);
     }
-    for (const DualTimeSettings& dts : duals)
     for (const double spd : o.steps_per_deg) {
-      Row row{"dual time BDF2", std::to_string(spd).substr(0, 4) + " steps/deg" + inner_label(dts), 0, 0, false, NAN, NAN, ""};
-      long n = 0;
-      const double dt = physical_time_step(duration, deg / p, spd, &n);
-      State u = steady;
-      DualTimeIntegrator dual(residual, ref, dts);
-      dual.start_from_steady(u);
-      const auto t1 = Clock::now();
-      const double c1 = cpu_seconds();
-      double cl = 0;
-      for (long k = 0; k < n; ++k) {
-        const DualTimeStep st = dual.step(u, k * dt, dt, roll((k + 1) * dt));
-        cl = st.loads.total.coefficients[3];
-        if (o.verbose)
-          std::printf("    step %ld: %d inner, drop %.2e, dC %.2e, Cl %.8f\n", k + 1, st.inner_iterations,
-                      st.residual_drop, st.loads_change, cl);
-      }
-      row.seconds = since(t1);
-      row.cpu = cpu_seconds() - c1;
-      row.value = cl / o.p_star;
-      row.cost = std::to_string(dual.steps()) + " steps, " + std::to_string(dual.inner_iterations()) + " inner";
+      Row row{"dual time BDF2", std::to_string(spd).substr(0, 4) + " steps/deg" + inner_label, 0, 0, false, NAN, NAN, ""};
+      motion::RunSettings rs = o.dual;
+      rs.steps_per_degree = spd;
+      row.value = dual_time_run(roll, rs, 3, row).back() / o.p_star;
       rows.push_back(row);
       std::printf("  dual time %.1f/deg: %.1f s\n", spd, row.seconds);
       std::fflush(stdout);
