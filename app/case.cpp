@@ -30,7 +30,63 @@ void check_name(Section& meta, const std::string& name, bool stem, std::size_t m
 Case load_named_case(CaseFile file, const std::string& default_name, const std::filesystem::path& out_override,
                      std::size_t max_name_length);
 
+/// The [case] table as written.
+struct CaseTable {
+  std::string name, description, store;
+};
+
+const KeyTable<CaseTable>& case_keys() {
+  using K = Key<CaseTable>;
+  static const KeyTable<CaseTable> table{
+      "case",
+      {
+          K::text("name", &CaseTable::name).shown_default("file stem").hash(HashRule::never)
+              .describe("names the output folder `runs/<name>/`; letters, digits, `_`, `-`, `.`, not starting with "
+                        "`.` or `-` (no `..`, no path), at most 100 characters; `\"\"` is the file stem. Names "
+                        "that differ only in case share a folder on a case-insensitive file system (macOS, "
+                        "Windows): the members of one sweep are refused when their folders would, and so is a "
+                        "member whose folder name (the case name and each swept key and value) is over 200 "
+                        "characters"),
+          K::text("description", &CaseTable::description).hash(HashRule::never).describe("free text"),
+          K::text("store", &CaseTable::store).shown_default("none").hash(HashRule::never)
+              .describe("folder of the result store, relative to the case file (`--store DIR` overrides)"),
+      }};
+  return table;
+}
+
 }  // namespace
+
+std::vector<KeyTableDoc> case_key_tables() {
+  return {{"case", key_docs(case_keys())},
+          {"geometry", key_docs(geometry::geometry_keys())},
+          {"mesh", key_docs(mesher::mesh_keys())},
+          {"flow", key_docs(solver::flow_keys())},
+          {"solver", key_docs(solver::solver_keys())},
+          {"motion", key_docs(motion::motion_keys())},
+          {"derive", key_docs(postproc::derive_keys())}};
+}
+
+std::string with_key_tables(const std::string& text) {
+  const std::string open = "<!-- keys: ", close = "<!-- end keys -->";
+  std::string out;
+  std::size_t pos = 0;
+  while (true) {
+    const std::size_t a = text.find(open, pos);
+    if (a == std::string::npos) break;
+    const std::size_t name_end = text.find(" -->", a);
+    const std::size_t b = text.find(close, a);
+    if (name_end == std::string::npos || b == std::string::npos)
+      throw InputError("an unterminated \"" + open + "...\" block at offset " + std::to_string(a));
+    const std::string name = text.substr(a + open.size(), name_end - a - open.size());
+    std::string table;
+    for (const KeyTableDoc& t : case_key_tables())
+      if (t.section == name) table = key_table_markdown(t.keys);
+    if (table.empty()) throw InputError("no case table \"" + name + "\" for the block at offset " + std::to_string(a));
+    out += text.substr(pos, name_end + 4 - pos) + "\n" + table + text.substr(b, close.size());
+    pos = b + close.size();
+  }
+  return out + text.substr(pos);
+}
 
 Case load_case(const std::filesystem::path& path, const std::filesystem::path& out_override,
                std::FILE* warnings_to) {
@@ -72,17 +128,17 @@ Case load_named_case(CaseFile file, const std::string& default_name, const std::
   c.file.check_sections({"case", "geometry", "mesh", "flow", "solver", "motion", "derive", "sweep"});
 
   Section meta = c.file.section("case");
-  c.name = meta.string("name", "");
+  CaseTable table;
+  read_keys(meta, case_keys(), table);
+  c.name = table.name;
   const bool from_stem = c.name.empty();  // absent or "": the file's stem
   if (from_stem) c.name = default_name;
   check_name(meta, c.name, from_stem, max_name_length);
-  c.description = meta.string("description", "");
+  c.description = table.description;
   if (meta.has("store")) {
-    const std::string store = meta.string("store", "");
-    if (store.empty()) meta.fail("store", "a folder for the result store (relative to the case file)");
-    c.store = std::filesystem::path(c.file.file()).parent_path() / store;
+    if (table.store.empty()) meta.fail("store", "a folder for the result store (relative to the case file)");
+    c.store = std::filesystem::path(c.file.file()).parent_path() / table.store;
   }
-  meta.finish();
 
   c.geometry = geometry::GeometryConfig::from_section(c.file.section("geometry"));
 

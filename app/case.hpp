@@ -66,4 +66,16 @@ struct SweepMember {
 /// are equal ignoring case.
 std::vector<SweepMember> expand_sweep(const Case& base);
 
+/// The documentation of one case-file table's keys, from their declarations.
+struct KeyTableDoc {
+  std::string section;  // "solver"
+  std::vector<KeyDoc> keys;
+};
+/// Every table of a case file, in the README's order.
+std::vector<KeyTableDoc> case_key_tables();
+/// `text` (the README) with every block between "<!-- keys: <section> -->" and
+/// "<!-- end keys -->" replaced by that table's generated key table. Throws InputError for
+/// an unterminated block or an unknown section.
+std::string with_key_tables(const std::string& text);
+
 }  // namespace dynstab::app

@@ -4,11 +4,13 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
+#include <fstream>
 #include <iostream>
 #include <set>
 #include <thread>
 
 #include "case.hpp"
+#include "dynstab/atomic_file.hpp"
 #include "dynstab/errors.hpp"
 #include "dynstab/version.hpp"
 #include "plan.hpp"
@@ -202,6 +204,31 @@ int write_slurm(const dynstab::app::Case& c, const Args& a) {
   return 0;
 }
 
+/// `dynstab keys`: the key tables, printed or written into a Markdown file.
+int print_keys(const std::string& section, const std::string& update) {
+  if (!update.empty()) {
+    std::ifstream in(update, std::ios::binary);
+    if (!in) throw dynstab::InputError("cannot read " + update);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string updated = dynstab::app::with_key_tables(text);
+    if (updated == text) {
+      std::printf("%s: the key tables are up to date\n", update.c_str());
+    } else {
+      dynstab::write_file_atomic(update, updated);
+      std::printf("%s: key tables rewritten\n", update.c_str());
+    }
+    return 0;
+  }
+  bool found = false;
+  for (const auto& t : dynstab::app::case_key_tables()) {
+    if (!section.empty() && t.section != section) continue;
+    std::printf("### [%s]\n\n%s\n", t.section.c_str(), dynstab::key_table_markdown(t.keys).c_str());
+    found = true;
+  }
+  if (!found) throw dynstab::InputError("no case table \"" + section + "\" (case, geometry, mesh, flow, solver, motion, derive)");
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -226,6 +253,12 @@ int main(int argc, char** argv) {
   slurm->add_option("--time", a.time_limit, "time limit of each array element, HH:MM:SS (default: the partition's)");
   slurm->add_option("--account", a.account, "Slurm account");
   slurm->add_option("--script-dir", a.script_dir, "where the scripts go (default: <output folder>/slurm)");
+  auto* keys = cli.add_subcommand("keys", "print the case-file keys (the README's tables), or rewrite them in a file");
+  std::string keys_section, keys_update;
+  keys->add_option("section", keys_section, "one table: case, geometry, mesh, flow, solver, motion, derive");
+  keys->add_option("--update", keys_update,
+                   "rewrite the key tables of this Markdown file (between \"<!-- keys: <section> -->\" and "
+                   "\"<!-- end keys -->\") from the declarations");
 
   try {
     cli.parse(argc, argv);
@@ -235,6 +268,7 @@ int main(int argc, char** argv) {
 
   app::install_stop_handlers();
   try {
+    if (keys->parsed()) return print_keys(keys_section, keys_update);
     const app::Case c = app::load_case(a.case_path, a.out);
     if (slurm->parsed()) return write_slurm(c, a);
     if (geometry->parsed()) {

@@ -345,8 +345,8 @@ Task motion_task(const Case& c, const StageFolders& folders, const motion::Motio
         hint = s.time_scheme == solver::TimeScheme::euler
                    ? "; forward Euler with the second-order scheme has no stability margin (at Courant 0.5 it "
                      "diverges on level 2): try time_integrator = \"ssp_rk2\" (stable at Courant 0.8 on level 2) "
-                     "or a smaller cfl"
-                   : "; try a smaller cfl";
+                     "or a smaller cfl in [motion." + config.name + ".explicit]"
+                   : "; try a smaller cfl in [motion." + config.name + ".explicit]";
       throw solver::BadStateError(std::string(e.what()) + " (motion " + name + ", after step " +
                                       std::to_string(last_step) + " of " + std::to_string(n_steps) + hint + ")" +
                                       keep_last_finite_state(ctx.task.dir, last_step, last_time, last_attitude),

@@ -51,7 +51,7 @@ mach = {mach}
 alpha_deg = {alpha}
 [solver]
 steady_method = "implicit"
-max_steps = {max_steps}
+max_iterations = {max_steps}
 residual_drop = 1e-3
 load_tolerance = 1e-5
 load_window = 20

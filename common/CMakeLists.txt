@@ -1,5 +1,6 @@
 add_library(dynstab_common
   src/case_file.cpp
+  src/case_schema.cpp
   src/atomic_file.cpp
   src/manifest.cpp
   src/version.cpp)

@@ -212,29 +212,6 @@ std::vector<double> Section::numbers(std::string_view key, std::vector<double> f
   return out;
 }
 
-std::vector<std::int64_t> Section::integers(std::string_view key, std::vector<std::int64_t> fallback,
-                                            Bounds bounds) {
-  const toml::node* n = lookup(data_.get(), key);
-  if (!n) return fallback;
-  used_->emplace_back(key);
-  std::vector<std::int64_t> out;
-  auto take = [&](const toml::node& e, std::size_t index, bool in_list) {
-    auto i = e.value_exact<std::int64_t>();
-    if (!i)
-      fail(key, bounds.describe("an integer") + " or a list of them, got " + type_name(e) +
-                    (in_list ? " at position " + std::to_string(index) : ""));
-    if (!bounds.contains(static_cast<double>(*i))) fail(key, bounds.describe("an integer"));
-    out.push_back(*i);
-  };
-  if (const toml::array* a = n->as_array()) {
-    if (a->empty()) fail(key, "a non-empty list");
-    for (std::size_t i = 0; i < a->size(); ++i) take(*a->get(i), i, true);
-  } else {
-    take(*n, 0, false);
-  }
-  return out;
-}
-
 double Section::number(std::string_view key, double fallback, Bounds valid, const Recommended& recommended) {
   if (!has(key)) return fallback;
   const double v = number(key, valid);

@@ -1,6 +1,5 @@
 // [geometry] parameters: reading, cross-checks, canonical text (docs/design.md §2, paper §2.2).
 #include <cmath>
-#include <cstdio>
 #include <numbers>
 #include <string>
 
@@ -19,32 +18,58 @@ std::string num(double v) { return format_number(v); }
 
 }  // namespace
 
-GeometryConfig GeometryConfig::from_section(Section s) {
-  GeometryConfig c;
+const KeyTable<GeometryConfig>& geometry_keys() {
+  using K = Key<GeometryConfig>;
   // Lengths in D. The ranges hold any finned projectile; beyond them a value is a typo,
   // not a shape: 1 mm is a pellet, 10 m a rocket stage; 100 calibres is a wire, longer
   // than the default 90 D domain. The tip radius, the fins' trailing-edge thickness and
   // station are bounded by the cross-checks of validate() (tip radius < 0.5/cos θ,
   // 2 fin_le_radius < fin_te_thickness < 1 D, trailing edge on the body).
-  c.diameter_m = s.number("diameter_m", c.diameter_m, Bounds::closed(1e-3, 10.0));
-  c.length = s.number("length", c.length, Bounds::closed(1.0, 100.0));
-  // The detachment angle of a cone's bow shock is ~33° at Mach 1.5: a blunter cone has a
-  // detached, curved bow shock over the lower supersonic Mach numbers.
-  c.nose_half_angle_deg = s.number("nose_half_angle_deg", c.nose_half_angle_deg, Bounds::open(0.0, 45.0),
-                                   Recommended::at_most(30.0, "the bow shock detaches from so blunt a cone below "
-                                                              "about Mach 1.5"));
-  c.nose_tip_radius = s.number("nose_tip_radius", c.nose_tip_radius, Bounds::non_negative());
-  c.fin_count = static_cast<int>(s.integer("fin_count", c.fin_count, Bounds::closed(0, 16)));
-  c.fin_set = s.choice("fin_set", c.fin_set, {{"+", FinSet::plus}, {"x", FinSet::cross}});
-  // A fin shorter or narrower than 0.05 D (1.5 mm on the Basic Finner) is below what the
-  // mesh's fin spacings (0.012–0.05 D at the design level) resolve.
-  c.fin_chord = s.number("fin_chord", c.fin_chord, Bounds::closed(0.05, 100.0));
-  c.fin_span = s.number("fin_span", c.fin_span, Bounds::closed(0.05, 10.0));
-  c.fin_le_radius = s.number("fin_le_radius", c.fin_le_radius, Bounds{0.0, 0.5, false, true});  // [0, 0.5): 2r < 1 D
-  c.fin_te_thickness = s.number("fin_te_thickness", c.fin_te_thickness, Bounds::positive());
-  c.fin_te_station = s.number("fin_te_station", c.fin_te_station, Bounds::positive());
-  c.cg_x = s.number("cg_x", c.cg_x, Bounds::open(0.0, c.length));
-  s.finish();
+  static const KeyTable<GeometryConfig> table{
+      "geometry",
+      {
+          K::number("diameter_m", &GeometryConfig::diameter_m).range(Bounds::closed(1e-3, 10.0)).unit("m")
+              .describe("D in metres, dimensional outputs only"),
+          K::number("length", &GeometryConfig::length).range(Bounds::closed(1.0, 100.0)).unit("D").describe("nose tip to base"),
+          // The detachment angle of a cone's bow shock is ~33° at Mach 1.5: a blunter cone
+          // has a detached, curved bow shock over the lower supersonic Mach numbers.
+          K::number("nose_half_angle_deg", &GeometryConfig::nose_half_angle_deg).range(Bounds::open(0.0, 45.0))
+              .recommend(Recommended::at_most(30.0, "the bow shock detaches from so blunt a cone below about Mach 1.5"))
+              .unit("deg").describe("cone half-angle"),
+          K::number("nose_tip_radius", &GeometryConfig::nose_tip_radius)
+              .range(Bounds::non_negative(), "and < 0.5/cos θ (below)").unit("D")
+              .describe("spherical bluntness radius"),
+          K::integer("fin_count", &GeometryConfig::fin_count).range(Bounds::closed(0, 16))
+              .describe("0 (body of revolution) or 2–16"),
+          K::choice("fin_set", &GeometryConfig::fin_set, {{"+", FinSet::plus}, {"x", FinSet::cross}})
+              .describe("\"+\" (fin 1 up) or \"x\" (rotated by 180°/n)"),
+          // A fin shorter or narrower than 0.05 D (1.5 mm on the Basic Finner) is below what
+          // the mesh's fin spacings (0.012–0.05 D at the design level) resolve.
+          K::number("fin_chord", &GeometryConfig::fin_chord).range(Bounds::closed(0.05, 100.0), "and < `length`")
+              .unit("D").describe("square planform chord"),
+          K::number("fin_span", &GeometryConfig::fin_span).range(Bounds::closed(0.05, 10.0)).unit("D")
+              .describe("from the body surface to the tip"),
+          K::number("fin_le_radius", &GeometryConfig::fin_le_radius)
+              .range(Bounds{0.0, 0.5, false, true}, "(> 0 for the mesher)")  // 2r < 1 D
+              .unit("D").describe("leading-edge radius of the wedge section"),
+          K::number("fin_te_thickness", &GeometryConfig::fin_te_thickness)
+              .range(Bounds::positive(), "in (2 `fin_le_radius`, min(`fin_chord`, 1)) (below)").unit("D")
+              .describe("trailing-edge thickness"),
+          K::number("fin_te_station", &GeometryConfig::fin_te_station).range(Bounds::positive(), "and ≤ `length`")
+              .unit("D").shown_default("= length")
+              .hash_text([](const GeometryConfig& c) { return hash_number(c.fin_te_x()); })
+              .describe("x of the fin trailing edge"),
+          // Its range depends on `length`: checked in from_section.
+          K::number("cg_x", &GeometryConfig::cg_x).range(Bounds{}, "in (0, `length`)").unit("D")
+              .describe("CG / moment reference, from the nose tip"),
+      }};
+  return table;
+}
+
+GeometryConfig GeometryConfig::from_section(Section s) {
+  GeometryConfig c;
+  read_keys(s, geometry_keys(), c);
+  if (!Bounds::open(0.0, c.length).contains(c.cg_x)) s.fail("cg_x", Bounds::open(0.0, c.length).describe());
   c.validate(s.file());
   return c;
 }
@@ -103,32 +128,10 @@ void GeometryConfig::validate(const std::string& where) const {
              num(pi * 2 * R / fin_count) + " D for " + std::to_string(fin_count) + " fins");
 }
 
-std::string GeometryConfig::canonical() const {
-  char buf[120];
-  std::snprintf(buf, sizeof buf, "diameter_m=%.17g\n", diameter_m);
-  std::string s = buf + shape_canonical();
-  std::snprintf(buf, sizeof buf, "cg_x=%.17g\n", cg_x);
-  return s + buf;
-}
+std::string GeometryConfig::canonical() const { return canonical_text(geometry_keys(), *this); }
 
 std::string GeometryConfig::shape_canonical() const {
-  std::string s;
-  auto put = [&s](const char* key, double v) {
-    char buf[80];
-    std::snprintf(buf, sizeof buf, "%s=%.17g\n", key, v);
-    s += buf;
-  };
-  put("length", length);
-  put("nose_half_angle_deg", nose_half_angle_deg);
-  put("nose_tip_radius", nose_tip_radius);
-  put("fin_count", fin_count);
-  s += std::string("fin_set=") + (fin_set == FinSet::plus ? "+" : "x") + "\n";
-  put("fin_chord", fin_chord);
-  put("fin_span", fin_span);
-  put("fin_le_radius", fin_le_radius);
-  put("fin_te_thickness", fin_te_thickness);
-  put("fin_te_station", fin_te_x());
-  return s;
+  return canonical_text(geometry_keys(), *this, {"diameter_m", "cg_x"});
 }
 
 double GeometryConfig::fin_roll_angle(int k) const {

@@ -19,43 +19,59 @@ std::string num(double v) { return format_number(v); }
 
 }  // namespace
 
-MeshConfig MeshConfig::from_section(Section s) {
-  MeshConfig c;
-  // Lengths in D; validate() binds them to the geometry and to each other. The ceilings
-  // keep the cell count finite: a spacing of 1e-5 D (0.3 µm on a 30 mm body) is far below
-  // anything an Euler solution resolves, and beyond 1000 D a far field adds cells only.
+const KeyTable<MeshConfig>& mesh_keys() {
+  using K = Key<MeshConfig>;
   const Bounds wall = Bounds::closed(1e-5, 2.0);  // a wall cell larger than 2 D is larger than the body
-  c.level = static_cast<int>(s.integer("level", c.level, Bounds::closed(0, 5)));
-  // Within one body length of the axis the far field is part of the problem: the bow
-  // shock at Mach 1.2 (Mach angle 56°) meets a 10 D far field 7 D from the nose, beside
-  // the body, and the characteristic boundary, exact only for waves normal to it, reflects
-  // some of it; subsonic flow feels the boundary as a wind-tunnel wall (blockage).
-  c.farfield_radius = s.number("farfield_radius", c.farfield_radius, Bounds::closed(1.0, 1000.0),
-                               Recommended::at_least(10.0, "the far field is within a body length: the bow shock "
-                                                           "meets it beside the body and subsonic flow feels it "
-                                                           "as a wall"));
-  c.downstream_length = s.number("downstream_length", c.downstream_length, Bounds::closed(1.0, 2000.0));
-  c.max_growth = s.number("max_growth", c.max_growth, Bounds::left_open(1.0, 2.0));
-  c.wall_spacing = s.number("wall_spacing", c.wall_spacing, wall);
-  c.nose_tip_spacing = s.number("nose_tip_spacing", c.nose_tip_spacing, wall);
-  c.junction_spacing = s.number("junction_spacing", c.junction_spacing, wall);
-  c.fin_le_spacing = s.number("fin_le_spacing", c.fin_le_spacing, wall);
-  c.fin_te_spacing = s.number("fin_te_spacing", c.fin_te_spacing, wall);
-  c.fin_tip_spacing = s.number("fin_tip_spacing", c.fin_tip_spacing, wall);
-  c.fin_surface_spacing = s.number("fin_surface_spacing", c.fin_surface_spacing, wall);
-  c.base_spacing = s.number("base_spacing", c.base_spacing, wall);
-  c.body_max_spacing = s.number("body_max_spacing", c.body_max_spacing, Bounds::closed(1e-5, 10.0));
-  c.wake_max_spacing = s.number("wake_max_spacing", c.wake_max_spacing, Bounds::closed(0.0, 100.0));
-  c.azimuthal_cells = static_cast<int>(s.integer("azimuthal_cells", c.azimuthal_cells, Bounds::closed(8, 4096)));
-  c.fin_thickness_cells = static_cast<int>(s.integer("fin_thickness_cells", c.fin_thickness_cells, Bounds::closed(1, 64)));
-  c.polymesh = s.boolean("polymesh", c.polymesh);
-  c.polymesh_format = s.choice("polymesh_format", c.polymesh_format,
-                               {{"ascii", mesh::FoamFormat::ascii}, {"binary", mesh::FoamFormat::binary}});
-  if (s.has("polymesh_format") && !c.polymesh)
-    s.fail("polymesh_format", "polymesh = true as well (the format of the OpenFOAM export)");
-  s.finish();
-  return c;
+  static const KeyTable<MeshConfig> table{
+      "mesh",
+      {
+          K::integer("level", &MeshConfig::level).range(Bounds::closed(0, 5))
+              .describe("0 (tests, ≈ 43 k cells) … 5: h_L = h_0/(L + 1)"),
+          K::number("farfield_radius", &MeshConfig::farfield_radius)
+              .range(Bounds::closed(1.0, 1000.0), "and ≥ 4 × the largest body radius")
+              .recommend(Recommended::at_least(10.0, "the far field is within a body length: the bow shock meets it "
+                                                     "beside the body and subsonic flow feels it as a wall"))
+              .unit("D").describe("upstream hemisphere about the nose tip"),
+          K::number("downstream_length", &MeshConfig::downstream_length)
+              .range(Bounds::closed(1.0, 2000.0), "and the outlet ≥ 2 D behind the base").unit("D")
+              .describe("cylinder from the nose-tip plane to the outlet"),
+          K::number("max_growth", &MeshConfig::max_growth).range(Bounds::left_open(1.0, 2.0))
+              .describe("largest size ratio of neighbouring cells along a grid line"),
+          K::number("wall_spacing", &MeshConfig::wall_spacing).range(wall, "and fits its block edge").unit("D").describe("first cell normal to the body, at the fin root and at the base corner"),
+          K::number("nose_tip_spacing", &MeshConfig::nose_tip_spacing).range(wall, "and fits its block edge").unit("D").describe("along the wall at the nose tip"),
+          K::number("junction_spacing", &MeshConfig::junction_spacing).range(wall, "and fits its block edge").unit("D").describe("along the wall at the cone–cylinder junction"),
+          K::number("fin_le_spacing", &MeshConfig::fin_le_spacing).range(wall, "and fits its block edge").unit("D").describe("along x at the fin leading edge"),
+          K::number("fin_te_spacing", &MeshConfig::fin_te_spacing).range(wall, "and fits its block edge").unit("D").describe("along x at the fin trailing edge"),
+          K::number("fin_tip_spacing", &MeshConfig::fin_tip_spacing).range(wall, "and fits its block edge").unit("D").describe("along r at the fin tip, both sides"),
+          K::number("fin_surface_spacing", &MeshConfig::fin_surface_spacing).range(wall, "and fits its block edge").unit("D").describe("first cell normal to the fin faces"),
+          K::number("base_spacing", &MeshConfig::base_spacing).range(wall, "and fits its block edge").unit("D").describe("along x behind the base"),
+          K::number("body_max_spacing", &MeshConfig::body_max_spacing)
+              .range(Bounds::closed(1e-5, 10.0), "and ≥ the junction, fin and base spacings").unit("D")
+              .describe("largest cell along the body"),
+          K::number("wake_max_spacing", &MeshConfig::wake_max_spacing)
+              .range(Bounds::left_open(0.0, 100.0), "and ≥ `max_growth` × `base_spacing`").off_at_zero().unit("D")
+              .hash(HashRule::unless_default)
+              .describe("largest cell along x in the wake, then uniform to the outlet (0: no cap, the wake grows at "
+                        "`max_growth` to the outlet); with 1.3 Newton–Krylov takes the level-2 steady state 8 orders "
+                        "down in 240 iterations (+32 % cells; `docs/performance.md` §8.5)"),
+          K::integer("azimuthal_cells", &MeshConfig::azimuthal_cells).range(Bounds::closed(8, 4096))
+              .describe("at least this many cells around the axis"),
+          K::integer("fin_thickness_cells", &MeshConfig::fin_thickness_cells).range(Bounds::closed(1, 64))
+              .describe("cells across each fin's gap"),
+          K::boolean("polymesh", &MeshConfig::polymesh)
+              .describe("also write the mesh as an OpenFOAM case: `constant/polyMesh` and a `system/` (controlDict, "
+                        "fvSchemes, fvSolution) that `checkMesh -case DIR` runs on as written, whose figures are "
+                        "`mesh_quality.json`'s (checkMesh's definitions, `docs/mesh.md`)"),
+          K::choice("polymesh_format", &MeshConfig::polymesh_format,
+                    {{"ascii", mesh::FoamFormat::ascii}, {"binary", mesh::FoamFormat::binary}})
+              .only_when([](const MeshConfig& c) { return c.polymesh; }, "polymesh = true", 1)
+              .hash(HashRule::unless_default)
+              .describe("raw lists with \"binary\": 4.7 MB against 7.5 MB at level 0, the same doubles either way"),
+      }};
+  return table;
 }
+
+MeshConfig MeshConfig::from_section(Section s) { return read_config(s, mesh_keys()); }
 
 void MeshConfig::validate(const std::string& where, const geometry::GeometryConfig& g) const {
   if (level < 0 || level > 5) fail(where, "level", level, "an integer in [0, 5]");
@@ -99,35 +115,7 @@ void MeshConfig::validate(const std::string& where, const geometry::GeometryConf
   }
 }
 
-std::string MeshConfig::canonical() const {
-  std::string s;
-  auto put = [&s](const char* key, double v) {
-    char buf[80];
-    std::snprintf(buf, sizeof buf, "%s=%.17g\n", key, v);
-    s += buf;
-  };
-  put("level", level);
-  put("farfield_radius", farfield_radius);
-  put("downstream_length", downstream_length);
-  put("max_growth", max_growth);
-  put("wall_spacing", wall_spacing);
-  put("nose_tip_spacing", nose_tip_spacing);
-  put("junction_spacing", junction_spacing);
-  put("fin_le_spacing", fin_le_spacing);
-  put("fin_te_spacing", fin_te_spacing);
-  put("fin_tip_spacing", fin_tip_spacing);
-  put("fin_surface_spacing", fin_surface_spacing);
-  put("base_spacing", base_spacing);
-  put("body_max_spacing", body_max_spacing);
-  if (wake_max_spacing > 0) put("wake_max_spacing", wake_max_spacing);  // absent when off: older hashes hold
-  put("azimuthal_cells", azimuthal_cells);
-  put("fin_thickness_cells", fin_thickness_cells);
-  s += std::string("polymesh=") + (polymesh ? "true" : "false") + "\n";
-  // Absent for ASCII, so that older hashes hold.
-  if (polymesh_format != mesh::FoamFormat::ascii)
-    s += "polymesh_format=" + std::string(mesh::foam_format_name(polymesh_format)) + "\n";
-  return s;
-}
+std::string MeshConfig::canonical() const { return canonical_text(mesh_keys(), *this); }
 
 const char* block_name(Block b) {
   switch (b) {

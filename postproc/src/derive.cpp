@@ -13,56 +13,95 @@
 namespace dynstab::postproc {
 namespace fs = std::filesystem;
 
-DeriveConfig DeriveConfig::from_section(Section s) {
-  DeriveConfig c;
-  // Period counts up to 100, the most a harmonic motion runs ([motion] periods).
-  c.harmonic.skip_periods = static_cast<int>(s.integer("skip_periods", 1, Bounds::closed(0, 100)));
-  c.harmonic.max_periods = static_cast<int>(s.integer("max_periods", 0, Bounds::closed(0, 100)));
-  if (s.has("cprm_alpha_deg")) c.cprm_alpha_deg = s.number("cprm_alpha_deg", Bounds::closed(-90.0, 90.0));
-  // The tangent to Cm(α) is fitted over ± this about the reading angle; a CPRM travels a
-  // few degrees, so a half-width of a degree already spans a good part of it, and under
-  // 0.001° holds no more than a sample or two.
-  c.cprm.tangent_half_width_deg =
-      s.number("tangent_half_width_deg", 0.1, Bounds::closed(1e-3, 10.0),
-               Recommended::at_most(1.0, "the tangent spans much of a few-degree CPRM travel: Cm(alpha) is not "
-                                         "straight over it"));
-  c.cprm.smooth = s.boolean("cprm_smooth", false);
-  enum class Window { automatic, fin_passages, revolutions, after_angle };
-  const Window w = s.choice("roll_window", Window::automatic,
-                            {{"auto", Window::automatic},
-                             {"fin_passages", Window::fin_passages},
-                             {"revolutions", Window::revolutions},
-                             {"after_angle", Window::after_angle}});
-  c.roll_auto = w == Window::automatic;
-  c.roll.window = w == Window::revolutions   ? RollWindow::revolutions
-                  : w == Window::after_angle ? RollWindow::after_angle
-                                             : RollWindow::fin_passages;
-  // A roll runs at most 10 revolutions ([motion] roll_angle_deg <= 3600): as many passages
-  // of 16 fins are 160.
-  c.roll.skip_periods = static_cast<int>(s.integer("roll_skip_periods", 1, Bounds::closed(0, 160)));
-  c.roll.skip_deg = s.number("roll_skip_deg", 10.0, Bounds::closed(0.0, 3600.0));
-  c.static_last_rows = static_cast<int>(s.integer("static_last_rows", 1, Bounds::closed(1, 1000000)));
-  // Moment reference stations from the nose tip, on a body of at most 100 D.
-  c.cg_stations = s.numbers("cg_stations", {}, Bounds::closed(0.0, 100.0));
-  c.components = s.boolean("components", true);
-  c.plots = s.boolean("plots", true);
-  s.finish();
-  return c;
+namespace {
+
+// Keys of earlier versions: refused, naming their new place.
+std::vector<RenamedKey> renamed_derive_keys() {
+  std::vector<RenamedKey> out = moved_into("harmonic", {"skip_periods", "max_periods"});
+  for (const auto& moved :
+       {moved_into("cprm", {{"cprm_alpha_deg", "alpha_deg"}, {"tangent_half_width_deg", "tangent_half_width_deg"},
+                            {"cprm_smooth", "smooth"}}),
+        moved_into("roll", {{"roll_window", "window"}, {"roll_skip_periods", "skip_periods"}, {"roll_skip_deg", "skip_deg"}})})
+    out.insert(out.end(), moved.begin(), moved.end());
+  return out;
 }
 
-std::string DeriveConfig::canonical() const {
-  std::ostringstream os;
-  os.precision(17);
-  os << "skip_periods=" << harmonic.skip_periods << ";max_periods=" << harmonic.max_periods
-     << ";cprm_alpha_deg=" << (std::isnan(cprm_alpha_deg) ? std::string("end") : detail::format_number(cprm_alpha_deg))
-     << ";tangent_half_width_deg=" << cprm.tangent_half_width_deg << ";cprm_smooth=" << cprm.smooth
-     << ";roll_window=" << (roll_auto ? std::string_view("auto") : to_string(roll.window))
-     << ";roll_skip_periods=" << roll.skip_periods << ";roll_skip_deg=" << roll.skip_deg
-     << ";static_last_rows=" << static_last_rows << ";cg_stations=";
-  for (double x : cg_stations) os << x << ',';
-  os << ";components=" << components << ";plots=" << plots;
-  return os.str();
+}  // namespace
+
+const KeyTable<DeriveConfig>& derive_keys() {
+  using K = Key<DeriveConfig>;
+  const std::vector<std::pair<std::string, RollWindow>> windows = {{"fin_passages", RollWindow::fin_passages},
+                                                                  {"revolutions", RollWindow::revolutions},
+                                                                  {"after_angle", RollWindow::after_angle}};
+  static const KeyTable<DeriveConfig> table{
+      "derive",
+      {
+          // Period counts up to 100, the most a harmonic motion runs ([motion] periods).
+          K::integer<int>("harmonic.skip_periods", [](DeriveConfig& c) -> int& { return c.harmonic.skip_periods; })
+              .range(Bounds::closed(0, 100))
+              .describe("harmonic pitch: whole periods dropped at the start (the start-up transient) before the "
+                        "fit (paper Eq. 3.9)"),
+          K::integer<int>("harmonic.max_periods", [](DeriveConfig& c) -> int& { return c.harmonic.max_periods; })
+              .range(Bounds::closed(0, 100))
+              .describe("use at most this many periods after the skipped ones (0: all)"),
+          K::number("cprm.alpha_deg", &DeriveConfig::cprm_alpha_deg).range(Bounds::closed(-90.0, 90.0))
+              .shown_default("the runs' end").unit("deg").hash_name("cprm_alpha_deg")
+              .hash_text([](const DeriveConfig& c) {
+                return std::isnan(c.cprm_alpha_deg) ? std::string("end") : detail::format_number(c.cprm_alpha_deg);
+              })
+              .describe("CPRM: the α the derivative is read at (paper Table 4.5)"),
+          // The tangent to Cm(α) is fitted over ± this about the reading angle; a CPRM
+          // travels a few degrees, so a half-width of a degree already spans a good part of
+          // it, and under 0.001° holds no more than a sample or two.
+          K::number("cprm.tangent_half_width_deg",
+                    [](DeriveConfig& c) -> double& { return c.cprm.tangent_half_width_deg; })
+              .range(Bounds::closed(1e-3, 10.0))
+              .recommend(Recommended::at_most(
+                  1.0, "the tangent spans much of a few-degree CPRM travel: Cm(alpha) is not straight over it"))
+              .unit("deg")
+              .hash_name("tangent_half_width_deg")
+              .describe("half-width of the tangent fit to Cm(α) about the reading angle (Eqs. 3.10–3.13)"),
+          K::boolean("cprm.smooth", [](DeriveConfig& c) -> bool& { return c.cprm.smooth; }).hash_name("cprm_smooth")
+              .describe("read C from the tangent line (noisy histories), not the two samples"),
+          K::choice_text(
+              "roll.window", {"auto", "fin_passages", "revolutions", "after_angle"},
+              [](const DeriveConfig& c) { return c.roll_auto ? std::string("auto") : std::string(to_string(c.roll.window)); },
+              [windows](DeriveConfig& c, const std::string& w) {
+                c.roll_auto = w == "auto";
+                c.roll.window = RollWindow::fin_passages;
+                for (const auto& [name, window] : windows)
+                  if (name == w) c.roll.window = window;
+              })
+              .hash_name("roll_window")
+              .describe("CRRM: the part of the run C̄l is averaged over (Eq. 3.17): whole fin passages or "
+                        "revolutions after the skipped ones, or everything after `roll.skip_deg`; \"auto\": whole "
+                        "fin passages when the run has enough, else after_angle"),
+          // A roll runs at most 10 revolutions ([motion] roll_angle_deg <= 3600): as many
+          // passages of 16 fins are 160.
+          K::integer<int>("roll.skip_periods", [](DeriveConfig& c) -> int& { return c.roll.skip_periods; })
+              .range(Bounds::closed(0, 160)).hash_name("roll_skip_periods")
+              .describe("fin passages or revolutions dropped at the start (the transient)"),
+          K::number("roll.skip_deg", [](DeriveConfig& c) -> double& { return c.roll.skip_deg; })
+              .range(Bounds::closed(0.0, 3600.0)).unit("deg").hash_name("roll_skip_deg")
+              .describe("after_angle: the degrees of roll dropped at the start"),
+          K::integer("static_last_rows", &DeriveConfig::static_last_rows).range(Bounds::closed(1, 1000000))
+              .describe("rows of the steady `forces.csv` averaged for the static coefficients"),
+          // Moment reference stations from the nose tip, on a body of at most 100 D.
+          K::numbers("cg_stations", [](DeriveConfig& c) -> std::vector<double>& { return c.cg_stations; })
+              .range(Bounds::closed(0.0, 100.0)).unit("D")
+              .describe("CG stations to transfer the derivatives to (`derivatives_cg.csv`, paper Eq. 4.1)"),
+          K::boolean("components", &DeriveConfig::components)
+              .describe("per-component shares (body, each fin; paper Fig. 4.20)"),
+          K::boolean("plots", &DeriveConfig::plots).describe("PNGs (gnuplot); the CSV and the plot scripts always"),
+      },
+      HashForm{"", ";", false, "1", "0"},
+      renamed_derive_keys()};
+  return table;
 }
+
+DeriveConfig DeriveConfig::from_section(Section s) { return read_config(s, derive_keys()); }
+
+std::string DeriveConfig::canonical() const { return canonical_text(derive_keys(), *this); }
 
 namespace {
 

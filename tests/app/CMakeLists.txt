@@ -1,5 +1,6 @@
 dynstab_add_test(test_pipeline LABELS pipeline
   SOURCES test_pipeline.cpp test_sweep.cpp test_cases.cpp test_output_estimate.cpp test_task_log.cpp test_slurm.cpp
+    test_case_keys.cpp
   LIBS dynstab_app)
 
 # A sweep end to end through the real solver (level 0, a few iterations per run).

@@ -190,17 +190,18 @@ class Generator {
     bad_values(q, f, "temperature_k", {"0", "-273.15", "15", "2500", "1e300", "nan"});
     bad_values(q, f, "gamma", {"0", "1", "1.01", "1.7", "3", "nan"});
 
-    bad_values(q, s, "cfl", {"0", "-0.8", "1e-300", "0.001", "3", "nan"});
-    bad_values(q, s, "max_steps", {"0", "-1", "100000000", "9223372036854775807"});
+    const std::string se = "solver.explicit", si = "solver.implicit";
+    bad_values(q, se, "cfl", {"0", "-0.8", "1e-300", "0.001", "3", "nan"});
+    bad_values(q, s, "max_iterations", {"0", "-1", "100000000", "9223372036854775807"});
     bad_values(q, s, "residual_drop", {"1", "-1e-3", "2", "nan", "inf"});
     bad_values(q, s, "load_tolerance", {"-1", "2", "1e300", "nan"});
     bad_values(q, s, "load_window", {"0", "-20", "100000000"});
     bad_values(q, s, "freeze_limiter_drop", {"1", "-1e-5", "nan"});
-    bad_values(q, s, "newton_krylov", {"-1", "201", "100000"});
-    bad_values(q, s, "newton_krylov_drop", {"0", "1", "-0.1", "nan"});
-    bad_values(q, s, "newton_krylov_after", {"0", "100000000"});
-    bad_values(q, s, "lusgs_block_cells", {"-1", "10000000000"});
-    bad_values(q, s, "lusgs_line_aspect", {"0.5", "1", "-2", "1e300", "nan"});
+    bad_values(q, si, "newton_krylov", {"-1", "201", "100000"});
+    bad_values(q, si, "newton_krylov_drop", {"0", "1", "-0.1", "nan"});
+    bad_values(q, si, "newton_krylov_after", {"0", "100000000"});
+    bad_values(q, si, "lusgs_block_cells", {"-1", "10000000000"});
+    bad_values(q, si, "lusgs_line_aspect", {"0.5", "1", "-2", "1e300", "nan"});
     bad_values(q, s, "threads", {"-1", "4097"});
     bad_values(q, s, "output_interval", {"0", "-1", "100000000000"});
     bad_values(q, s, "print_interval", {"0", "100000000000"});
@@ -214,10 +215,11 @@ class Generator {
     bad_values(q, hp, "periods", {"0", "-2", "1e-300", "0.001", "101", "1e300", "nan"});
     bad_values(q, hp, "phi_deg", {"400", "nan"});
     bad_values(q, hp, "roll_rate", {"1e-300", "1e-6", "2", "-5", "nan"});
-    bad_values(q, hp, "instances", {"4", "1", "33", "0"});
-    bad_values(q, hp, "max_iterations", {"0", "-1", "10000000"});
-    bad_values(q, hp, "residual_drop", {"0", "1", "nan"});
-    bad_values(q, hp, "loads_tolerance", {"0", "-1e-5", "2", "nan"});
+    const std::string hp_ts = hp + ".time_spectral";
+    bad_values(q, hp_ts, "instances", {"4", "1", "33", "0"});
+    bad_values(q, hp_ts, "max_iterations", {"0", "-1", "10000000"});
+    bad_values(q, hp_ts, "residual_drop", {"0", "1", "nan"});
+    bad_values(q, hp_ts, "load_tolerance", {"0", "-1e-5", "2", "nan"});
     bad_values(q, hp, "frames", {"0", "-1", "10001", "100000000"});
     bad_values(q, hp, "checkpoint_minutes", {"-1", "1e7"});
     add("range", "alpha0 + amplitude > 90", set_key(set_key(q, hp, "alpha0_deg", "60"), hp, "amplitude_deg", "40"),
@@ -228,19 +230,20 @@ class Generator {
     bad_values(q, cr, "rate", {"0", "1e-300", "-1e-300", "1e-6", "2", "-1.5", "1e300", "nan", "[]", "[0.02, 0]",
                                "[0.02, 1e300]"});
     bad_values(q, cr, "phi_start_deg", {"1000", "nan"});
-    bad_values(q, cr, "max_iterations", {"0"});
-    bad_values(q, cr, "loads_tolerance", {"1e300"});
+    bad_values(q, cr + ".rotating_frame", "max_iterations", {"0"});
+    bad_values(q, cr + ".rotating_frame", "load_tolerance", {"1e300"});
     const std::string explicit_roll = set_key(q, cr, "method", "\"explicit\"");
-    bad_values(explicit_roll, cr, "cfl", {"0", "1e-300", "3"});
-    bad_values(explicit_roll, cr, "time_step", {"0", "1e-300", "1e-9", "5", "1e300"});
-    bad_values(set_key(q, hp, "method", "\"dual_time\""), hp, "steps_per_period", {"0", "7", "1e300", "1e7"});
+    bad_values(explicit_roll, cr + ".explicit", "cfl", {"0", "1e-300", "3"});
+    bad_values(explicit_roll, cr + ".explicit", "time_step", {"0", "1e-300", "1e-9", "5", "1e300"});
+    bad_values(set_key(q, hp, "method", "\"dual_time\""), hp + ".dual_time", "steps_per_period",
+               {"0", "7", "1e300", "1e7"});
 
-    bad_values(q, d, "skip_periods", {"-1", "101"});
-    bad_values(q, d, "max_periods", {"-1", "1000"});
-    bad_values(q, d, "cprm_alpha_deg", {"91", "nan"});
-    bad_values(q, d, "tangent_half_width_deg", {"0", "1e-300", "11"});
-    bad_values(q, d, "roll_skip_periods", {"-1", "161"});
-    bad_values(q, d, "roll_skip_deg", {"-1", "3601"});
+    bad_values(q, d + ".harmonic", "skip_periods", {"-1", "101"});
+    bad_values(q, d + ".harmonic", "max_periods", {"-1", "1000"});
+    bad_values(q, d + ".cprm", "alpha_deg", {"91", "nan"});
+    bad_values(q, d + ".cprm", "tangent_half_width_deg", {"0", "1e-300", "11"});
+    bad_values(q, d + ".roll", "skip_periods", {"-1", "161"});
+    bad_values(q, d + ".roll", "skip_deg", {"-1", "3601"});
     bad_values(q, d, "static_last_rows", {"0", "2000000"});
     bad_values(q, d, "cg_stations", {"-1", "101", "nan", "[5.5, 1e300]", "[]"});
 
@@ -251,7 +254,7 @@ class Generator {
       bad_values(pitch, c, "rate", {"0", "1e-300", "-0.001", "5", "[0.001, 1e300]", "[0.001, 0]", "[0.001, -0.002]"});
       bad_values(pitch, c, "alpha_end_deg", {"-4.0", "-3.999", "100", "nan"});
       add("range", "alpha_start_deg = alpha_end_deg", set_key(pitch, c, "alpha_start_deg", "0.0"), c + ".alpha_end_deg");
-      bad_values(pitch, c, "steps_per_degree", {"0", "1e-300", "0.001", "1e5", "nan"});
+      bad_values(pitch, c + ".dual_time", "steps_per_degree", {"0", "1e-300", "0.001", "1e5", "nan"});
     }
     const std::string roll = shipped("table_4_6_roll_rate.toml");
     if (has_table(roll, "motion.crrm")) bad_values(roll, "motion.crrm", "rate", {"[0.001, 0]", "[1e-300]", "[2.0]"});
@@ -277,7 +280,7 @@ class Generator {
       bad_values(q, table, key, {"\"1.89\"", "true", "1979-05-27", "07:32:00", "[\"1\"]", "{ v = 1.89 }", "\"\""},
                  "type");
     bad_values(q, "mesh", "level", {"1.5", "\"1\"", "true", "[1]"}, "type");
-    bad_values(q, "solver", "max_steps", {"1e3", "\"1000\""}, "type");
+    bad_values(q, "solver", "max_iterations", {"1e3", "\"1000\""}, "type");
     bad_values(q, "motion.crrm", "rate", {"\"fast\"", "[\"0.02\"]", "[[0.02]]", "{ p = 0.02 }"}, "type");
     bad_values(q, "motion.harmonic_pitch", "frames", {"2.0", "\"8\""}, "type");
     bad_values(q, "motion.harmonic_pitch", "method", {"1", "\"\"", "\"spectral\""}, "type");
@@ -293,7 +296,9 @@ class Generator {
     add("type", "a huge string for a number", set_key(q, "flow", "mach", "\"" + std::string(1 << 20, '9') + "\""),
         "flow.mach");
     add("type", "motion is a number and a table", "motion = 3\n" + q, "");
-    add("type", "derive is a list of tables", q + "\n[[derive]]\nskip_periods = 1\n", "derive");
+    add("type", "derive is a list of tables", q + "\n[[derive]]\nstatic_last_rows = 10\n", "derive");
+    add("type", "a method's table is a list of tables",
+        q + "\n[[motion.harmonic_pitch.time_spectral]]\ninstances = 5\n", "motion.harmonic_pitch.time_spectral");
   }
 
   void unknown_keys() {
@@ -308,8 +313,25 @@ class Generator {
     add("unknown", "derive key", set_key(q, "derive", "foo", "1"), "derive.foo");
     add("unknown", "case key", set_key(q, "case", "nmae", "\"x\""), "case.nmae");
     add("unknown", "swept unknown key", q + "\n[sweep.flow]\nmachh = [1.5, 2.0]\n", "flow.machh");
-    add("unknown", "key of another method", set_key(q, "motion.crrm", "steps_per_period", "10"),
+    add("unknown", "key of another method", set_key(q, "motion.crrm.dual_time", "steps_per_period", "10"),
+        "motion.crrm.dual_time.steps_per_period");
+    add("unknown", "table of another method", set_key(q, "motion.harmonic_pitch.explicit", "cfl", "0.5"),
+        "motion.harmonic_pitch.explicit.cfl");
+    add("unknown", "unknown key in a method's table", set_key(q, "motion.harmonic_pitch.time_spectral", "instance", "5"),
+        "motion.harmonic_pitch.time_spectral.instance");
+    add("unknown", "unknown method table", q + "\n[solver.implicitt]\nnewton_krylov = 10\n", "solver.implicitt");
+    // Keys under their old names: refused, naming the new place.
+    add("unknown", "old name max_steps", set_key(q, "solver", "max_steps", "300"), "solver.max_steps");
+    add("unknown", "old name solver.cfl", set_key(q, "solver", "cfl", "0.5"), "solver.explicit] cfl");
+    add("unknown", "old name solver.newton_krylov", set_key(q, "solver", "newton_krylov", "10"),
+        "solver.implicit] newton_krylov");
+    add("unknown", "old name motion instances", set_key(q, "motion.harmonic_pitch", "instances", "5"),
+        "motion.harmonic_pitch.time_spectral] instances");
+    add("unknown", "old name loads_tolerance", set_key(q, "motion.crrm", "loads_tolerance", "1e-5"),
+        "motion.crrm.rotating_frame] load_tolerance");
+    add("unknown", "old name motion steps_per_period", set_key(q, "motion.crrm", "steps_per_period", "10"),
         "motion.crrm.steps_per_period");
+    add("unknown", "old name roll_window", set_key(q, "derive", "roll_window", "\"revolutions\""), "derive.roll] window");
     add("unknown", "non-ASCII key", set_key(q, "flow", "\"m\xC3\xA4" "ch\"", "2.0"), "flow.m\xC3\xA4" "ch");
     add("unknown", "motion without a type", q + "\n[motion.extra]\nrate = 0.01\n", "motion.extra.type");
     add("unknown", "motion name with a slash", q + "\n[motion.\"a/b\"]\ntype = \"constant_roll_rate\"\n", "motion.a/b");

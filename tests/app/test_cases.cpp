@@ -193,7 +193,7 @@ TEST(ShippedCases, AMeshStudySweepSharesTheGeometryAndHasOneMeshPerLevel) {
 }
 
 TEST(WorkBounds, EachSolveSaysItsIterationLimitAndTheCpuItTakesAtTheMeasuredCost) {
-  // The quickstart: the steady solve's max_steps LU-SGS iterations, the roll's and the
+  // The quickstart: the steady solve's max_iterations LU-SGS iterations, the roll's and the
   // pitch's (5 instances) pseudo-time limits, each at its cost per cell (stages.hpp).
   const Case c = load_case(cases_dir() / "quickstart.toml", fs::temp_directory_path() / "dynstab_cases" / "qs");
   const Pipeline p = plan_case(c, StageName::derive);

@@ -40,26 +40,29 @@ level = 0
 [flow]
 mach = 1.89
 [solver]
-max_steps = 20
+max_iterations = 20
 threads = 1
 [motion.pitch]
 type = "harmonic_pitch"
+periods = 2
+[motion.pitch.time_spectral]
 instances = 3
 max_iterations = 3
-periods = 2
 [motion.cprm]
 type = "constant_pitch_rate"
 method = "dual_time"
-steps_per_degree = 2
 alpha_start_deg = 1.0
 alpha_end_deg = 0.0
 rate = -0.5
 frames = 2
+[motion.cprm.dual_time]
+steps_per_degree = 2
 [motion.crrm]
 type = "constant_roll_rate"
-max_iterations = 3
 rate = 0.5
 roll_angle_deg = 2.0
+[motion.crrm.rotating_frame]
+max_iterations = 3
 )", "estimate.toml"),
                            "estimate", dir);
   const Pipeline p = plan_case(c, StageName::motion);

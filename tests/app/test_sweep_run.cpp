@@ -35,9 +35,9 @@ std::string small_sweep() {
   };
   after("[case]", "name = \"small_sweep\"");
   text.replace(text.find("name = \"sweep_level0_mach\""), std::string("name = \"sweep_level0_mach\"").size(), "");
-  after("[motion.harmonic_pitch]", "max_iterations = 12");
-  after("[motion.crrm]", "max_iterations = 12");
-  return text + "\n[solver]\nmax_steps = 30\nthreads = 1\n";
+  return text + "\n[motion.harmonic_pitch.time_spectral]\nmax_iterations = 12\n"
+                "\n[motion.crrm.rotating_frame]\nmax_iterations = 12\n"
+                "\n[solver]\nmax_iterations = 30\nthreads = 1\n";
 }
 
 std::vector<std::string> lines_of(const std::string& text) {

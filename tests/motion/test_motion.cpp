@@ -192,6 +192,7 @@ TEST(MotionConfig, NamedTablesGiveSeveralMotions) {
     type = "constant_roll_rate"
     rate = 0.01
     method = "explicit"
+    [motion.roll.explicit]
     time_integrator = "euler"
     time_step = 0.002
   )", "test.toml");
@@ -226,8 +227,13 @@ TEST(MotionConfig, BadInputIsAnErrorNamingTheKey) {
   EXPECT_NE(err("[motion]\ntype = \"constant_roll_rate\"\nrate = 0\n").find("motion.rate"), std::string::npos);
   EXPECT_NE(err("[motion.a]\nalpha0_deg = 1\n").find("motion.a.type"), std::string::npos);
   EXPECT_NE(err("[motion]\nalpha0_deg = 1\n").find("motion.alpha0_deg"), std::string::npos);
-  EXPECT_NE(err("[motion]\ntype = \"harmonic_pitch\"\ntime_integrator = \"rk4\"\n").find("ssp_rk3"), std::string::npos);
-  EXPECT_NE(err("[motion]\ntype = \"harmonic_pitch\"\ncfl = 3\n").find("motion.cfl"), std::string::npos);
+  const std::string integrator =
+      err("[motion]\ntype = \"harmonic_pitch\"\nmethod = \"explicit\"\n[motion.explicit]\ntime_integrator = \"rk4\"\n");
+  EXPECT_NE(integrator.find("ssp_rk3"), std::string::npos) << integrator;
+  EXPECT_NE(integrator.find("motion.explicit.time_integrator"), std::string::npos) << integrator;
+  EXPECT_NE(err("[motion]\ntype = \"harmonic_pitch\"\nmethod = \"explicit\"\n[motion.explicit]\ncfl = 3\n")
+                .find("motion.explicit.cfl"),
+            std::string::npos);
 }
 
 // Frames are for viewing: a handful by default, in single precision unless the case asks
@@ -286,18 +292,21 @@ TEST(MotionConfig, MethodIsChosenByNameWithTheFastestValidatedAsDefault) {
   EXPECT_EQ(one("[motion]\ntype = \"constant_roll_rate\"\nalpha_deg = 4\n").steps_per_degree, 1.0);
   EXPECT_EQ(one("[motion]\ntype = \"constant_roll_rate\"\n").method, Method::rotating_frame);
   EXPECT_EQ(one("[motion]\ntype = \"constant_roll_rate\"\nalpha_deg = 4\n").method, Method::dual_time);
-  const auto dual = one("[motion]\ntype = \"harmonic_pitch\"\nmethod = \"dual_time\"\nsteps_per_period = 40\n");
+  const auto dual =
+      one("[motion]\ntype = \"harmonic_pitch\"\nmethod = \"dual_time\"\n[motion.dual_time]\nsteps_per_period = 40\n");
   EXPECT_EQ(dual.method, Method::dual_time);
   EXPECT_EQ(dual.steps_per_period, 40.0);
-  const auto ts = one("[motion]\ntype = \"harmonic_pitch\"\ninstances = 7\nmax_iterations = 50\n");
+  const auto ts = one("[motion]\ntype = \"harmonic_pitch\"\n[motion.time_spectral]\ninstances = 7\nmax_iterations = 50\n");
   EXPECT_EQ(ts.instances, 7);
   EXPECT_EQ(ts.max_iterations, 50);
   EXPECT_EQ(ts.residual_drop, 1e-2);
-  EXPECT_EQ(one("[motion]\ntype = \"constant_roll_rate\"\nloads_tolerance = 1e-6\n").loads_tolerance, 1e-6);
-  EXPECT_NE(err("[motion]\ntype = \"constant_roll_rate\"\nresidual_drop = 1\n").find("motion.residual_drop"),
+  EXPECT_EQ(one("[motion]\ntype = \"constant_roll_rate\"\n[motion.rotating_frame]\nload_tolerance = 1e-6\n").loads_tolerance,
+            1e-6);
+  EXPECT_NE(err("[motion]\ntype = \"constant_roll_rate\"\n[motion.rotating_frame]\nresidual_drop = 1\n")
+                .find("motion.rotating_frame.residual_drop"),
             std::string::npos);
   EXPECT_NE(ts.canonical(), one("[motion]\ntype = \"harmonic_pitch\"\n").canonical());
-  EXPECT_EQ(one("[motion]\ntype = \"constant_roll_rate\"\nmethod = \"explicit\"\ncfl = 0.5\n").cfl, 0.5);
+  EXPECT_EQ(one("[motion]\ntype = \"constant_roll_rate\"\nmethod = \"explicit\"\n[motion.explicit]\ncfl = 0.5\n").cfl, 0.5);
   // Errors name the key and say why.
   EXPECT_NE(err("[motion]\ntype = \"harmonic_pitch\"\nmethod = \"implicit\"\n").find("motion.method"), std::string::npos);
   EXPECT_NE(err("[motion]\ntype = \"constant_roll_rate\"\nalpha_deg = 4\nmethod = \"rotating_frame\"\n")
@@ -307,10 +316,62 @@ TEST(MotionConfig, MethodIsChosenByNameWithTheFastestValidatedAsDefault) {
             std::string::npos);
   EXPECT_NE(err("[motion]\ntype = \"harmonic_pitch\"\nroll_rate = 0.01\nmethod = \"time_spectral\"\n").find("roll_rate = 0"),
             std::string::npos);
-  EXPECT_NE(err("[motion]\ntype = \"harmonic_pitch\"\ninstances = 4\n").find("motion.instances"), std::string::npos);
-  EXPECT_NE(err("[motion]\ntype = \"harmonic_pitch\"\ncfl = 0.5\n").find("motion.cfl"), std::string::npos);
-  EXPECT_NE(err("[motion]\ntype = \"constant_pitch_rate\"\nsteps_per_period = 50\n").find("motion.steps_per_period"),
+  EXPECT_NE(err("[motion]\ntype = \"harmonic_pitch\"\n[motion.time_spectral]\ninstances = 4\n")
+                .find("motion.time_spectral.instances"),
+            std::string::npos);
+  EXPECT_NE(err("[motion]\ntype = \"harmonic_pitch\"\n[motion.explicit]\ncfl = 0.5\n").find("motion.explicit.cfl"),
+            std::string::npos);
+  EXPECT_NE(err("[motion]\ntype = \"constant_pitch_rate\"\n[motion.dual_time]\nsteps_per_period = 50\n")
+                .find("motion.dual_time.steps_per_period"),
             std::string::npos);  // per degree for constant rates
+}
+
+// The keys of the earlier layout (one flat motion table): refused, naming where each key
+// is now.
+TEST(MotionConfig, RefusesOldKeyNamesNamingTheirNewPlace) {
+  auto err = [](const std::string& toml) -> std::string {
+    try {
+      motions_from_section(dynstab::CaseFile::parse(toml, "old.toml").section("motion"));
+    } catch (const dynstab::InputError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  const std::string loads = err("[motion]\ntype = \"constant_roll_rate\"\nloads_tolerance = 1e-6\n");
+  EXPECT_NE(loads.find("motion.loads_tolerance"), std::string::npos) << loads;
+  EXPECT_NE(loads.find("load_tolerance"), std::string::npos) << loads;
+  EXPECT_NE(loads.find("[motion.rotating_frame] load_tolerance"), std::string::npos) << loads;
+  const std::string instances = err("[motion.pitch]\ntype = \"harmonic_pitch\"\ninstances = 5\n");
+  EXPECT_NE(instances.find("motion.pitch.instances"), std::string::npos) << instances;
+  EXPECT_NE(instances.find("[motion.pitch.time_spectral] instances"), std::string::npos) << instances;
+  const std::string cfl = err("[motion]\ntype = \"harmonic_pitch\"\nmethod = \"explicit\"\ncfl = 0.5\n");
+  EXPECT_NE(cfl.find("[motion.explicit] cfl"), std::string::npos) << cfl;
+  const std::string steps =
+      err("[motion]\ntype = \"constant_pitch_rate\"\nmethod = \"dual_time\"\nsteps_per_degree = 40\n");
+  EXPECT_NE(steps.find("[motion.dual_time] steps_per_degree"), std::string::npos) << steps;
+}
+
+// A key in the table of a method that does not run is an error naming the method it needs.
+TEST(MotionConfig, AKeyOfAnotherMethodsTableIsRefused) {
+  auto err = [](const std::string& toml) -> std::string {
+    try {
+      motions_from_section(dynstab::CaseFile::parse(toml, "m.toml").section("motion"));
+    } catch (const dynstab::InputError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  const std::string ts =
+      err("[motion]\ntype = \"harmonic_pitch\"\nmethod = \"dual_time\"\n[motion.time_spectral]\ninstances = 5\n");
+  EXPECT_NE(ts.find("motion.time_spectral.instances"), std::string::npos) << ts;
+  EXPECT_NE(ts.find("method = \"time_spectral\""), std::string::npos) << ts;
+  const std::string rf = err("[motion.roll]\ntype = \"constant_roll_rate\"\nmethod = \"dual_time\"\n"
+                             "[motion.roll.rotating_frame]\nmax_iterations = 50\n");
+  EXPECT_NE(rf.find("motion.roll.rotating_frame.max_iterations"), std::string::npos) << rf;
+  EXPECT_NE(rf.find("method = \"rotating_frame\""), std::string::npos) << rf;
+  const std::string ex = err("[motion]\ntype = \"constant_pitch_rate\"\n[motion.explicit]\ntime_step = 0.01\n");
+  EXPECT_NE(ex.find("motion.explicit.time_step"), std::string::npos) << ex;
+  EXPECT_NE(ex.find("method = \"explicit\""), std::string::npos) << ex;
 }
 
 }  // namespace

@@ -56,7 +56,7 @@ level = 0
 [flow]
 mach = 1.89
 [solver]
-max_steps = 20
+max_iterations = 20
 print_interval = 10
 threads = 1
 [motion.pitch]
@@ -130,32 +130,35 @@ level = 0
 [flow]
 mach = 1.89
 [solver]
-max_steps = 20
+max_iterations = 20
 threads = 1
 [motion.pitch]
 type = "harmonic_pitch"
 method = "time_spectral"
-instances = 3
-max_iterations = 3
 amplitude_deg = 1.0
 reduced_frequency = 0.1
 periods = 2
 frames = 2
+[motion.pitch.time_spectral]
+instances = 3
+max_iterations = 3
 [motion.cprm]
 type = "constant_pitch_rate"
 method = "dual_time"
-steps_per_degree = 2
 alpha_start_deg = 1.0
 alpha_end_deg = 0.0
 rate = -0.5
 frames = 2
+[motion.cprm.dual_time]
+steps_per_degree = 2
 [motion.crrm]
 type = "constant_roll_rate"
 method = "rotating_frame"
-max_iterations = 3
 rate = 0.5
 roll_angle_deg = 2.0
 frames = 2
+[motion.crrm.rotating_frame]
+max_iterations = 3
 )";
   int status = 0;
   const fs::path out = dir / "run";
@@ -207,14 +210,15 @@ std::string file_text(const fs::path& p) {
 }
 
 // A quarter period of a fast explicit pitch on the level-0 Basic Finner (182 steps), with
-// `motion_keys` added to its [motion.pitch] table.
+// `motion_keys` added after its [motion.pitch] table (keys of it, or a sub-table such as
+// [motion.pitch.explicit]).
 std::string explicit_pitch_case(const std::string& name, const std::string& motion_keys = "") {
   return "[case]\nname = \"" + name + "\"\n" + R"([mesh]
 level = 0
 [flow]
 mach = 1.89
 [solver]
-max_steps = 20
+max_iterations = 20
 threads = 1
 [motion.pitch]
 type = "harmonic_pitch"
@@ -297,11 +301,13 @@ level = 0
 [flow]
 mach = 1.89
 alpha_deg = 2.0
-[solver]
-max_steps = 60
-residual_drop = 1e-12
+[solver.implicit]
 newton_krylov = 10
 newton_krylov_after = 30
+# [solver] last: the signal cases append checkpoint_minutes to it
+[solver]
+max_iterations = 60
+residual_drop = 1e-12
 print_interval = 1
 threads = 1
 )";
@@ -344,7 +350,8 @@ threads = 1
 TEST(MotionCommand, ADivergingExplicitRunNamesTheStepAndWhatToChange) {
   const fs::path dir = resume_test::fresh_folder("MotionCommandDiverges");
   const std::string exe = std::string(DYNSTAB_BINARY_DIR) + "/app/dynstab";
-  std::ofstream(dir / "bad.toml") << resume_test::explicit_pitch_case("diverges", "time_integrator = \"euler\"\ncfl = 2.0\n");
+  std::ofstream(dir / "bad.toml") << resume_test::explicit_pitch_case(
+      "diverges", "[motion.pitch.explicit]\ntime_integrator = \"euler\"\ncfl = 2.0\n");
   int status = 0;
   const std::string log = run(exe + " solve " + (dir / "bad.toml").string() + " --out " + (dir / "out").string(), status);
   EXPECT_EQ(status, 1) << log;

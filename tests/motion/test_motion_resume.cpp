@@ -182,7 +182,7 @@ class ResumedIterations : public ::testing::TestWithParam<implicit::Method> {
     mesh_ = std::make_unique<solver::FvMesh>(solver::build_fv_mesh(um_));
     const bool spectral = GetParam() == implicit::Method::time_spectral;
     auto f = CaseFile::parse(spectral ? "[motion]\ntype = \"harmonic_pitch\"\nalpha0_deg = 2\namplitude_deg = 3\n"
-                                        "reduced_frequency = 0.2\ninstances = 3\n"
+                                        "reduced_frequency = 0.2\n[motion.time_spectral]\ninstances = 3\n"
                                       : "[motion]\ntype = \"constant_roll_rate\"\nrate = 0.2\nroll_angle_deg = 30\n",
                              "test.toml");
     cfg_ = motions_from_section(f.section("motion")).at(0);

@@ -456,8 +456,8 @@ TEST(MotionRun, ARotatingFrameWritesOneFrameAndATimeSpectralRunItsInstances) {
     EXPECT_EQ(lines, 1 + 31);
   }
   {
-    const MotionConfig cfg = parse("[motion]\ntype = \"harmonic_pitch\"\ninstances = 3\nmax_iterations = 3\n"
-                                   "field_precision = \"double\"\n");
+    const MotionConfig cfg = parse("[motion]\ntype = \"harmonic_pitch\"\nfield_precision = \"double\"\n"
+                                   "[motion.time_spectral]\ninstances = 3\nmax_iterations = 3\n");
     ASSERT_EQ(cfg.method, implicit::Method::time_spectral);
     Residual residual(mesh, fs, solver::Scheme{});
     State u = solver::uniform_state(mesh.n_cells, fs.inertial(), fs.gas);

@@ -74,7 +74,7 @@ level = 0
 [flow]
 mach = 1.89
 [solver]
-max_steps = 20
+max_iterations = 20
 print_interval = 10
 threads = 1
 [motion.crrm]

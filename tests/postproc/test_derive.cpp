@@ -269,8 +269,8 @@ TEST(Derive, NamesTheMotionWhoseRunIsBad) {
 
 TEST(DeriveConfig, ReadsTheDeriveTableAndRejectsUnknownKeys) {
   const auto file = dynstab::CaseFile::parse(
-      "[derive]\nskip_periods = 2\nroll_window = \"revolutions\"\ncg_stations = [5.0, 6.0]\ncprm_alpha_deg = 0.5\n"
-      "plots = false\n",
+      "[derive]\ncg_stations = [5.0, 6.0]\nplots = false\n[derive.harmonic]\nskip_periods = 2\n"
+      "[derive.roll]\nwindow = \"revolutions\"\n[derive.cprm]\nalpha_deg = 0.5\n",
       "case.toml");
   const auto c = pp::DeriveConfig::from_section(file.section("derive"));
   EXPECT_EQ(c.harmonic.skip_periods, 2);
@@ -290,8 +290,44 @@ TEST(DeriveConfig, ReadsTheDeriveTableAndRejectsUnknownKeys) {
   } catch (const dynstab::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("derive.skip_period"), std::string::npos) << e.what();
   }
-  const auto window = dynstab::CaseFile::parse("[derive]\nroll_window = \"sometimes\"\n", "case.toml");
-  EXPECT_THROW(pp::DeriveConfig::from_section(window.section("derive")), dynstab::InputError);
+  const auto window = dynstab::CaseFile::parse("[derive.roll]\nwindow = \"sometimes\"\n", "case.toml");
+  try {
+    pp::DeriveConfig::from_section(window.section("derive"));
+    FAIL() << "expected an InputError";
+  } catch (const dynstab::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("derive.roll.window"), std::string::npos) << e.what();
+  }
+  const auto unknown = dynstab::CaseFile::parse("[derive.harmonic]\nskip = 2\n", "case.toml");
+  try {
+    pp::DeriveConfig::from_section(unknown.section("derive"));
+    FAIL() << "expected an InputError";
+  } catch (const dynstab::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("derive.harmonic.skip"), std::string::npos) << e.what();
+  }
+}
+
+// The keys of the earlier layout (one flat [derive] table): refused, naming where each key
+// is now.
+TEST(DeriveConfig, RefusesOldKeyNamesNamingTheirNewPlace) {
+  auto error = [](const std::string& text) {
+    try {
+      pp::DeriveConfig::from_section(dynstab::CaseFile::parse(text, "case.toml").section("derive"));
+    } catch (const dynstab::InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const std::string window = error("[derive]\nroll_window = \"revolutions\"\n");
+  EXPECT_NE(window.find("derive.roll_window"), std::string::npos) << window;
+  EXPECT_NE(window.find("[derive.roll] window"), std::string::npos) << window;
+  const std::string skip = error("[derive]\nskip_periods = 2\n");
+  EXPECT_NE(skip.find("[derive.harmonic] skip_periods"), std::string::npos) << skip;
+  const std::string alpha = error("[derive]\ncprm_alpha_deg = 0.5\n");
+  EXPECT_NE(alpha.find("[derive.cprm] alpha_deg"), std::string::npos) << alpha;
+  const std::string smooth = error("[derive]\ncprm_smooth = true\n");
+  EXPECT_NE(smooth.find("[derive.cprm] smooth"), std::string::npos) << smooth;
+  const std::string deg = error("[derive]\nroll_skip_deg = 20\n");
+  EXPECT_NE(deg.find("[derive.roll] skip_deg"), std::string::npos) << deg;
 }
 
 TEST(Derive, HarmonicRunsAboutAnotherCgBecomeCgTransferRowsThatMatchADirectRun) {

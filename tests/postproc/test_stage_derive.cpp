@@ -17,7 +17,7 @@ namespace pp = dynstab::postproc;
 using namespace dynstab;
 
 TEST(StageDerive, CaseReadsTheDeriveTableAndRejectsItsUnknownKeys) {
-  const auto c = app::load_case(CaseFile::parse("[derive]\nskip_periods = 2\ncg_stations = [6.0]\n", "x.toml"), "x", "");
+  const auto c = app::load_case(CaseFile::parse("[derive]\ncg_stations = [6.0]\n[derive.harmonic]\nskip_periods = 2\n", "x.toml"), "x", "");
   EXPECT_EQ(c.derive.harmonic.skip_periods, 2);
   EXPECT_EQ(c.derive.cg_stations, std::vector<double>{6.0});
   EXPECT_THROW(app::load_case(CaseFile::parse("[derive]\nskip = 2\n", "x.toml"), "x", ""), InputError);

@@ -33,7 +33,7 @@ level = 0
 mach = 2.49
 alpha_deg = 6.0
 [solver]
-max_steps = 40
+max_iterations = 40
 print_interval = 20
 threads = 1
 )";

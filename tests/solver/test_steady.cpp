@@ -64,10 +64,11 @@ mach = 2.49
 alpha_deg = 4
 [solver]
 limiter = "van_leer"
+max_iterations = 300
+freeze_limiter_drop = 1e-5
+[solver.explicit]
 time_integrator = "euler"
 cfl = 0.5
-max_steps = 300
-freeze_limiter_drop = 1e-5
 )");
   const FlowConfig flow = FlowConfig::from_section(f.section("flow"));
   EXPECT_EQ(flow.mach, 2.49);
@@ -89,8 +90,9 @@ freeze_limiter_drop = 1e-5
   // checkpoint_minutes: 10 by default; it changes no result, so no task hash.
   EXPECT_EQ(s.checkpoint_minutes, 10.0);
   const SolverConfig often = SolverConfig::from_section(
-      CaseFile::parse("[solver]\nmax_steps = 300\nlimiter = \"van_leer\"\ntime_integrator = \"euler\"\ncfl = 0.5\n"
-                      "freeze_limiter_drop = 1e-5\ncheckpoint_minutes = 0.5\n")
+      CaseFile::parse("[solver]\nmax_iterations = 300\nlimiter = \"van_leer\"\n"
+                      "freeze_limiter_drop = 1e-5\ncheckpoint_minutes = 0.5\n"
+                      "[solver.explicit]\ntime_integrator = \"euler\"\ncfl = 0.5\n")
           .section("solver"));
   EXPECT_EQ(often.checkpoint_minutes, 0.5);
   EXPECT_EQ(often.canonical(), s.canonical());
@@ -100,12 +102,12 @@ freeze_limiter_drop = 1e-5
 // request, and only that changes the canonical text (the steady and motion task hashes).
 TEST(SolverConfig, FieldPrecisionIsSingleByDefaultAndOnlyDoubleIsInTheCanonicalText) {
   auto read = [](const std::string& toml) { return SolverConfig::from_section(CaseFile::parse(toml).section("solver")); };
-  const SolverConfig d = read("[solver]\nmax_steps = 300\n");
+  const SolverConfig d = read("[solver]\nmax_iterations = 300\n");
   EXPECT_EQ(d.field_precision, FieldPrecision::real_single);
   EXPECT_EQ(SolverConfig{}.field_precision, FieldPrecision::real_single);
   EXPECT_EQ(d.canonical().find("field_precision"), std::string::npos);
-  EXPECT_EQ(read("[solver]\nmax_steps = 300\nfield_precision = \"single\"\n").canonical(), d.canonical());
-  const SolverConfig dbl = read("[solver]\nmax_steps = 300\nfield_precision = \"double\"\n");
+  EXPECT_EQ(read("[solver]\nmax_iterations = 300\nfield_precision = \"single\"\n").canonical(), d.canonical());
+  const SolverConfig dbl = read("[solver]\nmax_iterations = 300\nfield_precision = \"double\"\n");
   EXPECT_EQ(dbl.field_precision, FieldPrecision::real_double);
   EXPECT_EQ(dbl.canonical(), d.canonical() + " field_precision=double");
   try {
@@ -117,19 +119,19 @@ TEST(SolverConfig, FieldPrecisionIsSingleByDefaultAndOnlyDoubleIsInTheCanonicalT
 }
 
 TEST(SolverConfig, ReadsTheNewtonKrylovKeys) {
-  const CaseFile f = CaseFile::parse("[solver]\nnewton_krylov = 30\nnewton_krylov_drop = 1e-2\nnewton_krylov_after = 80\n");
+  const CaseFile f = CaseFile::parse("[solver.implicit]\nnewton_krylov = 30\nnewton_krylov_drop = 1e-2\nnewton_krylov_after = 80\n");
   const SolverConfig s = SolverConfig::from_section(f.section("solver"));
   EXPECT_EQ(s.newton_krylov, 30);
   EXPECT_EQ(s.newton_krylov_drop, 1e-2);
   EXPECT_EQ(s.newton_krylov_after, 80);
   EXPECT_EQ(s.lusgs_block_cells, 262144);  // the default, not in the canonical text
   EXPECT_EQ(s.canonical().find("lusgs_block_cells"), std::string::npos);
-  const SolverConfig one = SolverConfig::from_section(CaseFile::parse("[solver]\nlusgs_block_cells = 0\n").section("solver"));
+  const SolverConfig one = SolverConfig::from_section(CaseFile::parse("[solver.implicit]\nlusgs_block_cells = 0\n").section("solver"));
   EXPECT_EQ(one.lusgs_block_cells, 0);
   EXPECT_NE(one.canonical().find("lusgs_block_cells=0"), std::string::npos);
   EXPECT_EQ(s.lusgs_line_aspect, 0.0);  // point sweeps by default, not in the canonical text
   EXPECT_EQ(s.canonical().find("lusgs_line_aspect"), std::string::npos);
-  const SolverConfig lines = SolverConfig::from_section(CaseFile::parse("[solver]\nlusgs_line_aspect = 4\n").section("solver"));
+  const SolverConfig lines = SolverConfig::from_section(CaseFile::parse("[solver.implicit]\nlusgs_line_aspect = 4\n").section("solver"));
   EXPECT_EQ(lines.lusgs_line_aspect, 4.0);
   EXPECT_NE(lines.canonical().find("lusgs_line_aspect=4"), std::string::npos);
   EXPECT_NE(s.canonical().find("newton_krylov=30 newton_krylov_drop=0.01 newton_krylov_after=80"), std::string::npos)
@@ -153,17 +155,47 @@ TEST(SolverConfig, RejectsBadValuesNamingTheKey) {
   const std::string lim = error("[solver]\nlimiter = \"vanleer\"\n", "solver");
   EXPECT_NE(lim.find("solver.limiter"), std::string::npos);
   EXPECT_NE(lim.find("van_leer"), std::string::npos);  // lists the valid choices
-  EXPECT_NE(error("[solver]\ncfl = -1\n", "solver").find("solver.cfl"), std::string::npos);
+  EXPECT_NE(error("[solver.explicit]\ncfl = -1\n", "solver").find("solver.explicit.cfl"), std::string::npos);
   EXPECT_NE(error("[solver]\nfreeze_limiter_drop = 1\n", "solver").find("solver.freeze_limiter_drop"), std::string::npos);
-  EXPECT_NE(error("[solver]\ntime_integrator = \"rk4\"\n", "solver").find("ssp_rk3"), std::string::npos);
-  EXPECT_NE(error("[solver]\nnewton_krylov = -1\n", "solver").find("solver.newton_krylov"), std::string::npos);
-  EXPECT_NE(error("[solver]\nnewton_krylov_drop = 0\n", "solver").find("solver.newton_krylov_drop"), std::string::npos);
-  EXPECT_NE(error("[solver]\nlusgs_block_cells = -1\n", "solver").find("solver.lusgs_block_cells"), std::string::npos);
-  EXPECT_NE(error("[solver]\nlusgs_line_aspect = 1\n", "solver").find("solver.lusgs_line_aspect"), std::string::npos);
-  EXPECT_NE(error("[solver]\nlusgs_line_aspect = -2\n", "solver").find("solver.lusgs_line_aspect"), std::string::npos);
+  const std::string integrator = error("[solver.explicit]\ntime_integrator = \"rk4\"\n", "solver");
+  EXPECT_NE(integrator.find("ssp_rk3"), std::string::npos) << integrator;
+  EXPECT_NE(integrator.find("solver.explicit.time_integrator"), std::string::npos) << integrator;
+  EXPECT_NE(error("[solver.implicit]\nnewton_krylov = -1\n", "solver").find("solver.implicit.newton_krylov"),
+            std::string::npos);
+  EXPECT_NE(error("[solver.implicit]\nnewton_krylov_drop = 0\n", "solver").find("solver.implicit.newton_krylov_drop"),
+            std::string::npos);
+  EXPECT_NE(error("[solver.implicit]\nlusgs_block_cells = -1\n", "solver").find("solver.implicit.lusgs_block_cells"),
+            std::string::npos);
+  EXPECT_NE(error("[solver.implicit]\nlusgs_line_aspect = 1\n", "solver").find("solver.implicit.lusgs_line_aspect"),
+            std::string::npos);
+  EXPECT_NE(error("[solver.implicit]\nlusgs_line_aspect = -2\n", "solver").find("solver.implicit.lusgs_line_aspect"),
+            std::string::npos);
   EXPECT_NE(error("[solver]\ncheckpoint_minutes = -1\n", "solver").find("solver.checkpoint_minutes"), std::string::npos);
-  EXPECT_NE(error("[solver]\nsteady_method = \"explicit\"\nnewton_krylov = 10\n", "solver").find("steady_method"),
-            std::string::npos);  // Newton–Krylov needs the implicit iterations
+  const std::string nk = error("[solver]\nsteady_method = \"explicit\"\n[solver.implicit]\nnewton_krylov = 10\n", "solver");
+  EXPECT_NE(nk.find("solver.implicit.newton_krylov"), std::string::npos) << nk;  // Newton–Krylov needs the
+  EXPECT_NE(nk.find("steady_method = \"implicit\""), std::string::npos) << nk;  // implicit iterations
+}
+
+// The keys of the earlier layout (flat [solver]): refused, naming where each key is now.
+TEST(SolverConfig, RefusesOldKeyNamesNamingTheirNewPlace) {
+  auto error = [](const std::string& text) {
+    try {
+      SolverConfig::from_section(CaseFile::parse(text, "x.toml").section("solver"));
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const std::string steps = error("[solver]\nmax_steps = 300\n");
+  EXPECT_NE(steps.find("solver.max_steps"), std::string::npos) << steps;
+  EXPECT_NE(steps.find("max_iterations"), std::string::npos) << steps;
+  const std::string cfl = error("[solver]\ncfl = 0.5\n");
+  EXPECT_NE(cfl.find("solver.cfl"), std::string::npos) << cfl;
+  EXPECT_NE(cfl.find("[solver.explicit] cfl"), std::string::npos) << cfl;
+  const std::string nk = error("[solver]\nnewton_krylov = 30\n");
+  EXPECT_NE(nk.find("[solver.implicit] newton_krylov"), std::string::npos) << nk;
+  const std::string lines = error("[solver]\nlusgs_line_aspect = 4\n");
+  EXPECT_NE(lines.find("[solver.implicit] lusgs_line_aspect"), std::string::npos) << lines;
 }
 
 // The progress lines' time-left estimate on the level-2 stage run's own residual history

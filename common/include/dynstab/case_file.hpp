@@ -118,8 +118,6 @@ class Section {
   std::string string(std::string_view key);  // required
   /// A number or a list of numbers (sweeps). A single number gives a list of one.
   std::vector<double> numbers(std::string_view key, std::vector<double> fallback, Bounds bounds = {});
-  std::vector<std::int64_t> integers(std::string_view key, std::vector<std::int64_t> fallback,
-                                     Bounds bounds = {});
 
   /// As above, and a present value outside `recommended` (inside `valid`) is a warning.
   double number(std::string_view key, double fallback, Bounds valid, const Recommended& recommended);

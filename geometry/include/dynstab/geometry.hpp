@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "dynstab/case_file.hpp"
+#include "dynstab/case_schema.hpp"
 
 namespace dynstab::geometry {
 
@@ -58,6 +59,9 @@ struct GeometryConfig {
   /// Roll angle φk of fin k (1-based), radians.
   double fin_roll_angle(int k) const;
 };
+
+/// The declarations of the [geometry] keys (dynstab/case_schema.hpp).
+const KeyTable<GeometryConfig>& geometry_keys();
 
 /// Exact analytic shape of the body and fins, shared with the mesher so that mesh nodes
 /// land on the same surfaces the B-rep has. All lengths in D, angles in radians.

@@ -73,6 +73,9 @@ struct MeshConfig {
   std::string canonical() const;
 };
 
+/// The declarations of the [mesh] keys (dynstab/case_schema.hpp).
+const KeyTable<MeshConfig>& mesh_keys();
+
 /// The meridional blocks, in the order their cells are numbered.
 enum class Block : std::uint8_t { nose, body, wake, core };
 const char* block_name(Block b);

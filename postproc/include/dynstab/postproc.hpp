@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "dynstab/case_file.hpp"
+#include "dynstab/case_schema.hpp"
 #include "dynstab/kinematics.hpp"
 #include "dynstab/load_history.hpp"
 
@@ -465,13 +466,14 @@ struct DeriveConfig {
   bool components = true;                   // per-component shares (Fig. 4.20)
   bool plots = true;                        // PNGs (gnuplot); CSV and scripts always
 
-  /// Reads [derive]: skip_periods, max_periods, cprm_alpha_deg, tangent_half_width_deg,
-  /// cprm_smooth, roll_window ("auto", "fin_passages", "revolutions", "after_angle"),
-  /// roll_skip_periods, roll_skip_deg, static_last_rows, cg_stations, components, plots.
+  /// Reads [derive] (the keys of derive_keys()).
   static DeriveConfig from_section(Section section);
   /// Canonical text of every parameter (for stage hashes).
   std::string canonical() const;
 };
+
+/// The declarations of the [derive] keys (dynstab/case_schema.hpp).
+const KeyTable<DeriveConfig>& derive_keys();
 
 /// One harmonic pitch run: its history and the motion it follows.
 struct HarmonicInput {

@@ -1,18 +1,14 @@
 // Typed configuration of the solver stage: the [flow] and [solver] tables of a case file,
 // validated once when parsed (errors name the file and key and list the valid choices).
-//
-//   [flow]    mach (required, > 0), alpha_deg, phi_deg, pressure_pa, temperature_k, gamma
-//   [solver]  flux, limiter, steady_method, time_integrator, cfl, local_time_stepping, max_steps,
-//             residual_drop, load_tolerance, load_window, freeze_limiter_drop, newton_krylov,
-//             newton_krylov_drop, newton_krylov_after, lusgs_block_cells, lusgs_line_aspect, threads, output_interval,
-//             print_interval, checkpoint_minutes, restart, field_precision
-// README "Case file" lists every key with its default and range.
+// Every key is declared once, in flow_keys() and solver_keys() (dynstab/case_schema.hpp):
+// the README's key tables are generated from those declarations.
 #pragma once
 
 #include <cstdint>
 #include <string>
 
 #include "dynstab/case_file.hpp"
+#include "dynstab/case_schema.hpp"
 #include "dynstab/solver/field_precision.hpp"
 #include "dynstab/solver/flux.hpp"
 #include "dynstab/solver/gas.hpp"
@@ -63,8 +59,8 @@ struct SolverConfig {
   Scheme scheme;                                 // flux = "knp" | "kt"; limiter = "minmod" | ...
   // "implicit" | "explicit". The case file's default is implicit; this struct's is explicit,
   // the one the solver library runs without the implicit update, with the defaults below
-  // (a case file with steady_method = "implicit" defaults max_steps, load_window and
-  // print_interval to 1000, 20 and 10).
+  // (with steady_method = "implicit" the case file's max_iterations, load_window and
+  // print_interval default to 1000, 20 and 10).
   SteadyMethod steady_method = SteadyMethod::explicit_time;
   TimeScheme time_integrator = TimeScheme::ssp_rk2;  // "euler" | "ssp_rk2" | "ssp_rk3"
   double cfl = 0.8;                   // Courant number, (0, 2]
@@ -103,5 +99,9 @@ struct SolverConfig {
   static SolverConfig from_section(Section section);
   std::string canonical() const;
 };
+
+/// The declarations of the [flow] and [solver] keys.
+const KeyTable<FlowConfig>& flow_keys();
+const KeyTable<SolverConfig>& solver_keys();
 
 }  // namespace dynstab::solver

@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "dynstab/case_file.hpp"
+#include "dynstab/case_schema.hpp"
 #include "dynstab/implicit/method.hpp"
 #include "dynstab/kinematics.hpp"
 #include "dynstab/quaternion.hpp"
@@ -160,5 +161,8 @@ struct MotionConfig {
 /// The [motion] table: either one motion (`type` = ...) or named sub-tables
 /// [motion.<name>], each with a `type`. A missing table gives no motions.
 std::vector<MotionConfig> motions_from_section(Section section);
+
+/// The declarations of the keys of a [motion] table (dynstab/case_schema.hpp).
+const KeyTable<MotionConfig>& motion_keys();
 
 }  // namespace dynstab::motion
