@@ -68,6 +68,7 @@ std::vector<KeyTableDoc> case_key_tables() {
 
 std::string with_key_tables(const std::string& text) {
   const std::string open = "<!-- keys: ", close = "<!-- end keys -->";
+  const std::vector<KeyTableDoc> tables = case_key_tables();
   std::string out;
   std::size_t pos = 0;
   while (true) {
@@ -79,7 +80,7 @@ std::string with_key_tables(const std::string& text) {
       throw InputError("an unterminated \"" + open + "...\" block at offset " + std::to_string(a));
     const std::string name = text.substr(a + open.size(), name_end - a - open.size());
     std::string table;
-    for (const KeyTableDoc& t : case_key_tables())
+    for (const KeyTableDoc& t : tables)
       if (t.section == name) table = key_table_markdown(t.keys);
     if (table.empty()) throw InputError("no case table \"" + name + "\" for the block at offset " + std::to_string(a));
     out += text.substr(pos, name_end + 4 - pos) + "\n" + table + text.substr(b, close.size());

@@ -160,10 +160,6 @@ std::string value_text(const KeyValue& value, const HashForm& form) {
   return out;
 }
 
-std::string hash_entry(const std::string& key, const KeyValue& value, const HashForm& form) {
-  return key + "=" + value_text(value, form);
-}
-
 }  // namespace detail
 
 std::string key_table_markdown(const std::vector<KeyDoc>& docs) {

@@ -7,10 +7,23 @@
 
 namespace dynstab::solver {
 
-namespace {
+const std::vector<std::pair<std::string, TimeScheme>>& time_scheme_choices() {
+  static const std::vector<std::pair<std::string, TimeScheme>> choices = [] {
+    std::vector<std::pair<std::string, TimeScheme>> out;
+    for (std::size_t i = 0; i < std::size(time_scheme_names); ++i)
+      out.emplace_back(time_scheme_names[i], static_cast<TimeScheme>(i));
+    return out;
+  }();
+  return choices;
+}
 
-const std::vector<std::pair<std::string, FieldPrecision>> precisions = {{"single", FieldPrecision::real_single},
-                                                                         {"double", FieldPrecision::real_double}};
+const std::vector<std::pair<std::string, FieldPrecision>>& field_precision_choices() {
+  static const std::vector<std::pair<std::string, FieldPrecision>> choices = {
+      {"single", FieldPrecision::real_single}, {"double", FieldPrecision::real_double}};
+  return choices;
+}
+
+namespace {
 
 // Below double-precision round-off a convergence criterion is never met.
 const std::string unreachable = "below double-precision round-off the criterion is never met and the solve runs to "
@@ -124,8 +137,7 @@ const KeyTable<SolverConfig>& solver_keys() {
               .describe("\"implicit\": LU-SGS pseudo-time iterations, CFL ramp 5 → 10⁴ (the same converged loads "
                         "as explicit local time stepping, tested); \"explicit\": `explicit.time_integrator` at "
                         "`explicit.cfl` with local time steps"),
-          K::choice("explicit.time_integrator", &SolverConfig::time_integrator,
-                    {{"euler", TimeScheme::euler}, {"ssp_rk2", TimeScheme::ssp_rk2}, {"ssp_rk3", TimeScheme::ssp_rk3}})
+          K::choice("explicit.time_integrator", &SolverConfig::time_integrator, time_scheme_choices())
               .describe("\"euler\" (the paper's), \"ssp_rk2\", \"ssp_rk3\": the explicit steady solve, and the "
                         "explicit motions' default"),
           // The explicit schemes are stable to a Courant number of about 1 (forward Euler
@@ -218,7 +230,7 @@ const KeyTable<SolverConfig>& solver_keys() {
               .describe("continue from the `steady/solution.cgns` already in the output folder (a new solve from "
                         "that state: the CFL ramp starts again and the residual drop is measured from its first "
                         "iteration; to continue a stopped solve exactly, run the same command again instead)"),
-          K::choice("field_precision", &SolverConfig::field_precision, precisions).hash(HashRule::unless_default)
+          K::choice("field_precision", &SolverConfig::field_precision, field_precision_choices()).hash(HashRule::unless_default)
               .describe("the RealSingle or RealDouble arrays of `solution.cgns`'s `FlowSolution`, which is for "
                         "viewing. Its `RestartState`, what a restart and the motions start from, is double "
                         "(bitwise) either way"),

@@ -1,4 +1,5 @@
-// One declaration per case-file key (docs/design.md, code style item 2).
+// One declaration per case-file key (docs/design.md, "Typed configuration per component, each
+// key declared once").
 //
 // A stage lists the keys of its table once, as a KeyTable<Config>: each Key holds the
 // key's name, type, default (the Config's own), valid and recommended ranges, unit, doc
@@ -33,7 +34,6 @@
 #include <set>
 #include <string>
 #include <string_view>
-#include <type_traits>
 #include <utility>
 #include <variant>
 #include <vector>
@@ -118,14 +118,13 @@ class Key {
   int phase = 0;         // read after the keys of lower phases (those its default or applicability reads)
 
   // ---- declarations ----
-  template <class T>
-  static Key number(std::string name, T Config::*member) {
-    return numeric(std::move(name), KeyType::number, member);
-  }
+  // A member pointer stands for the reference to that member of the Config.
+  static Key number(std::string name, double Config::*member) { return number(std::move(name), member_ref(member)); }
   template <class T>
   static Key integer(std::string name, T Config::*member) {
-    return numeric(std::move(name), KeyType::integer, member);
+    return integer<T>(std::move(name), member_ref(member));
   }
+  static Key boolean(std::string name, bool Config::*member) { return boolean(std::move(name), member_ref(member)); }
   static Key number(std::string name, std::function<double&(Config&)> ref) {
     Key k(std::move(name), KeyType::number);
     k.get = [ref](const Config& c) { return KeyValue(ref(const_cast<Config&>(c))); };
@@ -137,12 +136,6 @@ class Key {
     Key k(std::move(name), KeyType::integer);
     k.get = [ref](const Config& c) { return KeyValue(static_cast<std::int64_t>(ref(const_cast<Config&>(c)))); };
     k.set = [ref](Config& c, const KeyValue& v) { ref(c) = static_cast<T>(std::get<std::int64_t>(v)); };
-    return k;
-  }
-  static Key boolean(std::string name, bool Config::*member) {
-    Key k(std::move(name), KeyType::boolean);
-    k.get = [member](const Config& c) { return KeyValue(c.*member); };
-    k.set = [member](Config& c, const KeyValue& v) { c.*member = std::get<bool>(v); };
     return k;
   }
   static Key boolean(std::string name, std::function<bool&(Config&)> ref) {
@@ -184,8 +177,7 @@ class Key {
   }
   template <class Enum>
   static Key choice(std::string name, Enum Config::*member, std::vector<std::pair<std::string, Enum>> names) {
-    return choice<Enum>(std::move(name), std::function<Enum&(Config&)>([member](Config& c) -> Enum& { return c.*member; }),
-                        std::move(names));
+    return choice<Enum>(std::move(name), member_ref(member), std::move(names));
   }
   /// One of `names`, read and written through functions (a choice kept in several fields).
   static Key choice_text(std::string name, std::vector<std::string> names,
@@ -272,16 +264,8 @@ class Key {
     doc.type = type;
   }
   template <class T>
-  static Key numeric(std::string name, KeyType type, T Config::*member) {
-    Key k(std::move(name), type);
-    if constexpr (std::is_floating_point_v<T>) {
-      k.get = [member](const Config& c) { return KeyValue(static_cast<double>(c.*member)); };
-      k.set = [member](Config& c, const KeyValue& v) { c.*member = static_cast<T>(std::get<double>(v)); };
-    } else {
-      k.get = [member](const Config& c) { return KeyValue(static_cast<std::int64_t>(c.*member)); };
-      k.set = [member](Config& c, const KeyValue& v) { c.*member = static_cast<T>(std::get<std::int64_t>(v)); };
-    }
-    return k;
+  static std::function<T&(Config&)> member_ref(T Config::*member) {
+    return [member](Config& c) -> T& { return c.*member; };
   }
 };
 
@@ -303,8 +287,7 @@ std::pair<std::string, std::string> split_name(const std::string& name);
 [[noreturn]] void fail_not_applying(Section& table, std::string_view leaf, const KeyDoc& doc);
 /// Throws the error for a renamed key that the table holds, if any.
 void refuse_renamed(const Section& section, const std::vector<RenamedKey>& renamed);
-/// key=value of one entry.
-std::string hash_entry(const std::string& key, const KeyValue& value, const HashForm& form);
+/// A value as hash texts write it.
 std::string value_text(const KeyValue& value, const HashForm& form);
 }  // namespace detail
 
@@ -367,17 +350,18 @@ std::string canonical_text(const KeyTable<Config>& table, const Config& c, const
     if (k.doc.hash == HashRule::unless_default && v == k.get(defaults)) continue;
     const std::string key = k.hash_key.empty() ? detail::split_name(k.doc.name).second : k.hash_key;
     if (!first && !table.form.terminated) out += table.form.separator;
-    out += k.hash_value ? key + "=" + k.hash_value(c) : detail::hash_entry(key, v, table.form);
+    out += key + "=" + (k.hash_value ? k.hash_value(c) : detail::value_text(v, table.form));
     if (table.form.terminated) out += table.form.separator;
     first = false;
   }
   return out;
 }
 
-/// The documentation of every key, with the default that `defaults` gives where a key
-/// shows none of its own.
+/// The documentation of every key, with the Config's default where a key shows none of
+/// its own.
 template <class Config>
-std::vector<KeyDoc> key_docs(const KeyTable<Config>& table, const Config& defaults = Config{}) {
+std::vector<KeyDoc> key_docs(const KeyTable<Config>& table) {
+  const Config defaults{};
   std::vector<KeyDoc> out;
   for (const Key<Config>& k : table.keys) {
     KeyDoc d = k.doc;

@@ -10,6 +10,7 @@
 #include <type_traits>
 
 #include "dynstab/errors.hpp"
+#include "dynstab/solver/config.hpp"
 
 namespace dynstab::motion {
 
@@ -135,8 +136,10 @@ void add_pseudo_time_keys(std::vector<K>& keys, Method method) {
                                "pitch; Cl for a roll) moved by more than this over 20 iterations"));
 }
 
-const std::vector<std::pair<std::string, solver::TimeScheme>> time_schemes = {
-    {"euler", solver::TimeScheme::euler}, {"ssp_rk2", solver::TimeScheme::ssp_rk2}, {"ssp_rk3", solver::TimeScheme::ssp_rk3}};
+// The explicit run's time scheme by name; `unset` when it falls back to [solver.explicit]'s.
+std::string time_scheme_text(const MotionConfig& m, const char* unset) {
+  return m.time_integrator ? std::string(solver::time_scheme_name(*m.time_integrator)) : std::string(unset);
+}
 
 // α at t = 0, and whether the motion is periodic (a harmonic pitch without roll): what
 // the default method and the methods that apply depend on.
@@ -154,22 +157,17 @@ std::vector<K> method_keys() {
   std::vector<K> keys;
   auto explicit_run = [](const MotionConfig& m) { return m.method == Method::explicit_time; };
   auto always = [](const MotionConfig&) { return true; };
+  std::vector<std::string> scheme_names;
+  for (const auto& [name, scheme] : solver::time_scheme_choices()) scheme_names.push_back(name);
   keys.push_back(K::choice_text(
-                     "explicit.time_integrator", {"euler", "ssp_rk2", "ssp_rk3"},
-                     [](const MotionConfig& m) {
-                       return m.time_integrator ? std::string(solver::time_scheme_name(*m.time_integrator))
-                                                : std::string();
-                     },
+                     "explicit.time_integrator", scheme_names, [](const MotionConfig& m) { return time_scheme_text(m, ""); },
                      [](MotionConfig& m, const std::string& t) {
-                       for (const auto& [name, scheme] : time_schemes)
+                       for (const auto& [name, scheme] : solver::time_scheme_choices())
                          if (name == t) m.time_integrator = scheme;
                      })
                      .only_when(explicit_run, method_condition(Method::explicit_time), 3)
                      .hash_when(always)
-                     .hash_text([](const MotionConfig& m) {
-                       return m.time_integrator ? std::string(solver::time_scheme_name(*m.time_integrator))
-                                                : std::string("solver");
-                     })
+                     .hash_text([](const MotionConfig& m) { return time_scheme_text(m, "solver"); })
                      .shown_default("[solver.explicit]'s")
                      .describe("\"euler\" (the paper's), \"ssp_rk2\", \"ssp_rk3\""));
   // As [solver.explicit] cfl. A fixed Δt of 1e-6 D/c∞ is 1000 times under the level-3
@@ -335,8 +333,7 @@ const KeyTable<MotionConfig>& motion_keys() {
                                  "the body frame)"));
     for (K& k : method_keys()) keys.push_back(std::move(k));
     // Frames are for viewing; checkpoints and the steady start stay double.
-    keys.push_back(K::choice("field_precision", &MotionConfig::field_precision,
-                             {{"single", FieldPrecision::real_single}, {"double", FieldPrecision::real_double}})
+    keys.push_back(K::choice("field_precision", &MotionConfig::field_precision, solver::field_precision_choices())
                        .hash(HashRule::unless_default)
                        .describe("RealSingle or RealDouble arrays of the frames, fields and moved coordinates (the "
                                  "mesh's own coordinates stay double; checkpoints and the steady start are double "

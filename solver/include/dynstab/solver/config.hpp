@@ -6,6 +6,8 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
+#include <utility>
 
 #include "dynstab/case_file.hpp"
 #include "dynstab/case_schema.hpp"
@@ -99,6 +101,11 @@ struct SolverConfig {
   static SolverConfig from_section(Section section);
   std::string canonical() const;
 };
+
+/// The case-file names of the time schemes and of the field precisions, as the [solver]
+/// and [motion] tables take them.
+const std::vector<std::pair<std::string, TimeScheme>>& time_scheme_choices();
+const std::vector<std::pair<std::string, FieldPrecision>>& field_precision_choices();
 
 /// The declarations of the [flow] and [solver] keys.
 const KeyTable<FlowConfig>& flow_keys();
