@@ -13,6 +13,7 @@
 #include "dynstab/atomic_file.hpp"
 #include "dynstab/errors.hpp"
 #include "dynstab/version.hpp"
+#include "mpi_run.hpp"
 #include "plan.hpp"
 #include "slurm.hpp"
 #include "stages.hpp"
@@ -113,7 +114,7 @@ std::set<std::string> forced_stages(const Args& a, const std::string& stage_of_b
 
 /// Runs `p` (or prints its plan); returns the exit code.
 int run_pipeline(dynstab::app::Pipeline p, const dynstab::app::Case& c, const Args& a,
-                 const std::string& stage_of_bare_force) {
+                 const std::string& stage_of_bare_force, int threads) {
   // Tasks of every case under runs/ are shared through one index; a case written with
   // --out elsewhere keeps to itself.
   if (a.out.empty()) p.set_task_index(c.out_dir.parent_path() / ".task_index");
@@ -155,7 +156,6 @@ int run_pipeline(dynstab::app::Pipeline p, const dynstab::app::Case& c, const Ar
                               " CPU at their iteration limits, more than --max-cpu-hours " +
                               dynstab::format_number(a.max_cpu_hours) +
                               " (--dry-run lists them; raise the limit, or run a part with --members)");
-  const int threads = a.threads > 0 ? a.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const auto r = p.execute(a.jobs, threads, force, std::cout, dynstab::app::stop_requested);
   std::printf("%d ran, %d up to date, %d failed, %d not run", r.ran, r.skipped, r.failed, r.not_run);
   if (r.linked + r.stored > 0) std::printf(" (of those up to date: %d linked, %d from the store)", r.linked, r.stored);
@@ -167,6 +167,38 @@ int run_pipeline(dynstab::app::Pipeline p, const dynstab::app::Case& c, const Ar
     return 128 + dynstab::app::stop_signal();
   }
   return r.ok() ? 0 : 1;
+}
+
+/// Threads of this process: --threads, else its share of the node's cores (an MPI run's
+/// processes on one node split them: hybrid MPI and OpenMP).
+int threads_of_process(const Args& a, const dynstab::app::MpiRun* mpi) {
+  if (a.threads > 0) return a.threads;
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  return std::max(1, cores / (mpi ? mpi->processes_on_node() : 1));
+}
+
+/// A pipeline command, alone or as one process of an MPI run (mpi_run.hpp); the exit code.
+int run_command(dynstab::app::Pipeline p, const dynstab::app::Case& c, const Args& a,
+                const std::string& stage_of_bare_force, const dynstab::app::MpiRun* mpi) {
+  const int threads = threads_of_process(a, mpi);
+  if (!mpi || mpi->size() == 1) return run_pipeline(std::move(p), c, a, stage_of_bare_force, threads);
+  if (a.jobs > 1)  // every process on the same case: each says it, none waits for another
+    throw dynstab::InputError("-j " + std::to_string(a.jobs) + " under mpirun: every process takes part in each "
+                              "solve, one task at a time; run with -j 1 (or without mpirun for -j)");
+  if (mpi->rank() != 0) {
+    if (!a.dry_run) mpi->follow(p, threads);
+    return 0;
+  }
+  mpi->lead(p);
+  struct Finish {  // the others stop following however rank 0 leaves the pipeline
+    const dynstab::app::MpiRun* mpi;
+    bool dry_run;
+    ~Finish() {
+      if (!dry_run) mpi->finish();
+    }
+  } finish{mpi, a.dry_run};
+  std::printf("MPI run: %d processes, %d threads each\n", mpi->size(), threads);
+  return run_pipeline(std::move(p), c, a, stage_of_bare_force, threads);
 }
 
 /// `dynstab slurm`: the scripts of the plan's tasks that would run; returns the exit code.
@@ -267,25 +299,33 @@ int main(int argc, char** argv) {
   }
 
   app::install_stop_handlers();
+  // Under mpirun (or srun) with several processes: every one runs this command, rank 0
+  // leads (mpi_run.hpp). Without a launcher MPI is never started.
+  std::unique_ptr<app::MpiRun> mpi_run;
+  if (app::launched_by_mpi()) mpi_run = std::make_unique<app::MpiRun>(&argc, &argv);
+  const app::MpiRun* mpi = mpi_run.get();
+  if (mpi && mpi->rank() != 0 && (keys->parsed() || slurm->parsed())) return 0;  // rank 0 writes them
+  if (mpi && mpi->rank() != 0 && std::freopen("/dev/null", "w", stdout) == nullptr) return 1;  // rank 0 prints
   try {
     if (keys->parsed()) return print_keys(keys_section, keys_update);
     const app::Case c = app::load_case(a.case_path, a.out);
     if (slurm->parsed()) return write_slurm(c, a);
     if (geometry->parsed()) {
-      return run_pipeline(app::plan_case(c, app::StageName::geometry, a.members), c, a, "geometry");
+      return run_command(app::plan_case(c, app::StageName::geometry, a.members), c, a, "geometry", mpi);
     } else if (mesh->parsed()) {
-      return run_pipeline(app::plan_case(c, app::StageName::mesh, a.members), c, a, "mesh");
+      return run_command(app::plan_case(c, app::StageName::mesh, a.members), c, a, "mesh", mpi);
     } else if (solve->parsed()) {
-      return run_pipeline(app::plan_case(c, app::StageName::motion, a.members), c, a, "steady");
+      return run_command(app::plan_case(c, app::StageName::motion, a.members), c, a, "steady", mpi);
     } else if (derive->parsed() || run->parsed()) {
       // The whole chain; without a [flow] table there is nothing to solve, so it ends
       // after the mesh.
       if (!c.flow) {
         if (derive->parsed()) throw InputError(a.case_path + ": dynstab derive needs a [flow] table");
         std::printf("%s has no [flow] table: the chain ends after the mesh stage\n", a.case_path.c_str());
-        return run_pipeline(app::plan_case(c, app::StageName::mesh, a.members), c, a, "mesh");
+        return run_command(app::plan_case(c, app::StageName::mesh, a.members), c, a, "mesh", mpi);
       }
-      return run_pipeline(app::plan_case(c, app::StageName::derive, a.members), c, a, derive->parsed() ? "derive" : "geometry");
+      return run_command(app::plan_case(c, app::StageName::derive, a.members), c, a,
+                         derive->parsed() ? "derive" : "geometry", mpi);
     }
   } catch (const Error& e) {
     std::fprintf(stderr, "dynstab: error: %s\n", e.what());

@@ -297,6 +297,11 @@ PipelineResult Pipeline::execute(int jobs, int threads, const std::set<std::stri
                                  name_lines ? "[" + task_short_name(t.dir, t.stage, root, member_prefix) + "] " : std::string());
           std::vector<std::string> also_wrote;
           TaskContext ctx{t, threads_per_task, decisions[i].inputs_hash, stop, &also_wrote, {}, {}, task_log.stream()};
+          const bool split = t.split && split_.processes;
+          if (split) {
+            ctx.processes = split_.processes;
+            split_.start(static_cast<int>(i), decisions[i].inputs_hash);
+          }
           {
             std::lock_guard<std::mutex> g(mu);
             for (int d : t.deps) {
@@ -304,7 +309,14 @@ PipelineResult Pipeline::execute(int jobs, int threads, const std::set<std::stri
               ctx.upstream_done.push_back(state[d] == State::done);
             }
           }
-          t.action(ctx);
+          try {
+            t.action(ctx);
+          } catch (const StoppedError&) {
+            throw;  // the processes stop together (their stop requests are summed)
+          } catch (const std::exception& e) {
+            if (split) split_.abort(t.label + ": " + e.what());
+            throw;
+          }
           for (const auto& o : t.outputs)
             if (!fs::exists(t.dir / o)) throw CheckError("stage did not write " + o);
           Manifest m;
@@ -360,6 +372,23 @@ PipelineResult Pipeline::execute(int jobs, int threads, const std::set<std::stri
   lock.unlock();
   for (auto& w : workers) w.join();
   return result;
+}
+
+void Pipeline::run_split_task(int i, const std::string& inputs_hash, int threads,
+                              const distributed::Communicator& processes, const std::function<bool()>& stop) const {
+  const Task& t = tasks_.at(static_cast<std::size_t>(i));
+  std::FILE* discard = std::fopen("/dev/null", "w");
+  if (!discard) throw IoError("/dev/null: cannot open");
+  std::vector<std::string> also_wrote;
+  TaskContext ctx{t, threads, inputs_hash, stop, &also_wrote, {}, {}, discard};
+  ctx.processes = &processes;
+  try {
+    t.action(ctx);
+  } catch (...) {
+    std::fclose(discard);
+    throw;
+  }
+  std::fclose(discard);
 }
 
 }  // namespace dynstab::app

@@ -31,6 +31,9 @@
 
 namespace dynstab {
 struct Manifest;
+namespace distributed {
+class Communicator;
+}
 }
 
 namespace dynstab::app {
@@ -52,6 +55,9 @@ struct TaskContext {
   std::vector<bool> upstream_done;
   /// Where the task prints its progress: its log file and the terminal (task_log.hpp).
   std::FILE* out = stdout;
+  /// An MPI run (mpi_run.hpp): the processes that run this split task together, this one
+  /// among them (null: this process alone). Only rank 0 of them writes files.
+  const distributed::Communicator* processes = nullptr;
 };
 
 struct Task {
@@ -81,7 +87,21 @@ struct Task {
   bool wanted = false;
   /// Small files outside the folder kept in the store with it: (file, name in the store).
   std::vector<std::pair<std::filesystem::path, std::string>> store_extras;
+  /// A solve: in an MPI run every process runs its action on its part of the mesh
+  /// (TaskContext::processes); the other tasks run on rank 0 alone.
+  bool split = false;
   std::function<void(const TaskContext&)> action;  // writes the outputs atomically; throws on failure
+};
+
+/// How the pipeline of an MPI run's rank 0 brings the other processes into its split tasks
+/// (mpi_run.hpp). Empty: no other processes.
+struct SplitRun {
+  const distributed::Communicator* processes = nullptr;
+  /// Before a split task's action: the others start the same task (its index and hash).
+  std::function<void(int task, const std::string& inputs_hash)> start;
+  /// A split task failed on this process: the others cannot be told where they wait, so
+  /// the run ends here (what finished stays); a stop on request is not a failure.
+  std::function<void(const std::string& failure)> abort;
 };
 
 /// Where a task's outputs come from in this run.
@@ -127,6 +147,13 @@ class Pipeline {
   PipelineResult execute(int jobs, int threads, const std::set<std::string>& force, std::ostream& log,
                          const std::function<bool()>& stop = {}) const;
 
+  /// An MPI run's rank 0: split tasks run on every process (SplitRun).
+  void set_split_run(SplitRun split) { split_ = std::move(split); }
+  /// Any other process of an MPI run: task i's action as one of its processes, with the
+  /// inputs hash rank 0 sent; its progress goes nowhere (rank 0 prints and writes).
+  void run_split_task(int i, const std::string& inputs_hash, int threads, const distributed::Communicator& processes,
+                      const std::function<bool()>& stop) const;
+
   /// Folder of the task index (empty: none). Shared by every case written under one runs/.
   void set_task_index(std::filesystem::path dir) { index_dir_ = std::move(dir); }
   /// Folder of the result store (empty: none).
@@ -146,6 +173,7 @@ class Pipeline {
 
   std::vector<Task> tasks_;
   std::filesystem::path index_dir_, store_dir_;
+  SplitRun split_;
 };
 
 }  // namespace dynstab::app

@@ -178,12 +178,14 @@ Task motion_task(const Case& c, const StageFolders& folders, const motion::Motio
   const double cg_x = c.geometry.cg_x, diameter_m = c.geometry.diameter_m;
   const std::filesystem::path mesh_path = folders.mesh / mesh::mesh_file;
   const std::filesystem::path steady_path = steady_dir / solver::solution_file;
+  t.split = true;
   t.action = [=](const TaskContext& ctx) {
     solver::set_threads(solver_config.threads > 0 ? solver_config.threads : ctx.threads);
-    const mesh::UnstructuredMesh um = mesh::read_cgns(mesh_path);
-    const solver::FvMesh fv = solver::build_fv_mesh(um);
+    const SolveMesh sm(mesh_path, ctx);
+    const mesh::UnstructuredMesh& um = sm.whole();
+    const solver::FvMesh& fv = sm.fv();
     solver::SolutionInfo info;
-    solver::State u = solver::read_solution(steady_path, fv, &info);
+    solver::State u = solver::read_solution(steady_path, sm.whole_fv(), &info);  // the whole mesh's: see below
     if (!same_angle(info.alpha_deg, alpha0) || !same_angle(info.phi_deg, phi0) || !same_angle(info.mach, flow.mach))
       throw CheckError(steady_path.string() + ": steady solution at M " + std::to_string(info.mach) + ", alpha " +
                        std::to_string(info.alpha_deg) + ", phi " + std::to_string(info.phi_deg) + "; motion " +
@@ -208,6 +210,9 @@ Task motion_task(const Case& c, const StageFolders& folders, const motion::Motio
     s.lusgs = implicit::lusgs_settings(solver_config, fv.n_cells);
     solver::LoadReference ref;
     ref.cg_body = Eigen::Vector3d(cg_x, 0.0, 0.0);
+    s.processes = sm.processes(fs, ref);
+    u = s.processes.own_part(std::move(u));  // this process's part (one process: all of it)
+    const bool writes = sm.writes();
     motion::RunOutputs out;
     out.forces_csv = ctx.task.dir / loads::history_file;
     out.solution_cgns = ctx.task.dir / solver::solution_file;
@@ -237,8 +242,8 @@ Task motion_task(const Case& c, const StageFolders& folders, const motion::Motio
     } else {
       stepping = "steady rotating frame";
     }
-    std::fprintf(ctx.out, "motion %s: %s, %s (%d cells, %d threads)\n", name.c_str(), type.c_str(), stepping.c_str(), fv.n_cells,
-                solver::max_threads());
+    std::fprintf(ctx.out, "motion %s: %s, %s (%d cells%s, %d threads)\n", name.c_str(), type.c_str(), stepping.c_str(),
+                 sm.whole_fv().n_cells, sm.describe().c_str(), solver::max_threads());
     std::fflush(ctx.out);
     const long every = std::max(1L, n_steps / 20);
     const auto t0 = std::chrono::steady_clock::now();
@@ -266,7 +271,7 @@ Task motion_task(const Case& c, const StageFolders& folders, const motion::Motio
         first_iteration = r.iteration - 1;
         if (first_iteration > 0)
           std::fprintf(ctx.out, "motion %s: resumed from its checkpoint at iteration %d\n", name.c_str(), first_iteration);
-        if (first_iteration > 0 && std::filesystem::exists(residuals_path)) {
+        if (first_iteration > 0 && writes && std::filesystem::exists(residuals_path)) {
           residuals = io::read_residual_history(residuals_path);
           residuals.truncate_after(first_iteration);
         }
@@ -277,7 +282,7 @@ Task motion_task(const Case& c, const StageFolders& folders, const motion::Motio
       row.cfl = r.cfl;
       if (std::isfinite(r.loads_change)) row.load_change = r.loads_change;
       residuals.append(row);
-      io::write_residual_history(residuals_path, residuals);  // every iteration: a kill loses none before its checkpoint
+      if (writes) io::write_residual_history(residuals_path, residuals);  // every iteration: a kill loses none before its checkpoint
       if (r.iteration % 10 != 0) return;
       const auto& k = r.coefficients;
       // An upper bound on the time left: the iterations up to max_iterations at the mean
@@ -374,6 +379,7 @@ Task motion_task(const Case& c, const StageFolders& folders, const motion::Motio
     const bool pseudo_time = config.method == implicit::Method::time_spectral ||
                              config.method == implicit::Method::rotating_frame;
     const bool converged = start_converged && (!pseudo_time || stats.converged);
+    if (!writes) return;
     std::string reason = !start_converged ? "steady start not converged: " + start_reason
                          : pseudo_time    ? (stats.converged ? "converged" : "max_iterations") +
                                              std::string(" after ") + std::to_string(stats.steps) + " iterations"

@@ -15,6 +15,25 @@
 
 namespace dynstab::app {
 
+SolveMesh::SolveMesh(const std::filesystem::path& mesh_cgns, const TaskContext& ctx)
+    : whole_(mesh::read_cgns(mesh_cgns)), whole_fv_(solver::build_fv_mesh(whole_)) {
+  if (ctx.processes && ctx.processes->size() > 1) {
+    part_ = std::make_unique<distributed::DistributedMesh>(whole_, *ctx.processes);
+    rank_ = ctx.processes->rank();
+    size_ = ctx.processes->size();
+  }
+}
+
+solver::Processes SolveMesh::processes(const solver::FreeStream& free_stream, const solver::LoadReference& ref) const {
+  return part_ ? part_->process_sums(free_stream, ref, &whole_fv_) : solver::Processes{};
+}
+
+std::string SolveMesh::describe() const {
+  if (!part_) return {};
+  return " over " + std::to_string(size_) + " processes (rank " + std::to_string(rank_) + "'s part: " +
+         std::to_string(part_->part().own_cells) + " own cells of " + std::to_string(whole_fv_.n_cells) + ")";
+}
+
 void set_work_bound(Task& t, double iterations, const std::string& what, std::int64_t cells, double us_per_cell) {
   char buf[160];
   std::snprintf(buf, sizeof buf, "<= %.0f %s of %lld cells", iterations, what.c_str(), static_cast<long long>(cells));
@@ -90,11 +109,12 @@ Task steady_task(const Case& c, const StageFolders& folders) {
   const solver::SolverConfig config = c.solver;
   const double cg_x = c.geometry.cg_x, diameter_m = c.geometry.diameter_m;
   const std::filesystem::path mesh_path = folders.mesh / mesh::mesh_file;
+  t.split = true;
   t.action = [=](const TaskContext& ctx) {
-    const mesh::UnstructuredMesh um = mesh::read_cgns(mesh_path);
-    const solver::FvMesh fv = solver::build_fv_mesh(um);
+    const SolveMesh sm(mesh_path, ctx);
+    const solver::FvMesh& fv = sm.fv();
     solver::SteadyInputs in;
-    in.mesh = &um;
+    in.mesh = &sm.whole();
     in.fv = &fv;
     in.flow = flow;
     in.solver = config;
@@ -105,11 +125,15 @@ Task steady_task(const Case& c, const StageFolders& folders) {
     in.stop_requested = ctx.stop_requested;
     in.checkpoint_tag = ctx.inputs_hash;  // a stopped solve with the same inputs resumes
     in.checkpoint_interval_s = 60.0 * config.checkpoint_minutes;
+    solver::LoadReference ref;
+    ref.cg_body = in.cg_body;
+    in.processes = sm.processes(flow.free_stream(), ref);
     if (config.steady_method == solver::SteadyMethod::implicit) {
       // LU-SGS pseudo-time iterations, library defaults (CFL ramp, two symmetric sweeps;
       // docs/performance.md), one per step of the solver's loop.
       implicit::PseudoTimeSettings pseudo;
       pseudo.lusgs = implicit::lusgs_settings(config, fv.n_cells);
+      pseudo.processes = in.processes;
       implicit::NewtonKrylovSwitch nk;
       nk.settings.vectors = config.newton_krylov;
       nk.drop = config.newton_krylov_drop;
@@ -123,8 +147,10 @@ Task steady_task(const Case& c, const StageFolders& folders) {
                                                       " or iteration " + std::to_string(nk.after)
                                                 : std::string());
     }
+    if (!sm.describe().empty()) std::fprintf(ctx.out, "steady:%s\n", sm.describe().c_str());
     const solver::SteadyReport r = solver::solve_steady(in, ctx.out);
     if (!r.resume_note.empty()) std::fprintf(ctx.out, "steady: %s\n", r.resume_note.c_str());
+    if (!sm.writes()) return;
     write_convergence(ctx.task.dir, r.converged, r.reason);
     record_residual_history(ctx, ctx.task.label);
     std::fprintf(ctx.out, "steady: %s (%s%s)\n", (ctx.task.dir / solver::solution_file).c_str(), r.converged ? "" : "NOT converged: ",

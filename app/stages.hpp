@@ -15,6 +15,10 @@
 #include <string>
 
 #include "case.hpp"
+#include "dynstab/distributed/distributed.hpp"
+#include "dynstab/mesh.hpp"
+#include "dynstab/solver/fv_mesh.hpp"
+#include "dynstab/solver/processes.hpp"
 #include "pipeline.hpp"
 
 namespace dynstab::app {
@@ -43,6 +47,29 @@ bool read_convergence(const std::filesystem::path& dir, std::string* reason = nu
 /// manifest, with its convergence plot (residuals.gp, and residuals.png when gnuplot is
 /// installed). A plot that fails is said on the task's output, never fails the solve.
 void record_residual_history(const TaskContext& ctx, const std::string& title);
+
+/// The mesh of a solve task, read from mesh.cgns: the whole mesh and, when the task runs
+/// over the processes of an MPI run (TaskContext::processes), this process's part with its
+/// halo. The solve runs on fv(); the files are written from the whole mesh by rank 0.
+class SolveMesh {
+ public:
+  SolveMesh(const std::filesystem::path& mesh_cgns, const TaskContext& ctx);
+  const mesh::UnstructuredMesh& whole() const { return whole_; }
+  const solver::FvMesh& whole_fv() const { return whole_fv_; }
+  /// What the solve runs on: this process's part, or the whole mesh.
+  const solver::FvMesh& fv() const { return part_ ? part_->fv() : whole_fv_; }
+  /// What the solve's loops agree on (empty: one process).
+  solver::Processes processes(const solver::FreeStream& free_stream, const solver::LoadReference& ref) const;
+  /// Whether this process writes the task's files.
+  bool writes() const { return !part_ || rank_ == 0; }
+  std::string describe() const;  // " over 2 processes (rank 0's part: 21 366 own cells of 42 732)", or ""
+
+ private:
+  mesh::UnstructuredMesh whole_;
+  solver::FvMesh whole_fv_;
+  std::unique_ptr<distributed::DistributedMesh> part_;
+  int rank_ = 0, size_ = 1;
+};
 
 /// "cg_x=<x>": the moment reference in the parameters of the tasks whose loads depend on it.
 std::string cg_parameter(const Case& c);

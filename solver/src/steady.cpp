@@ -52,8 +52,34 @@ struct SteadyContext {
   const FreeStream& fs;
   const LoadReference& ref;
   const FlowConfig& flow;
+  const Processes& processes;
   std::function<CheckError(long step, const BadStateError& e)> bad_state;
 };
+
+/// The loads of the whole body (a split solve's summed over its processes).
+Loads whole_loads(const Processes& processes, const FvMesh& fv, const State& u, const FreeStream& fs,
+                  const LoadReference& ref) {
+  return processes ? processes.loads(u) : integrate_loads(fv, u, fs, ref);
+}
+
+/// r = R(u) on the mesh placed by `frame`; split over processes (u's halo taken from its
+/// owners), with the halo's entries of r zeroed, and a bad state on any process one on
+/// every process.
+void evaluate_agreed(LimiterFreeze& residual, const Processes& processes, const State& u, const RigidFrame& frame,
+                     State& r) {
+  if (!processes) return residual.evaluate(u, frame, r);
+  std::optional<BadStateError> bad;
+  try {
+    residual.evaluate(u, frame, r);
+  } catch (const BadStateError& e) {
+    bad = e;
+  }
+  if (!processes.all(!bad)) {
+    if (bad) throw *bad;
+    throw BadStateError("a bad state on another process", -1, 0.0, 0.0);
+  }
+  processes.mask(r);
+}
 
 /// One step of the steady solve: the explicit time step (local or global Δt at the CFL
 /// number) or the caller's update from the residual evaluated last, the loads of the new
@@ -63,7 +89,13 @@ class SteadyStepper final : public Stepper {
  public:
   explicit SteadyStepper(SteadyContext c)
       : c_(std::move(c)), integrator_(c_.cfg.time_integrator, c_.fs.gas, c_.fv.cell_from_mesh), dudt_(c_.fv.n_cells),
-        rhs_([this](const State& s, double, State& d) { c_.residual.evaluate(s, c_.frame, d); }), t_(c_.info.time) {}
+        rhs_([this](const State& s, double, State& d) {
+          if (!c_.processes) return c_.residual.evaluate(s, c_.frame, d);
+          scratch_ = s;  // an integrator's stage: its halo from the owners
+          c_.processes.exchange(scratch_);
+          evaluate_agreed(c_.residual, c_.processes, scratch_, c_.frame, d);
+        }),
+        t_(c_.info.time) {}
 
   /// Freeze the limiter after the next time step: the evaluation at the new state records ψ
   /// (LimiterFreeze::freeze).
@@ -75,7 +107,8 @@ class SteadyStepper final : public Stepper {
     if (evaluated_) step();
     const bool recording = c_.residual.recording();  // after the step: the update may freeze it
     try {
-      c_.residual.evaluate(c_.u, c_.frame, dudt_);
+      if (c_.processes) c_.processes.exchange(c_.u);  // the update sees the halo too
+      evaluate_agreed(c_.residual, c_.processes, c_.u, c_.frame, dudt_);
       if (recording) c_.u_frozen = c_.u;  // for a checkpoint: ψ are a function of this state
     } catch (const BadStateError& e) {
       throw c_.bad_state(c_.info.step, e);
@@ -83,7 +116,7 @@ class SteadyStepper final : public Stepper {
     evaluated_ = true;
     recorded_ = recording;
     StepRecord r;
-    r.residual = residual_norms(dudt_);
+    r.residual = c_.processes ? c_.processes.residual_norms(dudt_) : residual_norms(dudt_);
     r.cfl = !c_.use_update ? c_.cfg.cfl : c_.update.cfl ? c_.update.cfl() : std::numeric_limits<double>::quiet_NaN();
     r.loads = {coefficients_at(c_.history, c_.history.n_rows() - 1)};
     return r;
@@ -100,6 +133,7 @@ class SteadyStepper final : public Stepper {
       dt.local = dt_local_;
     } else {
       dt.global = c_.residual.residual().time_step(c_.cfg.cfl);
+      if (c_.processes) dt.global = c_.processes.min(dt.global);  // one step for the whole mesh
     }
     try {
       if (c_.use_update) c_.update.advance(c_.residual, c_.frame, c_.u, dudt_);
@@ -115,12 +149,12 @@ class SteadyStepper final : public Stepper {
     if (global_dt) t_ += dt.global;
     c_.info.time = t_;
     append_loads(c_.history, c_.info.step, t_, c_.flow.alpha_deg, c_.flow.phi_deg, 0, 0, 0,
-                 integrate_loads(c_.fv, c_.u, c_.fs, c_.ref));
+                 whole_loads(c_.processes, c_.fv, c_.u, c_.fs, c_.ref));
   }
 
   SteadyContext c_;
   TimeIntegrator integrator_;
-  State dudt_;
+  State dudt_, scratch_;
   std::vector<double> dt_local_;
   RhsFunction rhs_;
   double t_;
@@ -244,6 +278,12 @@ double ConvergenceTrend::seconds_per_step() const {
 SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
   if (!in.mesh || !in.fv) throw InputError("solve_steady: no mesh");
   const FvMesh& fv = *in.fv;
+  const Processes& processes = in.processes;
+  if (processes && !(processes.whole && processes.gather && processes.part_of))
+    throw InputError("solve_steady: a split solve needs the whole mesh, gather and part_of (Processes)");
+  // The mesh of the files, and of the states read (a split solve's parts are taken from them).
+  const FvMesh& files_fv = processes.files_mesh(fv);
+  auto own_part = [&](State whole) { return processes.own_part(std::move(whole)); };
   const SolverConfig& cfg = in.solver;
   if (cfg.threads > 0) set_threads(cfg.threads);
   else if (in.threads > 0) set_threads(in.threads);
@@ -264,8 +304,10 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
   if (use_update && !in.update)
     throw InputError("solve_steady: steady_method = \"implicit\" needs the implicit update (SteadyInputs::update)");
   // Everything else that fixes the sequence of states is in the caller's tag.
-  const std::string fingerprint = single_line(in.checkpoint_tag) + "|cells " + std::to_string(fv.n_cells) + "|" +
-                                  (use_update ? "update " + single_line(in.update_name) : "explicit");
+  // A split solve resumes bit for bit only on as many processes (its sums' order).
+  const std::string fingerprint = single_line(in.checkpoint_tag) + "|cells " + std::to_string(files_fv.n_cells) + "|" +
+                                  (use_update ? "update " + single_line(in.update_name) : "explicit") +
+                                  (processes ? "|processes " + std::to_string(processes.count) : std::string());
   Residual live_residual(fv, fs, cfg.scheme);
   LimiterFreeze residual(live_residual);  // the steady solve may freeze its limiter
   SteadyReport rep;
@@ -286,7 +328,7 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
     residuals.truncate_after(info.step - 1);
   };
   long first_step = 0;  // the step the run started from (the loads window counts from it)
-  const std::vector<std::string> families = wall_families(fv);
+  const std::vector<std::string> families = wall_families(files_fv);
   io::LoadHistory history = io::make_load_history(families, 0);
   auto ends_at = [&](long step) {
     return history.n_rows() > 0 && history.column("step").back() == static_cast<double>(step);
@@ -304,7 +346,7 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
   std::string limiter;  // of the checkpoint: live, recording (ψ at the next evaluation), frozen
   if (checkpoints && !cfg.restart) {
     std::string why;
-    resume = read_state_file(checkpoint_path, checkpoint_magic, fv.n_cells, why);
+    resume = read_state_file(checkpoint_path, checkpoint_magic, files_fv.n_cells, why);
     const std::string* tag = resume ? resume->find("fingerprint") : nullptr;
     if (resume && (!tag || *tag != fingerprint)) {
       why = "it is of another run (" + (tag ? *tag : std::string("no fingerprint")) + ")";
@@ -338,10 +380,10 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
     }
   }
   if (resume) {
-    u = std::move(resume->levels[0]);
+    u = own_part(std::move(resume->levels[0]));
     if (limiter != "live") residual.freeze();
     if (limiter == "frozen") {  // ψ recorded again at the same state: the same values
-      u_frozen = std::move(resume->levels[1]);
+      u_frozen = own_part(std::move(resume->levels[1]));
       State scratch(fv.n_cells);
       residual.evaluate(u_frozen, frame, scratch);
     }
@@ -351,7 +393,7 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
     if (log) std::fprintf(log, "solve: resumed from its checkpoint %s at step %ld\n", checkpoint_path.c_str(), info.step);
   } else if (cfg.restart) {
     SolutionInfo saved;
-    u = read_solution(sol_path, fv, &saved);
+    u = own_part(read_solution(sol_path, files_fv, &saved));
     info.step = saved.step;
     info.time = saved.time;
     first_step = info.step;
@@ -362,7 +404,8 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
     u = uniform_state(fv.n_cells, fs.inertial(), fs.gas);
   }
   if (!ends_at(info.step))
-    append_loads(history, info.step, info.time, in.flow.alpha_deg, in.flow.phi_deg, 0, 0, 0, integrate_loads(fv, u, fs, ref));
+    append_loads(history, info.step, info.time, in.flow.alpha_deg, in.flow.phi_deg, 0, 0, 0,
+                 whole_loads(processes, fv, u, fs, ref));
   // The loads criterion: the change over load_window steps of this run, its two ends and the
   // steps between (a continued run's rows from the step it started from).
   Convergence convergence({cfg.residual_drop, cfg.load_tolerance}, static_cast<std::size_t>(cfg.load_window) + 1, 1);
@@ -375,15 +418,21 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
     convergence.restore(r0, {earlier});
   }
 
+  // Split over processes: the whole state gathered, the files written by the writer alone.
   auto save = [&]() {
-    write_solution(sol_path, *in.mesh, fv, u, fs, dim, frame, info, in.solver.field_precision, &residuals);
+    const State whole = processes ? processes.gather(u) : State();
+    if (!processes.writes()) return;
+    write_solution(sol_path, *in.mesh, files_fv, processes ? whole : u, fs, dim, frame, info, in.solver.field_precision,
+                   &residuals);
     io::write_load_history(csv_path, history);
     io::write_residual_history(residuals_path, residuals);
   };
   auto remove_checkpoint = [&]() {
     std::error_code ec;
-    std::filesystem::remove(checkpoint_path, ec);
+    if (processes.writes()) std::filesystem::remove(checkpoint_path, ec);
   };
+  // A stop request or a due checkpoint of any process is every process's.
+  auto any = [&](bool x) { return processes.any(x); };
   // A bad state ends the run with the last good one saved.
   auto bad_state = [&](long step, const BadStateError& e) {
     remove_checkpoint();
@@ -402,7 +451,8 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
     stepping = b;
   }
   if (log)
-    std::fprintf(log, "solve: %d cells, M %.4g, alpha %.4g deg, phi %.4g deg, %s + %s, %s, %d threads\n", fv.n_cells,
+    std::fprintf(log, "solve: %d cells%s, M %.4g, alpha %.4g deg, phi %.4g deg, %s + %s, %s, %d threads\n", files_fv.n_cells,
+                 processes ? (" over " + std::to_string(processes.count) + " processes").c_str() : "",
                  in.flow.mach, in.flow.alpha_deg, in.flow.phi_deg, std::string(flux_scheme_name(cfg.scheme.flux)).c_str(),
                  std::string(limiter_name(cfg.scheme.limiter)).c_str(), stepping.c_str(), max_threads());
 
@@ -411,7 +461,7 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
   //    only evaluates the state it starts from.
   const long start_step = info.step;
   SteadyStepper stepper({residual, frame, cfg, in.update, use_update, u, u_frozen, info, history, fv, fs, ref,
-                         in.flow, bad_state});
+                         in.flow, processes, bad_state});
   ResidualRows rows(residuals);
   SteadyProgress progress(log, cfg, start_step, first_step);
   LimiterFreezeSwitch freeze(cfg.freeze_limiter_drop, residual, stepper, log);
@@ -422,12 +472,14 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
   ObserverFunction outputs([&](const StepRecord& r, bool last) {
     if (last || r.step == start_step) return;  // the loop's end saves; the first step only evaluates
     if (r.step % cfg.output_interval == 0) save();
-    const bool stop = in.stop_requested && in.stop_requested();
-    if (checkpoints && (stop || (in.checkpoint_interval_s > 0.0 &&
-                                 std::chrono::duration<double>(Clock::now() - last_checkpoint).count() >=
-                                     in.checkpoint_interval_s))) {
-      io::write_load_history(csv_path, history);
-      io::write_residual_history(residuals_path, residuals);
+    const bool stop = any(in.stop_requested && in.stop_requested());
+    if (checkpoints && (stop || any(in.checkpoint_interval_s > 0.0 &&
+                                    std::chrono::duration<double>(Clock::now() - last_checkpoint).count() >=
+                                        in.checkpoint_interval_s))) {
+      if (processes.writes()) {
+        io::write_load_history(csv_path, history);
+        io::write_residual_history(residuals_path, residuals);
+      }
       // ψ recorded by the evaluation of this very state: "recording", so that a resumed run
       // records them again in the same evaluation (a frozen one differs in the last digit).
       const bool recording = residual.recording() || stepper.recorded_limiter();
@@ -440,8 +492,16 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
                                   {"limiter", frozen ? "frozen" : recording ? "recording" : "live"}};
       if (use_update && in.update.save)
         for (auto& f : in.update.save()) fields.push_back(std::move(f));
-      if (frozen) write_state_file(checkpoint_path, checkpoint_magic, fields, {&u, &u_frozen});
-      else write_state_file(checkpoint_path, checkpoint_magic, fields, {&u});
+      if (!processes) {
+        if (frozen) write_state_file(checkpoint_path, checkpoint_magic, fields, {&u, &u_frozen});
+        else write_state_file(checkpoint_path, checkpoint_magic, fields, {&u});
+      } else {  // the whole states, as one process's
+        const State whole = processes.gather(u), whole_frozen = frozen ? processes.gather(u_frozen) : State();
+        if (processes.writer) {
+          if (frozen) write_state_file(checkpoint_path, checkpoint_magic, fields, {&whole, &whole_frozen});
+          else write_state_file(checkpoint_path, checkpoint_magic, fields, {&whole});
+        }
+      }
       last_checkpoint = Clock::now();
     }
     if (stop) {
@@ -480,7 +540,7 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
   rep.wall_s = std::chrono::duration<double>(Clock::now() - t_start).count();
   const double loop_s = std::chrono::duration<double>(Clock::now() - loop_start).count();
   const long steps_run = info.step - start_step;
-  rep.us_per_cell_step = steps_run > 0 ? 1e6 * loop_s / (double(steps_run) * fv.n_cells) : 0.0;
+  rep.us_per_cell_step = steps_run > 0 ? 1e6 * loop_s / (double(steps_run) * files_fv.n_cells) : 0.0;
   if (log)
     std::fprintf(log, "solve: %s after step %ld (%s); CA %.5f CN %.5f Cm %.5f; %.2f us per cell and step\n",
                  rep.converged ? "converged" : "stopped", rep.steps, rep.reason.c_str(), rep.total[0], rep.total[2],

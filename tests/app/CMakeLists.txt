@@ -30,3 +30,11 @@ add_test(NAME Slurm.SweepSummaryEqualsTheOneOfDynstabRun
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm_sweep.sh $<TARGET_FILE:dynstab>)
 set_tests_properties(Slurm.SweepSummaryEqualsTheOneOfDynstabRun PROPERTIES
   LABELS pipeline TIMEOUT 900 SKIP_RETURN_CODE 77 PROCESSORS 2)
+
+# `mpirun -n 2 dynstab run` of a level-0 case against `dynstab run`: the same derivatives
+# table (within the solves' convergence tolerance), files written once, -j under mpirun refused.
+add_test(NAME MpiRun.TwoProcessesGiveTheSerialDerivativesTable
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi_pipeline.sh $<TARGET_FILE:dynstab> ${MPIEXEC_EXECUTABLE})
+set_tests_properties(MpiRun.TwoProcessesGiveTheSerialDerivativesTable PROPERTIES
+  LABELS pipeline TIMEOUT 900 PROCESSORS 2
+  ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")

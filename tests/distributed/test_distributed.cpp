@@ -1,5 +1,5 @@
 // One solve over several MPI processes (dynstab/distributed/distributed.hpp), run by ctest
-// under `mpirun -n 1, 2, 3`: on the level-0 Basic Finner at M 1.89, α 5°, 50 explicit SSP-RK2
+// under `mpirun -n 1, 2, 3`. First: on the level-0 Basic Finner at M 1.89, α 5°, 50 explicit SSP-RK2
 // steps from the free stream (a developing flow, shocks and limiter active) give every
 // process's own cells the state of the serial run and the loads summed over the processes
 // those of the serial run, both to 1e-12 relative (the order of each cell's face sums and
@@ -11,6 +11,8 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <filesystem>
+#include <unistd.h>
 
 #include "dynstab/distributed/distributed.hpp"
 #include "dynstab/implicit/rotating_frame.hpp"
@@ -20,6 +22,9 @@
 #include "dynstab/mesher.hpp"
 #include "implicit/test_meshes.hpp"
 #include "dynstab/solver/residual.hpp"
+#include "dynstab/solver/output.hpp"
+#include "dynstab/solver/steady.hpp"
+#include "dynstab/atomic_file.hpp"
 #include "dynstab/solver/time_integrator.hpp"
 
 namespace dynstab::distributed {
@@ -126,49 +131,133 @@ TEST(Distributed, ExplicitStepsGiveTheSerialStateAndLoads) {
   EXPECT_EQ(cn_min, cn_max);
 }
 
-// The implicit steady solve (LU-SGS pseudo-time iterations, the default): each process
-// sweeps its part, halo included, and takes its halo from the others before every
-// iteration (block Jacobi across processes); residual norms, loads and the choice of the
-// Courant number are the processes' together. Converged tightly (loads steady to 1e-9 over
-// 20 iterations), the loads are the serial solve's to 1e-6 relative.
-TEST(Distributed, ImplicitSteadySolveGivesTheSerialLoads) {
+// The whole mesh's state from the parts and back: part_of gives every process its cells,
+// halo included, and gather puts the own cells back on rank 0, bit for bit.
+TEST(Distributed, GatherAndPartOfMoveStatesBetweenTheWholeMeshAndItsParts) {
+  const Communicator comm;
+  const mesh::UnstructuredMesh whole = level0();
+  const solver::FvMesh fv = solver::build_fv_mesh(whole);
+  const DistributedMesh dm(whole, comm);
+  State u(fv.n_cells);
+  for (int v = 0; v < State::n_vars; ++v)
+    for (solver::index_t i = 0; i < fv.n_cells; ++i)
+      (*u.vars()[v])[static_cast<std::size_t>(i)] = 1.0 + v + 1e-6 * fv.cell_from_mesh[static_cast<std::size_t>(i)];
+  const State part = dm.part_of(u, fv);
+  ASSERT_EQ(part.size(), dm.fv().n_cells);
+  const State back = dm.gather(part, fv);
+  if (comm.rank() != 0) {
+    EXPECT_EQ(back.size(), 0);
+    return;
+  }
+  ASSERT_EQ(back.size(), fv.n_cells);
+  for (int v = 0; v < State::n_vars; ++v) EXPECT_EQ(*back.vars()[v], *u.vars()[v]) << v;
+}
+
+/// A folder every process of the test sees (rank 0's name).
+std::filesystem::path shared_folder(const Communicator& comm, const std::string& what) {
+  long id = static_cast<long>(::getpid());
+  MPI_Bcast(&id, 1, MPI_LONG, 0, comm.comm());
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("dynstab_distributed_" + what + "_" + std::to_string(comm.size()) + "_" + std::to_string(id));
+  if (comm.rank() == 0) {
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+  }
+  MPI_Barrier(comm.comm());
+  return dir;
+}
+
+// The solver's steady loop (solver::solve_steady, what `dynstab run` runs) with the implicit
+// update, split over the processes: each sweeps its part, halo included, and takes its halo
+// from the others before every evaluation (block Jacobi across processes); residual norms,
+// loads and the Courant number are the processes' together. Converged tightly (loads steady
+// to 1e-9 over 20 iterations), the loads are the serial loop's to 1e-6 relative, and rank 0's
+// solution.cgns holds the whole mesh's state, the serial one to 1e-5 of the free stream.
+// A stop request on rank 0 alone stops every process after the same iteration; the same call
+// then continues from the checkpoint (the whole mesh's state, for this process count) to the
+// states and loads of the split run that never stopped, bit for bit.
+TEST(Distributed, TheSolverLoopSplitGivesTheSerialSolutionAndResumesBitForBit) {
   const Communicator comm;
   const Case c;
   const mesh::UnstructuredMesh whole = level0();
-  implicit::SteadySettings s;
-  s.residual_drop = 1e-8;
-  s.loads_tolerance = 1e-9;
-  s.loads_window = 20;
-  s.max_iterations = 1500;
-
   const solver::FvMesh fv = solver::build_fv_mesh(whole);
-  solver::Residual residual(fv, c.fs, solver::Scheme{});
-  State u = solver::uniform_state(fv.n_cells, c.fs.inertial(), c.fs.gas);
-  const implicit::SteadyResult serial = implicit::solve_steady(residual, u, c.frame, c.ref, s);
+  const std::filesystem::path dir = shared_folder(comm, "steady");
+  solver::SteadyInputs in;
+  in.mesh = &whole;
+  in.flow.mach = c.fs.mach;
+  in.flow.alpha_deg = 5.0;
+  in.solver.steady_method = solver::SteadyMethod::implicit;
+  in.solver.residual_drop = 1e-8;
+  in.solver.load_tolerance = 1e-9;
+  in.solver.load_window = 20;
+  in.solver.max_steps = 1500;
+  in.solver.print_interval = 1000;
+  in.cg_body = c.ref.cg_body;
+  in.threads = 1;
+  auto with_update = [&](solver::SteadyInputs x, const solver::FvMesh& on, const solver::Processes& processes) {
+    implicit::PseudoTimeSettings pseudo;
+    pseudo.processes = processes;
+    x.fv = &on;
+    x.processes = processes;
+    x.update = implicit::steady_update(on, c.fs.gas, pseudo, {});
+    x.update_name = "LU-SGS";
+    return x;
+  };
+
+  // The serial loop, on every process (the reference), into a folder of its own.
+  solver::SteadyInputs serial_in = with_update(in, fv, {});
+  serial_in.out_dir = dir / ("serial_rank" + std::to_string(comm.rank()));
+  const solver::SteadyReport serial = solver::solve_steady(serial_in, nullptr);
   ASSERT_TRUE(serial.converged);
+  const State u_serial = solver::read_solution(serial_in.out_dir / solver::solution_file, fv);
 
   const DistributedMesh dm(whole, comm);
-  solver::Residual part_residual(dm.fv(), c.fs, solver::Scheme{});
-  State up = solver::uniform_state(dm.fv().n_cells, c.fs.inertial(), c.fs.gas);
-  implicit::SteadySettings sp = s;
-  sp.pseudo.processes = dm.process_sums(c.fs, c.ref);
-  const implicit::SteadyResult parallel = implicit::solve_steady(part_residual, up, c.frame, c.ref, sp);
-  EXPECT_TRUE(parallel.converged);
-  if (comm.rank() == 0)
-    std::printf("implicit steady: serial %d iterations, %d processes %d; CN %.10f against %.10f, Cm %.10f against %.10f\n",
-                serial.iterations, comm.size(), parallel.iterations, parallel.loads.total.coefficients[2],
-                serial.loads.total.coefficients[2], parallel.loads.total.coefficients[4],
-                serial.loads.total.coefficients[4]);
+  const solver::Processes processes = dm.process_sums(c.fs, c.ref, &fv);
+  solver::SteadyInputs split_in = with_update(in, dm.fv(), processes);
+  split_in.out_dir = dir / "split";
+  split_in.checkpoint_tag = "split test";
+  split_in.checkpoint_interval_s = 0.0;  // only on a stop request
+  if (comm.rank() == 0) std::filesystem::create_directories(split_in.out_dir);
+  MPI_Barrier(comm.comm());
+  const solver::SteadyReport split = solver::solve_steady(split_in, nullptr);
+  EXPECT_TRUE(split.converged);
   double largest = 0.0;
-  for (double x : serial.loads.total.coefficients) largest = std::max(largest, std::abs(x));
+  for (double x : serial.total) largest = std::max(largest, std::abs(x));
   for (std::size_t q = 0; q < 6; ++q)
-    EXPECT_LT(std::abs(parallel.loads.total.coefficients[q] - serial.loads.total.coefficients[q]), 1e-6 * largest)
-        << "coefficient " << q;
-  // The processes agree on the iterations (the same decisions from the same sums).
-  int iterations = parallel.iterations, lo = 0, hi = 0;
-  MPI_Allreduce(&iterations, &lo, 1, MPI_INT, MPI_MIN, comm.comm());
-  MPI_Allreduce(&iterations, &hi, 1, MPI_INT, MPI_MAX, comm.comm());
-  EXPECT_EQ(lo, hi);
+    EXPECT_LT(std::abs(split.total[q] - serial.total[q]), 1e-6 * largest) << "coefficient " << q;
+  MPI_Barrier(comm.comm());  // rank 0 has written the files
+  const State u_split = solver::read_solution(split_in.out_dir / solver::solution_file, fv);
+  const double rho_inf = c.fs.inertial().rho;
+  double worst = 0.0;
+  for (solver::index_t i = 0; i < fv.n_cells; ++i)
+    worst = std::max(worst, std::abs(u_split.rho[static_cast<std::size_t>(i)] - u_serial.rho[static_cast<std::size_t>(i)]));
+  EXPECT_LT(worst, 1e-5 * rho_inf);
+  if (comm.rank() == 0)
+    std::printf("solver loop: serial %ld iterations, %d processes %ld; CN %.10f against %.10f, largest density "
+                "difference %.2e of the free stream's\n",
+                serial.steps, comm.size(), split.steps, split.total[2], serial.total[2], worst / rho_inf);
+  const std::string loads_split = comm.rank() == 0 ? read_file(split_in.out_dir / "forces.csv") : std::string();
+
+  // Stopped on rank 0 only, after its 40th iteration: every process stops there. Each run
+  // gets a fresh update (its CFL ramp starts again; a resumed one takes the checkpoint's).
+  long calls = 0;
+  split_in = with_update(split_in, dm.fv(), processes);
+  split_in.stop_requested = [&] { return comm.rank() == 0 && ++calls == 40; };
+  EXPECT_THROW(solver::solve_steady(split_in, nullptr), StoppedError);
+  MPI_Barrier(comm.comm());
+  ASSERT_TRUE(std::filesystem::exists(split_in.out_dir / solver::steady_checkpoint_file));
+  split_in = with_update(split_in, dm.fv(), processes);
+  split_in.stop_requested = {};
+  const solver::SteadyReport rest = solver::solve_steady(split_in, nullptr);
+  EXPECT_EQ(rest.resumed_from_step, 40);
+  EXPECT_EQ(rest.steps, split.steps);
+  for (std::size_t q = 0; q < 6; ++q) EXPECT_EQ(rest.total[q], split.total[q]) << "coefficient " << q;  // bitwise
+  MPI_Barrier(comm.comm());
+  const State u_rest = solver::read_solution(split_in.out_dir / solver::solution_file, fv);
+  for (int v = 0; v < State::n_vars; ++v) EXPECT_EQ(*u_rest.vars()[v], *u_split.vars()[v]) << v;  // bitwise
+  if (comm.rank() == 0) EXPECT_EQ(read_file(split_in.out_dir / "forces.csv"), loads_split);
+  MPI_Barrier(comm.comm());
+  if (comm.rank() == 0) std::filesystem::remove_all(dir);
 }
 
 // Time-spectral harmonic pitch (k = 0.1, 1°, 5 instances) and the rotating-frame roll

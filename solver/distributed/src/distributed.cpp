@@ -39,6 +39,7 @@ DistributedMesh::DistributedMesh(const mesh::UnstructuredMesh& whole, const Comm
   for (solver::index_t i = 0; i < fv_.n_cells; ++i) {
     const solver::index_t local = fv_.cell_from_mesh[sz(i)];
     own_[sz(i)] = local < part_.own_cells;
+    if (own_[sz(i)]) own_list_.push_back(i);
     whole_cell_[sz(i)] = part_.global_cell[sz(local)];
     fv_of_whole[sz(whole_cell_[sz(i)])] = i;
   }
@@ -143,8 +144,67 @@ std::array<double, 5> DistributedMesh::residual_norms(const solver::State& r) co
   return out;
 }
 
-implicit::ProcessSums DistributedMesh::process_sums(const solver::FreeStream& fs, const solver::LoadReference& ref) const {
-  implicit::ProcessSums p;
+namespace {
+/// FvMesh index of each whole-mesh (UnstructuredMesh) cell.
+std::vector<solver::index_t> fv_of_mesh(const solver::FvMesh& fv) {
+  std::vector<solver::index_t> out(sz(fv.n_cells));
+  for (solver::index_t i = 0; i < fv.n_cells; ++i) out[sz(fv.cell_from_mesh[sz(i)])] = i;
+  return out;
+}
+}  // namespace
+
+solver::State DistributedMesh::gather(const solver::State& u, const solver::FvMesh& whole) const {
+  constexpr std::size_t nv = solver::State::n_vars;
+  // Each process sends (whole-mesh index, 5 values) of its own cells; rank 0 places them.
+  std::vector<double> mine;
+  mine.reserve((nv + 1) * own_list_.size());
+  const auto vars = u.vars();
+  for (solver::index_t i : own_list_) {
+    mine.push_back(static_cast<double>(whole_cell_[sz(i)]));
+    for (std::size_t v = 0; v < nv; ++v) mine.push_back((*vars[v])[sz(i)]);
+  }
+  const int count = static_cast<int>(mine.size());
+  std::vector<int> counts(static_cast<std::size_t>(comm_.size())), offsets(counts.size());
+  MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm_.comm());
+  std::vector<double> all;
+  if (comm_.rank() == 0) {
+    int total = 0;
+    for (std::size_t r = 0; r < counts.size(); ++r) offsets[r] = total, total += counts[r];
+    all.resize(sz(total));
+  }
+  MPI_Gatherv(mine.data(), count, MPI_DOUBLE, all.data(), counts.data(), offsets.data(), MPI_DOUBLE, 0, comm_.comm());
+  if (comm_.rank() != 0) return {};
+  if (all.size() != (nv + 1) * sz(whole.n_cells))
+    throw CheckError("distributed: the processes' own cells are " + std::to_string(all.size() / (nv + 1)) +
+                     ", the whole mesh has " + std::to_string(whole.n_cells));
+  const std::vector<solver::index_t> fv_index = fv_of_mesh(whole);
+  solver::State out(whole.n_cells);
+  const auto out_vars = out.vars();
+  for (std::size_t k = 0; k < all.size(); k += nv + 1) {
+    const std::size_t g = sz(fv_index[static_cast<std::size_t>(all[k])]);
+    for (std::size_t v = 0; v < nv; ++v) (*out_vars[v])[g] = all[k + 1 + v];
+  }
+  return out;
+}
+
+solver::State DistributedMesh::part_of(const solver::State& u_whole, const solver::FvMesh& whole) const {
+  if (u_whole.size() != whole.n_cells)
+    throw InputError("distributed: a state of " + std::to_string(u_whole.size()) + " cells for a mesh of " +
+                     std::to_string(whole.n_cells));
+  const std::vector<solver::index_t> fv_index = fv_of_mesh(whole);
+  solver::State out(fv_.n_cells);
+  const auto in = u_whole.vars();
+  const auto vars = out.vars();
+  for (solver::index_t i = 0; i < fv_.n_cells; ++i) {
+    const std::size_t g = sz(fv_index[sz(whole_cell_[sz(i)])]);
+    for (std::size_t v = 0; v < solver::State::n_vars; ++v) (*vars[v])[sz(i)] = (*in[v])[g];
+  }
+  return out;
+}
+
+solver::Processes DistributedMesh::process_sums(const solver::FreeStream& fs, const solver::LoadReference& ref,
+                                                const solver::FvMesh* whole) const {
+  solver::Processes p;
   p.exchange = [this](solver::State& u) { exchange(u); };
   p.mask = [this](solver::State& r) { zero_halo(r); };
   p.residual_norms = [this](const solver::State& r) { return residual_norms(r); };
@@ -153,7 +213,15 @@ implicit::ProcessSums DistributedMesh::process_sums(const solver::FreeStream& fs
     MPI_Allreduce(&mine, &every, 1, MPI_INT, MPI_MIN, comm_.comm());
     return every == 1;
   };
+  p.min = [this](double x) { return comm_.min(x); };
   p.loads = [this, fs, ref](const solver::State& u) { return integrate_loads(u, fs, ref); };
+  p.count = comm_.size();
+  p.writer = comm_.rank() == 0;
+  if (whole) {
+    p.whole = whole;
+    p.gather = [this, whole](const solver::State& u) { return gather(u, *whole); };
+    p.part_of = [this, whole](const solver::State& u) { return part_of(u, *whole); };
+  }
   return p;
 }
 

@@ -308,6 +308,9 @@ solver::SteadyUpdate steady_update(const solver::FvMesh& mesh, solver::Gas gas, 
                                    NewtonKrylovSwitch nk) {
   auto pseudo = std::make_shared<PseudoTimeIterator>(mesh, gas, settings);
   check(nk.settings);
+  if (nk.settings.vectors > 0 && settings.processes)  // its dot products are one process's
+    throw InputError("implicit: Newton-Krylov (newton_krylov > 0) does not run over several processes yet: set "
+                     "[solver.implicit] newton_krylov = 0, or run without mpirun");
   struct Counters {
     double first = 0.0;    // the loop's first density residual
     long iterations = 0;   // iterations so far, over every resume

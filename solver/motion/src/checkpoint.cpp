@@ -122,7 +122,7 @@ std::unique_ptr<Recorder> start_recorder(const Motion& motion, solver::Residual&
   if (start) {
     try {
       auto r = std::make_unique<Recorder>(motion, residual, ref, outputs, s.frames, stats.steps_planned, last_step,
-                                          stats, on_step, resumable, start->step);
+                                          stats, on_step, s.processes, resumable, start->step);
       stats.resumed_from_step = stats.steps = start->step;
       stats.wall_s = start->wall_s, stats.step_s = start->step_s, stats.output_s = start->output_s;
       stats.max_courant = start->max_courant;
@@ -134,7 +134,7 @@ std::unique_ptr<Recorder> start_recorder(const Motion& motion, solver::Residual&
     }
   }
   return std::make_unique<Recorder>(motion, residual, ref, outputs, s.frames, stats.steps_planned, last_step, stats,
-                                    on_step, resumable);
+                                    on_step, s.processes, resumable);
 }
 
 void checkpoint_or_stop(const Motion& motion, const RunSettings& s, Checkpointer& checkpoints, Recorder& recorder,
@@ -192,15 +192,18 @@ IterationCheckpointer::IterationCheckpointer(const Motion& motion, const RunSett
       settings_(s),
       enabled_(!outputs.checkpoint.empty() && s.checkpoint_interval_s > 0.0),
       path_(outputs.checkpoint),
-      n_cells_(n_cells),
+      n_cells_(s.processes ? s.processes.whole->n_cells : n_cells),
       last_(std::chrono::steady_clock::now()) {
-  // What fixes the sequence of iterates besides the caller's tag (which covers the start).
+  // What fixes the sequence of iterates besides the caller's tag (which covers the start);
+  // split over processes, their count (the order of the sums). The file holds the whole
+  // mesh's states, whatever the split.
   using solver::exact_number;
   fingerprint_ = solver::single_line(outputs.checkpoint_tag) + "|motion " + motion.name() + "|method " +
-                 std::string(implicit::method_name(s.method)) + "|cells " + std::to_string(n_cells) +
+                 std::string(implicit::method_name(s.method)) + "|cells " + std::to_string(n_cells_) +
                  "|max_iterations " + std::to_string(s.max_iterations) + "|residual_drop " +
                  exact_number(s.residual_drop) + "|loads_tolerance " + exact_number(s.loads_tolerance);
   if (s.method == implicit::Method::time_spectral) fingerprint_ += "|instances " + std::to_string(s.instances);
+  if (s.processes) fingerprint_ += "|processes " + std::to_string(s.processes.count);
 }
 
 std::optional<IterationCheckpoint> IterationCheckpointer::load(std::size_t levels, std::string& note) const {
@@ -231,15 +234,16 @@ std::optional<IterationCheckpoint> IterationCheckpointer::load(std::size_t level
   }
   if (c.progress.iteration < 1 || c.progress.iteration >= settings_.max_iterations)
     return fail("its iteration " + std::to_string(c.progress.iteration) + " is out of range");
-  c.levels = std::move(f->levels);
+  for (solver::State& level : f->levels) c.levels.push_back(settings_.processes.own_part(std::move(level)));
   return c;
 }
 
 void IterationCheckpointer::after_iteration(const implicit::PseudoTimeProgress& p, double solve_s,
                                             std::span<const solver::State* const> levels, RunStats& stats) {
-  const bool stop = settings_.stop_requested && settings_.stop_requested();
-  const bool due = enabled_ && std::chrono::duration<double>(std::chrono::steady_clock::now() - last_).count() >=
-                                   settings_.checkpoint_interval_s;
+  const solver::Processes& processes = settings_.processes;
+  const bool stop = processes.any(settings_.stop_requested && settings_.stop_requested());
+  const bool due = enabled_ && processes.any(std::chrono::duration<double>(std::chrono::steady_clock::now() - last_).count() >=
+                                             settings_.checkpoint_interval_s);
   if (enabled_ && (stop || due)) {
     using solver::exact_number;
     std::vector<std::pair<std::string, std::string>> fields{{"fingerprint", fingerprint_},
@@ -250,7 +254,15 @@ void IterationCheckpointer::after_iteration(const implicit::PseudoTimeProgress& 
                                                             {"windows", std::to_string(p.windows.size())}};
     for (std::size_t w = 0; w < p.windows.size(); ++w)
       fields.emplace_back("window." + std::to_string(w), window_field(p.windows[w]));
-    solver::write_state_file(path_, iteration_magic, fields, levels);
+    if (!processes) {
+      solver::write_state_file(path_, iteration_magic, fields, levels);
+    } else {  // the whole mesh's states, written by the writer
+      std::vector<solver::State> whole;
+      for (const solver::State* level : levels) whole.push_back(processes.gather(*level));
+      std::vector<const solver::State*> written;
+      for (const solver::State& w : whole) written.push_back(&w);
+      if (processes.writer) solver::write_state_file(path_, iteration_magic, fields, written);
+    }
     last_ = std::chrono::steady_clock::now();
     ++stats.checkpoints;
   }
@@ -262,7 +274,7 @@ void IterationCheckpointer::after_iteration(const implicit::PseudoTimeProgress& 
 }
 
 void IterationCheckpointer::remove() const {
-  if (path_.empty()) return;  // also a stale one when checkpoints are off now
+  if (path_.empty() || !settings_.processes.writes()) return;  // also a stale one when checkpoints are off now
   std::error_code ec;
   std::filesystem::remove(path_, ec);
 }

@@ -56,6 +56,7 @@ implicit::SteadySettings iteration_settings(const RunSettings& s, const std::arr
   it.loads_tolerance = s.loads_tolerance;
   it.loads_window = 20;
   it.loads_watched = watched;
+  it.pseudo.processes = s.processes;
   return it;
 }
 
@@ -188,17 +189,18 @@ RunStats run_time_spectral(const Motion& motion, solver::Residual& residual, sol
   const long n_rows = std::max(1L, std::lround(motion.duration() / period * samples_per_period));
   stats.steps_planned = n_rows;
   stats.dt = period / samples_per_period;
-  Recorder recorder(motion, residual, ref, outputs, s.frames, n_rows, n_rows, stats, on_step);
+  Recorder recorder(motion, residual, ref, outputs, s.frames, n_rows, n_rows, stats, on_step, s.processes);
   const auto t_out = Clock::now();
   std::vector<solver::Loads> loads;
-  for (const auto& v : instances) loads.push_back(solver::integrate_loads(residual.mesh(), v, residual.free_stream(), ref));
+  for (const auto& v : instances)
+    loads.push_back(s.processes ? s.processes.loads(v) : solver::integrate_loads(residual.mesh(), v, residual.free_stream(), ref));
   for (long k = 0; k <= n_rows; ++k) {
     const double t = static_cast<double>(k) * stats.dt;
     recorder.row(k, t, motion.at(t), interpolate_loads(loads, omega * t));
   }
   // The instances: their own table and the solution frames.
-  if (!outputs.forces_csv.empty()) {
-    HistoryWriter table(outputs.forces_csv.parent_path() / "instances.csv", residual.mesh());
+  if (!outputs.forces_csv.empty() && s.processes.writes()) {
+    HistoryWriter table(outputs.forces_csv.parent_path() / "instances.csv", s.processes.files_mesh(residual.mesh()));
     for (std::size_t n = 0; n < instances.size(); ++n) table.row(static_cast<long>(n), res.times[n], motion.at(res.times[n]), loads[n]);
     table.commit();
   }
@@ -246,7 +248,7 @@ RunStats run_rotating_frame(const Motion& motion, solver::Residual& residual, so
   const long n_rows = std::max(2L, static_cast<long>(std::ceil(roll_deg - 1e-9)));
   stats.steps_planned = n_rows;
   stats.dt = motion.duration() / static_cast<double>(n_rows);
-  Recorder recorder(motion, residual, ref, outputs, s.frames, n_rows, n_rows, stats, on_step);
+  Recorder recorder(motion, residual, ref, outputs, s.frames, n_rows, n_rows, stats, on_step, s.processes);
   const auto t_out = Clock::now();
   for (long k = 0; k <= n_rows; ++k) {
     const double t = static_cast<double>(k) * stats.dt;

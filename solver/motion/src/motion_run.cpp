@@ -137,6 +137,12 @@ RunStats run_motion(const Motion& motion, solver::Residual& residual, solver::St
     throw InputError("motion " + motion.name() + ": state has " + std::to_string(u.size()) +
                      " cells, the mesh " + std::to_string(mesh.n_cells));
   implicit::check_method(s.method, motion_kind(motion), motion.initial().alpha, "motion " + motion.name());
+  if (s.processes && (s.method == implicit::Method::explicit_time || s.method == implicit::Method::dual_time))
+    throw InputError("motion " + motion.name() + ": method \"" + std::string(implicit::method_name(s.method)) +
+                     "\" does not run over several processes yet (time_spectral and rotating_frame do): run it "
+                     "without mpirun, or with -n 1");
+  if (s.processes && !(s.processes.whole && s.processes.gather && s.processes.part_of))
+    throw InputError("motion " + motion.name() + ": a split run needs the whole mesh, gather and part_of (Processes)");
   RunStats stats;
   switch (s.method) {
     case implicit::Method::explicit_time: stats = detail::run_explicit(motion, residual, u, ref, s, outputs, on_step); break;

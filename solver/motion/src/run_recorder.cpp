@@ -109,7 +109,8 @@ void HistoryWriter::commit() {
 
 Recorder::Recorder(const Motion& motion, solver::Residual& residual, const solver::LoadReference& ref,
                    const RunOutputs& outputs, int frames, long steps_planned, long last_step, RunStats& stats,
-                   const std::function<void(const StepRecord&)>& on_step, bool resumable, long resume_step)
+                   const std::function<void(const StepRecord&)>& on_step, const solver::Processes& processes,
+                   bool resumable, long resume_step)
     : motion_(motion),
       residual_(residual),
       ref_(ref),
@@ -118,8 +119,10 @@ Recorder::Recorder(const Motion& motion, solver::Residual& residual, const solve
       last_step_(last_step),
       stats_(stats),
       on_step_(on_step),
-      history_(outputs.forces_csv, residual.mesh(), resume_step) {
-  if (frames > 0 && !outputs.solution_cgns.empty()) {
+      processes_(processes),
+      history_(processes.writes() ? outputs.forces_csv : std::filesystem::path(), processes.files_mesh(residual.mesh()),
+               resume_step) {
+  if (frames > 0 && !outputs.solution_cgns.empty() && processes.writes()) {
     if (!outputs.mesh) throw InputError("motion " + motion.name() + ": writing solutions needs the mesh");
     series_ = resume_step >= 0
                   ? SolutionSeries::resume(outputs.solution_cgns, *outputs.mesh, resume_step, outputs.field_precision)
@@ -132,7 +135,9 @@ Recorder::Recorder(const Motion& motion, solver::Residual& residual, const solve
 void Recorder::record(long k, double t, const Attitude& a, const solver::State& u, const solver::Loads* given,
                       int inner_iterations) {
   const auto t0 = Clock::now();
-  const solver::Loads loads = given ? *given : solver::integrate_loads(residual_.mesh(), u, residual_.free_stream(), ref_);
+  const solver::Loads loads = given               ? *given
+                              : processes_ ? processes_.loads(u)
+                                           : solver::integrate_loads(residual_.mesh(), u, residual_.free_stream(), ref_);
   history_.row(k, t, a, loads);
   if (frame_due(k)) frame(k, t, a, u);
   if (on_step_) on_step_({k, t, &a, &loads, &u, inner_iterations});
@@ -141,9 +146,16 @@ void Recorder::record(long k, double t, const Attitude& a, const solver::State& 
 
 void Recorder::row(long k, double t, const Attitude& a, const solver::Loads& loads) { history_.row(k, t, a, loads); }
 
-void Recorder::frame(long k, double t, const Attitude& a, const solver::State& u) {
-  if (!series_) return;
-  const solver::FvMesh& mesh = residual_.mesh();
+void Recorder::frame(long k, double t, const Attitude& a, const solver::State& own) {
+  if (processes_ && !outputs_.solution_cgns.empty()) {  // every process sends its cells; the writer writes
+    const solver::State whole = processes_.gather(own);
+    if (series_) write_frame(k, t, a, whole, *processes_.whole);
+  } else if (series_) {
+    write_frame(k, t, a, own, residual_.mesh());
+  }
+}
+
+void Recorder::write_frame(long k, double t, const Attitude& a, const solver::State& u, const solver::FvMesh& mesh) {
   Placement pl;
   pl.R = a.R;
   pl.cg_body = ref_.cg_body;

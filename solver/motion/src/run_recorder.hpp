@@ -41,9 +41,12 @@ class Recorder {
   /// written every steps_planned / frames steps. With `resumable` the partial outputs
   /// survive a stop for a resume; resume_step ≥ 0 continues them from the checkpoint at
   /// that step (IoError when they do not reach it).
+  /// Split over processes (`processes`), the loads are summed over them, each frame's
+  /// state gathered, and only the writer writes.
   Recorder(const Motion& motion, solver::Residual& residual, const solver::LoadReference& ref,
            const RunOutputs& outputs, int frames, long steps_planned, long last_step, RunStats& stats,
-           const std::function<void(const StepRecord&)>& on_step, bool resumable = false, long resume_step = -1);
+           const std::function<void(const StepRecord&)>& on_step, const solver::Processes& processes,
+           bool resumable = false, long resume_step = -1);
 
   /// Row, frame when due and callback for state u (inertial momentum) at step k; the loads
   /// are integrated unless given.
@@ -68,6 +71,9 @@ class Recorder {
   long stride_ = 1, last_step_ = 0;
   RunStats& stats_;
   const std::function<void(const StepRecord&)>& on_step_;
+  void write_frame(long k, double t, const Attitude& a, const solver::State& u, const solver::FvMesh& mesh);
+
+  const solver::Processes& processes_;
   HistoryWriter history_;
   std::unique_ptr<SolutionSeries> series_;
 };

@@ -32,6 +32,7 @@
 #include "dynstab/solver/fv_mesh.hpp"
 #include "dynstab/solver/loads.hpp"
 #include "dynstab/solver/limiter_freeze.hpp"
+#include "dynstab/solver/processes.hpp"
 #include "dynstab/solver/residual.hpp"
 #include "dynstab/solver/rigid_frame.hpp"
 #include "dynstab/solver/state_file.hpp"
@@ -58,7 +59,11 @@ struct SteadyUpdate {
 
 struct SteadyInputs {
   const mesh::UnstructuredMesh* mesh = nullptr;  // written into solution.cgns
-  const FvMesh* fv = nullptr;                    // built from *mesh
+  const FvMesh* fv = nullptr;                    // built from *mesh (split: this process's part)
+  // A solve split over several processes (processes.hpp; its `whole` is the FvMesh of
+  // *mesh, its gather and part_of set): every process calls solve_steady, the writer writes
+  // the files, and every process reads the states it starts from. Empty: one process.
+  Processes processes;
   FlowConfig flow;
   SolverConfig solver;
   Eigen::Vector3d cg_body = Eigen::Vector3d::Zero();  // moment reference, D

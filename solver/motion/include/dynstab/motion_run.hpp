@@ -44,6 +44,7 @@
 #include "dynstab/solution_series.hpp"
 #include "dynstab/solver/loads.hpp"
 #include "dynstab/solver/output.hpp"
+#include "dynstab/solver/processes.hpp"
 #include "dynstab/solver/residual.hpp"
 #include "dynstab/solver/rigid_frame.hpp"
 #include "dynstab/solver/time_integrator.hpp"
@@ -90,6 +91,10 @@ struct RunSettings {
   // rotating_frame); when it returns true the run saves a checkpoint (with
   // RunOutputs::checkpoint) and throws StoppedError (empty: never)
   std::function<bool()> stop_requested;
+  // A run split over several processes (dynstab/solver/processes.hpp; with its whole mesh,
+  // gather and part_of): every process calls run_motion on its part, the writer writes the
+  // outputs, every process reads the checkpoint. Time-spectral and rotating-frame runs.
+  solver::Processes processes;
 };
 
 struct RunOutputs {

@@ -19,6 +19,7 @@
 #include "dynstab/mesh_partition.hpp"
 #include "dynstab/solver/fv_mesh.hpp"
 #include "dynstab/solver/loads.hpp"
+#include "dynstab/solver/processes.hpp"
 #include "dynstab/solver/state.hpp"
 
 namespace dynstab::distributed {
@@ -66,10 +67,18 @@ class DistributedMesh {
   /// L2 norm of each component of a residual over the own cells of every process,
   /// sqrt(Σ r² / N) over the whole mesh (the same on every process).
   std::array<double, 5> residual_norms(const solver::State& r) const;
-  /// What the pseudo-time iterations of a solve on this mesh agree on (implicit::ProcessSums):
-  /// set it in PseudoTimeSettings::processes of a steady, time-spectral or rotating-frame
-  /// solve on fv(), and the solve is the whole mesh's.
-  implicit::ProcessSums process_sums(const solver::FreeStream& free_stream, const solver::LoadReference& ref) const;
+  /// The whole mesh's state (`whole`'s cell order) on rank 0 from every process's own
+  /// cells (an empty State on the others). Collective.
+  solver::State gather(const solver::State& u, const solver::FvMesh& whole) const;
+  /// This process's part, halo included, of a state of the whole mesh (`whole`'s order).
+  solver::State part_of(const solver::State& u_whole, const solver::FvMesh& whole) const;
+
+  /// What the loops of a solve on this mesh agree on (solver::Processes): set it in
+  /// PseudoTimeSettings::processes of a steady, time-spectral or rotating-frame solve on fv(),
+  /// and the solve is the whole mesh's. With `whole` (the FvMesh of the whole mesh, built the
+  /// same way on every process) it also gathers states for the files rank 0 writes.
+  solver::Processes process_sums(const solver::FreeStream& free_stream, const solver::LoadReference& ref,
+                                 const solver::FvMesh* whole = nullptr) const;
 
 
  private:
@@ -84,6 +93,7 @@ class DistributedMesh {
   solver::FvMesh fv_;
   std::vector<char> own_;
   std::vector<solver::index_t> whole_cell_;
+  std::vector<solver::index_t> own_list_;  // the own cells (FvMesh order), for gathers
   std::vector<Link> links_;
   mutable std::vector<MPI_Request> requests_;
 };

@@ -27,22 +27,15 @@
 #include "dynstab/implicit/lusgs.hpp"
 #include "dynstab/solver/limiter_freeze.hpp"
 #include "dynstab/solver/loads.hpp"
+#include "dynstab/solver/processes.hpp"
 #include "dynstab/solver/residual.hpp"
 #include "dynstab/solver/steady.hpp"
 
 namespace dynstab::implicit {
 
-/// What the processes of a solve split over several (dynstab/distributed) agree on: the
-/// residual norms and the loads over all of them, and whether an update leaves every
-/// process's cells valid. Empty: one process, the local values.
-struct ProcessSums {
-  std::function<void(solver::State& u)> exchange;  // the halo of u from its owners, before each iteration
-  std::function<void(solver::State& r)> mask;      // zeroes the halo's entries of r(u) (not this process's)
-  std::function<std::array<double, 5>(const solver::State& r)> residual_norms;
-  std::function<bool(bool)> all;  // true when it is true on every process
-  std::function<solver::Loads(const solver::State& u)> loads;
-  explicit operator bool() const { return static_cast<bool>(residual_norms); }
-};
+/// What the processes of a solve split over several (dynstab/distributed) agree on
+/// (dynstab/solver/processes.hpp). Empty: one process, the local values.
+using ProcessSums = solver::Processes;
 
 struct PseudoTimeSettings {
   double cfl_start = 5.0;     // Courant number of the first iteration

@@ -1,0 +1,47 @@
+// A solve split over several processes, as the solver's loops see it (the MPI side is
+// dynstab/distributed): each process holds its part of the mesh with a halo, and the loops
+// ask these functions for what the processes must agree on. Empty: one process, the local
+// values, and this process writes every file.
+//
+// Every process takes part in every call (they are collective): a loop calls them at the
+// same points on every process, with decisions made only from values they return (the same
+// on every process), so the processes never wait for one another at different calls.
+#pragma once
+
+#include <array>
+#include <functional>
+
+#include "dynstab/solver/fv_mesh.hpp"
+#include "dynstab/solver/loads.hpp"
+#include "dynstab/solver/state.hpp"
+
+namespace dynstab::solver {
+
+struct Processes {
+  std::function<void(State& u)> exchange;  // the halo of u from its owners, before each evaluation
+  std::function<void(State& r)> mask;      // zeroes the halo's entries of r(u) (not this process's)
+  std::function<std::array<double, 5>(const State& r)> residual_norms;  // over the own cells of all
+  std::function<bool(bool)> all;                 // true when it is true on every process
+  std::function<double(double)> min;             // the smallest of every process's value
+  std::function<Loads(const State& u)> loads;    // the whole body's, summed in rank order
+  /// The whole mesh's state (whole-mesh FvMesh order) from every process's own cells, on
+  /// the writer (an empty State elsewhere).
+  std::function<State(const State& part)> gather;
+  /// This process's part (halo included) of a whole-mesh state every process has read.
+  std::function<State(const State& whole)> part_of;
+  /// The whole mesh (for the files the writer writes, and the states every process reads).
+  const FvMesh* whole = nullptr;
+  int count = 1;        // processes
+  bool writer = true;   // this process writes the files
+  explicit operator bool() const { return static_cast<bool>(residual_norms); }
+  /// Whether this process writes the files (one process: always).
+  bool writes() const { return !*this || writer; }
+  /// True when x is true on some process (a stop request, a checkpoint due by one's clock).
+  bool any(bool x) const { return *this ? !all(!x) : x; }
+  /// The mesh of the files and of the states read: the whole mesh, or `own` on one process.
+  const FvMesh& files_mesh(const FvMesh& own) const { return *this ? *whole : own; }
+  /// This process's part of a state read for the whole mesh (one process: all of it).
+  State own_part(State whole_state) const { return *this ? part_of(whole_state) : whole_state; }
+};
+
+}  // namespace dynstab::solver
