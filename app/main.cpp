@@ -308,7 +308,7 @@ int main(int argc, char** argv) {
   if (mpi && mpi->rank() != 0 && std::freopen("/dev/null", "w", stdout) == nullptr) return 1;  // rank 0 prints
   try {
     if (keys->parsed()) return print_keys(keys_section, keys_update);
-    const app::Case c = app::load_case(a.case_path, a.out);
+    const app::Case c = app::load_case(a.case_path, a.out, mpi && mpi->rank() != 0 ? nullptr : stderr);  // once
     if (slurm->parsed()) return write_slurm(c, a);
     if (geometry->parsed()) {
       return run_command(app::plan_case(c, app::StageName::geometry, a.members), c, a, "geometry", mpi);

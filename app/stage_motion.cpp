@@ -319,7 +319,11 @@ Task motion_task(const Case& c, const StageFolders& folders, const motion::Motio
               ? "; its checkpoint " + (dir / motion_checkpoint_file).string() + " is kept as it was"
               : "";
       if (!stepped) return checkpoint_note;
-      for (const auto* v : u.vars())
+      // Split over processes: the whole mesh's state, on the writer (every process gathers).
+      const solver::State whole = s.processes ? s.processes.gather(u) : solver::State();
+      if (!writes) return checkpoint_note;
+      const solver::State& last = s.processes ? whole : u;
+      for (const auto* v : last.vars())
         for (const double x : *v)
           if (!std::isfinite(x)) return checkpoint_note;
       solver::SolutionInfo at;
@@ -331,8 +335,8 @@ Task motion_task(const Case& c, const StageFolders& folders, const motion::Motio
       at.gamma = fs.gas.gamma;
       const std::filesystem::path path = dir / last_finite_state_file;
       try {
-        solver::write_solution(path, um, fv, u, fs, *out.dimensional, motion::rigid_frame(attitude, ref.cg_body), at,
-                               solver::FieldPrecision::real_double);
+        solver::write_solution(path, um, sm.whole_fv(), last, fs, *out.dimensional,
+                               motion::rigid_frame(attitude, ref.cg_body), at, solver::FieldPrecision::real_double);
       } catch (const std::exception& write_error) {
         return checkpoint_note + "; the last finite state could not be saved: " + write_error.what();
       }

@@ -62,24 +62,6 @@ Loads whole_loads(const Processes& processes, const FvMesh& fv, const State& u, 
   return processes ? processes.loads(u) : integrate_loads(fv, u, fs, ref);
 }
 
-/// r = R(u) on the mesh placed by `frame`; split over processes (u's halo taken from its
-/// owners), with the halo's entries of r zeroed, and a bad state on any process one on
-/// every process.
-void evaluate_agreed(LimiterFreeze& residual, const Processes& processes, const State& u, const RigidFrame& frame,
-                     State& r) {
-  if (!processes) return residual.evaluate(u, frame, r);
-  std::optional<BadStateError> bad;
-  try {
-    residual.evaluate(u, frame, r);
-  } catch (const BadStateError& e) {
-    bad = e;
-  }
-  if (!processes.all(!bad)) {
-    if (bad) throw *bad;
-    throw BadStateError("a bad state on another process", -1, 0.0, 0.0);
-  }
-  processes.mask(r);
-}
 
 /// One step of the steady solve: the explicit time step (local or global Δt at the CFL
 /// number) or the caller's update from the residual evaluated last, the loads of the new

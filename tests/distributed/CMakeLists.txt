@@ -3,7 +3,7 @@
 # (--oversubscribe: more processes than this machine's cores; Open MPI run as root needs
 # the two OMPI_ALLOW_RUN_AS_ROOT variables).
 add_executable(test_distributed test_distributed.cpp)
-target_link_libraries(test_distributed PRIVATE dynstab::distributed dynstab::mesher GTest::gtest dynstab_options)
+target_link_libraries(test_distributed PRIVATE dynstab::distributed dynstab::motion dynstab::mesher GTest::gtest dynstab_options)
 target_include_directories(test_distributed PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 foreach(ranks 1 2 3)
   add_test(NAME Distributed.AgreesWithTheSerialSolver.ranks${ranks}

@@ -19,6 +19,8 @@
 #include "dynstab/implicit/steady.hpp"
 #include "dynstab/implicit/time_spectral.hpp"
 #include "dynstab/kinematics.hpp"
+#include "dynstab/motion.hpp"
+#include "dynstab/motion_run.hpp"
 #include "dynstab/mesher.hpp"
 #include "implicit/test_meshes.hpp"
 #include "dynstab/solver/residual.hpp"
@@ -256,6 +258,77 @@ TEST(Distributed, TheSolverLoopSplitGivesTheSerialSolutionAndResumesBitForBit) {
   const State u_rest = solver::read_solution(split_in.out_dir / solver::solution_file, fv);
   for (int v = 0; v < State::n_vars; ++v) EXPECT_EQ(*u_rest.vars()[v], *u_split.vars()[v]) << v;  // bitwise
   if (comm.rank() == 0) EXPECT_EQ(read_file(split_in.out_dir / "forces.csv"), loads_split);
+  MPI_Barrier(comm.comm());
+  if (comm.rank() == 0) std::filesystem::remove_all(dir);
+}
+
+// The motion runs of the pipeline (motion::run_motion) split over the processes, on the
+// level-0 Basic Finner at M 1.89 from α 5° in the free stream (a developing flow, shocks and
+// limiter active): 50 explicit SSP-RK2 steps of a harmonic pitch with roll give the serial
+// loads at every step to 1e-12 of the largest coefficient (the sums' order: round-off); 3
+// dual-time steps of a roll (BDF2, inner iterations to their loads tolerance 1e-6 between
+// iterations, block Jacobi across processes) give them to 1e-5. Rank 0 writes forces.csv.
+TEST(Distributed, ExplicitAndDualTimeMotionRunsGiveTheSerialLoads) {
+  const Communicator comm;
+  const Case c;
+  const mesh::UnstructuredMesh whole = level0();
+  const solver::FvMesh fv = solver::build_fv_mesh(whole);
+  const DistributedMesh dm(whole, comm);
+  const std::filesystem::path dir = shared_folder(comm, "motion");
+  motion::MotionConfig pitch;
+  motion::HarmonicPitchConfig h;
+  h.alpha0_deg = 5.0;
+  h.amplitude_deg = 2.0;
+  h.reduced_frequency = 0.5;
+  h.roll_rate = 0.05;
+  pitch.params = h;
+  motion::MotionConfig roll;
+  roll.name = "roll";
+  roll.params = motion::ConstantRollRateConfig{5.0, 3.0, 0.0, {0.02}};
+  struct Run {
+    const char* what;
+    motion::MotionConfig config;
+    implicit::Method method;
+    double tolerance;
+  };
+  for (const Run& run : {Run{"explicit", pitch, implicit::Method::explicit_time, 1e-12},
+                         Run{"dual time", roll, implicit::Method::dual_time, 1e-5}}) {
+    const motion::Motion m = run.config.motion(c.fs.mach);
+    motion::RunSettings s;
+    s.method = run.method;
+    s.time_scheme = solver::TimeScheme::ssp_rk2;
+    s.cfl = 0.5;
+    s.max_steps = 50;
+    s.steps_per_degree = 1.0;
+    auto loads_of = [&](const solver::FvMesh& on, const solver::Processes& processes, std::vector<solver::Coefficients>& rows) {
+      solver::Residual residual(on, c.fs, solver::Scheme{});
+      State u = solver::uniform_state(on.n_cells, c.fs.inertial(), c.fs.gas);
+      motion::RunSettings sp = s;
+      sp.processes = processes;
+      motion::RunOutputs out;
+      if (processes) out.forces_csv = dir / (std::string(run.what) + "_forces.csv");
+      return motion::run_motion(m, residual, u, c.ref, sp, out,
+                                [&](const motion::StepRecord& r) { rows.push_back(r.loads->total.coefficients); });
+    };
+    std::vector<solver::Coefficients> serial, split;
+    const motion::RunStats serial_stats = loads_of(fv, {}, serial);
+    const motion::RunStats split_stats = loads_of(dm.fv(), dm.process_sums(c.fs, c.ref, &fv), split);
+    EXPECT_EQ(split_stats.dt, serial_stats.dt) << run.what;  // the same Δt for the whole mesh
+    ASSERT_EQ(split.size(), serial.size()) << run.what;
+    ASSERT_GT(serial.size(), 3u);
+    double largest = 0.0, worst = 0.0;
+    for (const auto& row : serial)
+      for (double x : row) largest = std::max(largest, std::abs(x));
+    for (std::size_t k = 0; k < serial.size(); ++k)
+      for (std::size_t q = 0; q < 6; ++q) worst = std::max(worst, std::abs(split[k][q] - serial[k][q]));
+    EXPECT_LT(worst, run.tolerance * largest) << run.what;
+    MPI_Barrier(comm.comm());
+    if (comm.rank() == 0) {
+      EXPECT_TRUE(std::filesystem::exists(dir / (std::string(run.what) + "_forces.csv"))) << run.what;
+      std::printf("%s motion run: %zu rows, largest load difference from serial %.2e of %.3g\n", run.what,
+                  serial.size(), worst, largest);
+    }
+  }
   MPI_Barrier(comm.comm());
   if (comm.rank() == 0) std::filesystem::remove_all(dir);
 }

@@ -85,7 +85,8 @@ DualTimeStep DualTimeIntegrator::step(solver::State& u, double /*t*/, double dt,
       const double p = gas.pressure(x[0], x[1], x[2], x[3], x[4]);
       return (x[0] > 0.0 && p > 0.0) ? 1.0 : 0.0;
     });
-    if (all_valid > 0.0)
+    const solver::Processes& processes = settings_.pseudo.processes;
+    if (processes ? processes.all(all_valid > 0.0) : all_valid > 0.0)  // every process the same guess
       solver::parallel_for(n, [&](index_t c) {
         const std::size_t i = sz(c);
         for (int v = 0; v < 5; ++v) {
@@ -116,7 +117,8 @@ DualTimeStep DualTimeIntegrator::step(solver::State& u, double /*t*/, double dt,
       const auto norms = pseudo_.iterate(u, frame, rhs, a0 * inv_dt);
       if (k == 1) r0 = norms[0];
       out.residual_drop = r0 > 0.0 ? norms[0] / r0 : 0.0;
-      out.loads = solver::integrate_loads(residual_.mesh(), u, residual_.free_stream(), ref_);
+      const solver::Processes& processes = settings_.pseudo.processes;
+      out.loads = processes ? processes.loads(u) : solver::integrate_loads(residual_.mesh(), u, residual_.free_stream(), ref_);
       const solver::Coefficients& c = out.loads.total.coefficients;
       out.loads_change = 0.0;
       for (std::size_t j = 0; j < c.size(); ++j) out.loads_change = std::max(out.loads_change, std::abs(c[j] - last[j]));

@@ -42,7 +42,8 @@ Checkpointer::Checkpointer(const Motion& motion, const RunSettings& s, const Run
                            long steps_planned, solver::index_t n_cells)
     : enabled_(!outputs.checkpoint.empty() && s.checkpoint_interval_s > 0.0),
       path_(outputs.checkpoint),
-      n_cells_(n_cells),
+      n_cells_(s.processes ? s.processes.whole->n_cells : n_cells),  // the file holds the whole mesh's states
+      processes_(s.processes),
       interval_s_(s.checkpoint_interval_s),
       last_(std::chrono::steady_clock::now()) {
   // Everything that fixes the sequence of states; the caller's tag covers the start.
@@ -50,8 +51,9 @@ Checkpointer::Checkpointer(const Motion& motion, const RunSettings& s, const Run
                  std::string(implicit::method_name(s.method)) + "|scheme " +
                  std::string(solver::time_scheme_name(s.time_scheme)) + "|dt " + solver::exact_number(dt) + "|steps " +
                  std::to_string(steps_planned) + "|max_steps " + std::to_string(s.max_steps) + "|cells " +
-                 std::to_string(n_cells) + "|max_inner " + std::to_string(s.max_inner) + "|frames " +
+                 std::to_string(n_cells_) + "|max_inner " + std::to_string(s.max_inner) + "|frames " +
                  std::to_string(s.frames);
+  if (s.processes) fingerprint_ += "|processes " + std::to_string(s.processes.count);  // the sums' order
 }
 
 std::optional<Checkpoint> Checkpointer::load(std::size_t levels, std::string& note) const {
@@ -81,17 +83,29 @@ std::optional<Checkpoint> Checkpointer::load(std::size_t levels, std::string& no
   } catch (const std::exception&) {
     return fail("a counter is missing or unreadable");
   }
-  c.levels = std::move(f->levels);
+  for (solver::State& level : f->levels) c.levels.push_back(processes_.own_part(std::move(level)));
   return c;
 }
 
 bool Checkpointer::due() const {
-  return enabled_ && std::chrono::duration<double>(std::chrono::steady_clock::now() - last_).count() >= interval_s_;
+  return enabled_ &&
+         processes_.any(std::chrono::duration<double>(std::chrono::steady_clock::now() - last_).count() >= interval_s_);
 }
 
 void Checkpointer::save(const Checkpoint& c, std::span<const solver::State* const> levels) {
   using solver::exact_number;
-  for (const solver::State* u : levels)
+  std::vector<solver::State> whole;  // split over processes: the whole mesh's, written by the writer
+  std::vector<const solver::State*> written(levels.begin(), levels.end());
+  if (processes_) {
+    for (const solver::State* u : levels) whole.push_back(processes_.gather(*u));
+    written.clear();
+    for (const solver::State& w : whole) written.push_back(&w);
+    if (!processes_.writer) {
+      last_ = std::chrono::steady_clock::now();
+      return;
+    }
+  }
+  for (const solver::State* u : written)
     if (u->size() != n_cells_) throw InputError(path_.string() + ": checkpoint state does not match the mesh");
   solver::write_state_file(path_, magic,
                            {{"fingerprint", fingerprint_},
@@ -103,12 +117,12 @@ void Checkpointer::save(const Checkpoint& c, std::span<const solver::State* cons
                             {"max_courant", exact_number(c.max_courant)},
                             {"inner_iterations", std::to_string(c.inner_iterations)},
                             {"unconverged_steps", std::to_string(c.unconverged_steps)}},
-                           levels);
+                           written);
   last_ = std::chrono::steady_clock::now();
 }
 
 void Checkpointer::remove() const {
-  if (path_.empty()) return;  // also a stale one when checkpoints are off now
+  if (path_.empty() || !processes_.writes()) return;  // also a stale one when checkpoints are off now
   std::error_code ec;
   std::filesystem::remove(path_, ec);
 }
@@ -120,18 +134,26 @@ std::unique_ptr<Recorder> start_recorder(const Motion& motion, solver::Residual&
                                          Checkpointer& checkpoints, std::optional<Checkpoint>& start) {
   const bool resumable = checkpoints.enabled();
   if (start) {
+    // Split over processes the writer alone reads the partial outputs: whether they reach
+    // the checkpoint is its answer, for every process.
+    std::unique_ptr<Recorder> r;
+    std::string why;
     try {
-      auto r = std::make_unique<Recorder>(motion, residual, ref, outputs, s.frames, stats.steps_planned, last_step,
-                                          stats, on_step, s.processes, resumable, start->step);
+      r = std::make_unique<Recorder>(motion, residual, ref, outputs, s.frames, stats.steps_planned, last_step, stats,
+                                     on_step, s.processes, resumable, start->step);
+    } catch (const IoError& e) {
+      why = e.what();
+    }
+    if (!s.processes.any(!why.empty())) {
       stats.resumed_from_step = stats.steps = start->step;
       stats.wall_s = start->wall_s, stats.step_s = start->step_s, stats.output_s = start->output_s;
       stats.max_courant = start->max_courant;
       stats.inner_iterations = start->inner_iterations, stats.unconverged_steps = start->unconverged_steps;
       return r;
-    } catch (const IoError& e) {
-      stats.resume_note = std::string("checkpoint at step ") + std::to_string(start->step) + " not resumed: " + e.what();
-      start.reset();
     }
+    stats.resume_note = std::string("checkpoint at step ") + std::to_string(start->step) + " not resumed: " +
+                        (why.empty() ? "the writing process's outputs do not reach it" : why);
+    start.reset();
   }
   return std::make_unique<Recorder>(motion, residual, ref, outputs, s.frames, stats.steps_planned, last_step, stats,
                                     on_step, s.processes, resumable);
@@ -141,7 +163,7 @@ void checkpoint_or_stop(const Motion& motion, const RunSettings& s, Checkpointer
                         RunStats& stats, long last_step, double wall_s, double dt_previous,
                         std::span<const solver::State* const> levels) {
   if (stats.steps >= last_step) return;  // the run ends here anyway
-  const bool stop = s.stop_requested && s.stop_requested();
+  const bool stop = s.processes.any(s.stop_requested && s.stop_requested());
   if (checkpoints.enabled() && (stop || checkpoints.due())) {
     recorder.flush();
     Checkpoint c;

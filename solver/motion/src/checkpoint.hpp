@@ -58,6 +58,7 @@ class Checkpointer {
   std::filesystem::path path_;
   std::string fingerprint_;
   solver::index_t n_cells_ = 0;
+  const solver::Processes& processes_;
   double interval_s_ = 0.0;
   std::chrono::steady_clock::time_point last_;
 };

@@ -76,13 +76,13 @@ class DualTimeStepper final : public detail::MarchingStepper {
   DualTimeStepper(const Motion& motion, solver::Residual& residual, const implicit::DualTimeSettings& settings,
                   solver::State& u, const solver::LoadReference& ref, double dt, RunStats& stats)
       : motion_(motion), residual_(residual), dual_(residual, ref, settings), u_(u), cg_(ref.cg_body), dt_(dt),
-        stats_(stats) {}
+        stats_(stats), processes_(settings.pseudo.processes) {}
   implicit::DualTimeIntegrator& dual() { return dual_; }
   solver::StepRecord advance(long step) override {
     const auto t0 = Clock::now();
     const double t1 = static_cast<double>(step) * dt_;
     last_ = dual_.step(u_, static_cast<double>(step - 1) * dt_, dt_, rigid_frame(motion_.at(t1), cg_));
-    stats_.max_courant = std::max(stats_.max_courant, dt_ / residual_.time_step(1.0));
+    stats_.max_courant = std::max(stats_.max_courant, processes_.max(dt_ / residual_.time_step(1.0)));
     stats_.step_s += seconds_since(t0);
     stats_.inner_iterations += last_.inner_iterations;
     if (!last_.converged) ++stats_.unconverged_steps;
@@ -102,6 +102,7 @@ class DualTimeStepper final : public detail::MarchingStepper {
   Eigen::Vector3d cg_;
   double dt_;
   RunStats& stats_;
+  solver::Processes processes_;
   implicit::DualTimeStep last_;
 };
 
@@ -133,6 +134,7 @@ RunStats run_dual_time(const Motion& motion, solver::Residual& residual, solver:
   implicit::DualTimeSettings ds;
   ds.max_inner = s.max_inner;
   ds.pseudo.lusgs = s.lusgs;
+  ds.pseudo.processes = s.processes;
   return march(motion, residual, ref, s, outputs, on_step, stats, 2, t_start,
                [&](std::optional<Checkpoint>& start, Recorder& recorder, RunStats& run) {
                  auto stepper = std::make_unique<DualTimeStepper>(motion, residual, ds, u, ref, run.dt, run);

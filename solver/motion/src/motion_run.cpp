@@ -52,9 +52,10 @@ double motion_time_step(const Motion& motion, solver::Residual& residual, const 
     const int samples = std::max(1, s.cfl_samples);
     for (int k = 0; k <= samples; ++k) {
       const double t = duration * k / samples;
-      residual.evaluate(u, rigid_frame(motion.at(t), cg_body), dudt);
+      residual.evaluate(u, rigid_frame(motion.at(t), cg_body), dudt);  // u's halo is valid: only the wave speeds count
       dt_min = std::min(dt_min, residual.time_step(s.cfl));
     }
+    if (s.processes) dt_min = s.processes.min(dt_min);  // one Δt for the whole mesh
     if (!(dt_min > 0.0) || !std::isfinite(dt_min))
       throw CheckError("motion " + motion.name() + ": no positive CFL time step");
     n = static_cast<long>(std::ceil(duration / dt_min * (1.0 - 1e-12)));
@@ -81,16 +82,21 @@ namespace {
 class ExplicitMotionStepper final : public MarchingStepper {
  public:
   ExplicitMotionStepper(const Motion& motion, solver::Residual& residual, solver::State& u, const Eigen::Vector3d& cg,
-                        double dt, solver::TimeScheme scheme, RunStats& stats)
+                        double dt, solver::TimeScheme scheme, const solver::Processes& processes, RunStats& stats)
       : residual_(residual), u_(u), dt_(dt), integrator_(scheme), dudt_(residual.mesh().n_cells), stats_(stats),
-        rhs_([&motion, &residual, cg](const solver::State& v, double tau, solver::State& dvdt) {
-          residual.evaluate(v, rigid_frame(motion.at(tau), cg), dvdt);
+        processes_(processes),
+        rhs_([this, &motion, cg](const solver::State& v, double tau, solver::State& dvdt) {
+          const solver::RigidFrame frame = rigid_frame(motion.at(tau), cg);
+          if (!processes_) return residual_.evaluate(v, frame, dvdt);
+          scratch_ = v;  // a stage: its halo from the owners
+          processes_.exchange(scratch_);
+          solver::evaluate_agreed(residual_, processes_, scratch_, frame, dvdt);
         }) {}
   solver::StepRecord advance(long step) override {
     const auto t0 = Clock::now();
     const double t = static_cast<double>(step - 1) * dt_;
     rhs_(u_, t, dudt_);  // first stage, also the wave speeds of the Courant number
-    stats_.max_courant = std::max(stats_.max_courant, dt_ / residual_.time_step(1.0));
+    stats_.max_courant = std::max(stats_.max_courant, processes_.max(dt_ / residual_.time_step(1.0)));
     integrator_.step(u_, t, solver::StepSize{dt_, {}}, dudt_, rhs_);
     stats_.step_s += seconds_since(t0);
     ++stats_.steps;
@@ -105,6 +111,8 @@ class ExplicitMotionStepper final : public MarchingStepper {
   solver::TimeIntegrator integrator_;
   solver::State dudt_;
   RunStats& stats_;
+  const solver::Processes& processes_;
+  solver::State scratch_;
   solver::RhsFunction rhs_;
 };
 
@@ -119,7 +127,7 @@ RunStats run_explicit(const Motion& motion, solver::Residual& residual, solver::
                  if (start) u = std::move(start->levels[0]);
                  else recorder.record(0, 0.0, motion.at(0.0), u);
                  return std::make_unique<ExplicitMotionStepper>(motion, residual, u, ref.cg_body, run.dt, s.time_scheme,
-                                                                run);
+                                                                s.processes, run);
                });
 }
 
@@ -137,10 +145,6 @@ RunStats run_motion(const Motion& motion, solver::Residual& residual, solver::St
     throw InputError("motion " + motion.name() + ": state has " + std::to_string(u.size()) +
                      " cells, the mesh " + std::to_string(mesh.n_cells));
   implicit::check_method(s.method, motion_kind(motion), motion.initial().alpha, "motion " + motion.name());
-  if (s.processes && (s.method == implicit::Method::explicit_time || s.method == implicit::Method::dual_time))
-    throw InputError("motion " + motion.name() + ": method \"" + std::string(implicit::method_name(s.method)) +
-                     "\" does not run over several processes yet (time_spectral and rotating_frame do): run it "
-                     "without mpirun, or with -n 1");
   if (s.processes && !(s.processes.whole && s.processes.gather && s.processes.part_of))
     throw InputError("motion " + motion.name() + ": a split run needs the whole mesh, gather and part_of (Processes)");
   RunStats stats;

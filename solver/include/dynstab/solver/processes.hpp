@@ -10,6 +10,10 @@
 
 #include <array>
 #include <functional>
+#include <optional>
+
+#include "dynstab/solver/residual.hpp"
+#include "dynstab/solver/rigid_frame.hpp"
 
 #include "dynstab/solver/fv_mesh.hpp"
 #include "dynstab/solver/loads.hpp"
@@ -38,10 +42,32 @@ struct Processes {
   bool writes() const { return !*this || writer; }
   /// True when x is true on some process (a stop request, a checkpoint due by one's clock).
   bool any(bool x) const { return *this ? !all(!x) : x; }
+  /// The largest of every process's value.
+  double max(double x) const { return *this ? -min(-x) : x; }
   /// The mesh of the files and of the states read: the whole mesh, or `own` on one process.
   const FvMesh& files_mesh(const FvMesh& own) const { return *this ? *whole : own; }
   /// This process's part of a state read for the whole mesh (one process: all of it).
   State own_part(State whole_state) const { return *this ? part_of(whole_state) : whole_state; }
 };
+
+/// r = R(u) through `residual` (a Residual, or a LimiterFreeze over one), u's halo already
+/// taken from its owners: on several processes the halo's entries of r are zeroed, and a bad
+/// state on any process is thrown on every process (BadStateError), so that none waits.
+template <class AnyResidual>
+void evaluate_agreed(AnyResidual& residual, const Processes& processes, const State& u, const RigidFrame& frame,
+                     State& r) {
+  if (!processes) return residual.evaluate(u, frame, r);
+  std::optional<BadStateError> bad;
+  try {
+    residual.evaluate(u, frame, r);
+  } catch (const BadStateError& e) {
+    bad = e;
+  }
+  if (!processes.all(!bad)) {
+    if (bad) throw *bad;
+    throw BadStateError("a bad state on another process", -1, 0.0, 0.0);
+  }
+  processes.mask(r);
+}
 
 }  // namespace dynstab::solver
