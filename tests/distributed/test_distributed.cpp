@@ -262,6 +262,68 @@ TEST(Distributed, TheSolverLoopSplitGivesTheSerialSolutionAndResumesBitForBit) {
   if (comm.rank() == 0) std::filesystem::remove_all(dir);
 }
 
+// Newton–Krylov in the solver's steady loop split over the processes: GMRES's inner products
+// and norms over every process's own cells (summed in rank order), the perturbed state's halo
+// from its owners, LU-SGS on each part as the block-Jacobi preconditioner. On the small
+// finned body of the implicit tests at M 1.89, α 5°, switched on after a residual drop of
+// 1e-6 by LU-SGS (limiter frozen) and converged tightly (loads steady to 1e-10 over 10 iterations), the
+// loads are the serial loop's to 1e-6 relative.
+TEST(Distributed, NewtonKrylovSplitGivesTheSerialLoads) {
+  const Communicator comm;
+  if (comm.size() == 1) GTEST_SKIP() << "one process: the serial solver itself";
+  Case c;
+  implicit::testing::BodySpec spec;
+  spec.fins = true;
+  const mesh::UnstructuredMesh whole = implicit::testing::body_mesh(spec);
+  c.ref.cg_body = Eigen::Vector3d(1.5, 0, 0);
+  const solver::FvMesh fv = solver::build_fv_mesh(whole);
+  const DistributedMesh dm(whole, comm);
+  const std::filesystem::path dir = shared_folder(comm, "newton_krylov");
+  solver::SteadyInputs in;
+  in.mesh = &whole;
+  in.flow.mach = c.fs.mach;
+  in.flow.alpha_deg = 5.0;
+  in.solver.steady_method = solver::SteadyMethod::implicit;
+  in.solver.residual_drop = 1e-10;
+  in.solver.load_tolerance = 1e-10;
+  in.solver.load_window = 10;
+  in.solver.max_steps = 1000;
+  in.solver.print_interval = 1000;
+  in.cg_body = c.ref.cg_body;
+  in.threads = 1;
+  implicit::NewtonKrylovSwitch nk;
+  nk.settings.vectors = 10;
+  // Switched on once LU-SGS has brought the density residual down by 1e-6: the limiter is
+  // frozen at that state, so the converged loads of the frozen problem differ by what the
+  // serial and split states differ there (switched at iteration 30, by 1e-5).
+  nk.drop = 1e-6;
+  nk.after = 1000;
+  auto run = [&](const solver::FvMesh& on, const solver::Processes& processes, const std::string& folder) {
+    implicit::PseudoTimeSettings pseudo;
+    pseudo.processes = processes;
+    solver::SteadyInputs x = in;
+    x.fv = &on;
+    x.processes = processes;
+    x.update = implicit::steady_update(on, c.fs.gas, pseudo, nk);
+    x.update_name = "Newton-Krylov";
+    x.out_dir = dir / folder;
+    return solver::solve_steady(x, nullptr);
+  };
+  const solver::SteadyReport serial = run(fv, {}, "serial_rank" + std::to_string(comm.rank()));
+  const solver::SteadyReport split = run(dm.fv(), dm.process_sums(c.fs, c.ref, &fv), "split");
+  ASSERT_TRUE(serial.converged);
+  EXPECT_TRUE(split.converged);
+  double largest = 0.0;
+  for (double x : serial.total) largest = std::max(largest, std::abs(x));
+  for (std::size_t q = 0; q < 6; ++q)
+    EXPECT_LT(std::abs(split.total[q] - serial.total[q]), 1e-6 * largest) << "coefficient " << q;
+  if (comm.rank() == 0)
+    std::printf("Newton-Krylov: serial %ld iterations, %d processes %ld; CN %.10f against %.10f\n", serial.steps,
+                comm.size(), split.steps, split.total[2], serial.total[2]);
+  MPI_Barrier(comm.comm());
+  if (comm.rank() == 0) std::filesystem::remove_all(dir);
+}
+
 // The motion runs of the pipeline (motion::run_motion) split over the processes, on the
 // level-0 Basic Finner at M 1.89 from α 5° in the free stream (a developing flow, shocks and
 // limiter active): 50 explicit SSP-RK2 steps of a harmonic pitch with roll give the serial

@@ -126,6 +126,18 @@ solver::Loads DistributedMesh::integrate_loads(const solver::State& u, const sol
   return out;
 }
 
+double DistributedMesh::dot(const solver::State& a, const solver::State& b) const {
+  double mine = 0.0;
+  const auto as = a.vars(), bs = b.vars();
+  for (solver::index_t i : own_list_)
+    for (std::size_t v = 0; v < solver::State::n_vars; ++v) mine += (*as[v])[sz(i)] * (*bs[v])[sz(i)];
+  std::vector<double> all(static_cast<std::size_t>(comm_.size()));
+  MPI_Allgather(&mine, 1, MPI_DOUBLE, all.data(), 1, MPI_DOUBLE, comm_.comm());
+  double sum = 0.0;
+  for (double x : all) sum += x;  // in rank order: the same on every process
+  return sum;
+}
+
 std::array<double, 5> DistributedMesh::residual_norms(const solver::State& r) const {
   double sums[6] = {0, 0, 0, 0, 0, 0};  // Σ r² per component over the own cells, and their count
   const auto vars = r.vars();
@@ -214,6 +226,10 @@ solver::Processes DistributedMesh::process_sums(const solver::FreeStream& fs, co
     return every == 1;
   };
   p.min = [this](double x) { return comm_.min(x); };
+  p.dot = [this](const solver::State& a, const solver::State& b) { return dot(a, b); };
+  int own = part_.own_cells, cells = 0;
+  MPI_Allreduce(&own, &cells, 1, MPI_INT, MPI_SUM, comm_.comm());
+  p.cells = cells;
   p.loads = [this, fs, ref](const solver::State& u) { return integrate_loads(u, fs, ref); };
   p.count = comm_.size();
   p.writer = comm_.rank() == 0;

@@ -57,7 +57,7 @@ KrylovResult Gmres::solve(const StateOperator& a, const StateOperator& precondit
                           solver::State& x, double tolerance) {
   const int m = vectors();
   KrylovResult res;
-  const double beta = std::sqrt(dot(b, b));
+  const double beta = std::sqrt(inner(b, b));
   if (!(beta > 0.0)) {
     scaled_copy(0.0, b, x);
     res.relative_residual = 0.0;
@@ -74,10 +74,10 @@ KrylovResult Gmres::solve(const StateOperator& a, const StateOperator& precondit
     precondition(basis_[J], z_);
     a(z_, w_);
     for (std::size_t i = 0; i <= J; ++i) {  // modified Gram–Schmidt
-      h[J][i] = dot(w_, basis_[i]);
+      h[J][i] = inner(w_, basis_[i]);
       axpy(-h[J][i], basis_[i], w_);
     }
-    h[J][J + 1] = std::sqrt(dot(w_, w_));
+    h[J][J + 1] = std::sqrt(inner(w_, w_));
     if (h[J][J + 1] > 0.0) scaled_copy(1.0 / h[J][J + 1], w_, basis_[J + 1]);
     for (std::size_t i = 0; i < J; ++i) {  // the previous rotations on the new column
       const double t = cs[i] * h[J][i] + sn[i] * h[J][i + 1];

@@ -131,6 +131,7 @@ void PseudoTimeIterator::set_newton_krylov(NewtonKrylovSettings nk) {
     return;
   }
   if (!gmres_ || gmres_->vectors() != nk.vectors) gmres_ = std::make_unique<Gmres>(mesh_.n_cells, nk.vectors);
+  if (settings_.processes) gmres_->set_dot(settings_.processes.dot);  // over every process's own cells
   u_eps_.resize(mesh_.n_cells);
   r_eps_.resize(mesh_.n_cells);
 }
@@ -139,12 +140,19 @@ void PseudoTimeIterator::set_newton_krylov(NewtonKrylovSettings nk) {
 // linearised at u, inv_dtau_ set; ΔU to du_.
 void PseudoTimeIterator::newton_krylov_solve(const solver::State& u, const PseudoRhs& rhs, double a) {
   const index_t n = mesh_.n_cells;
-  const double entries = 5.0 * std::max<index_t>(n, 1);
-  const double u_rms = std::sqrt(dot(u, u) / entries);
+  // Split over processes: the products and norms over every process's own cells, the
+  // perturbed state's halo from its owners, the halo's entries of each product zeroed (the
+  // Krylov vectors hold the own cells only; LU-SGS is the block-Jacobi preconditioner).
+  const ProcessSums& processes = settings_.processes;
+  const auto inner = [&](const solver::State& x, const solver::State& y) {
+    return processes ? processes.dot(x, y) : dot(x, y);
+  };
+  const double entries = 5.0 * static_cast<double>(std::max<index_t>(processes ? processes.cells : n, 1));
+  const double u_rms = std::sqrt(inner(u, u) / entries);
   const auto u_vars = u.vars();
   const auto r_vars = r_.vars();
   const StateOperator jacobian_system = [&](const solver::State& z, solver::State& y) {
-    const double z_rms = std::sqrt(dot(z, z) / entries);
+    const double z_rms = std::sqrt(inner(z, z) / entries);
     if (!(z_rms > 0.0)) {
       for (auto* v : y.vars()) std::fill(v->begin(), v->end(), 0.0);
       return;
@@ -155,6 +163,7 @@ void PseudoTimeIterator::newton_krylov_solve(const solver::State& u, const Pseud
     solver::parallel_for(n, [&](index_t c) {
       for (std::size_t k = 0; k < 5; ++k) (*ue[k])[sz(c)] = (*u_vars[k])[sz(c)] + eps * (*z_vars[k])[sz(c)];
     });
+    if (processes) processes.exchange(u_eps_);
     rhs(u_eps_, r_eps_);
     const auto re = r_eps_.vars();
     auto y_vars = y.vars();
@@ -163,6 +172,7 @@ void PseudoTimeIterator::newton_krylov_solve(const solver::State& u, const Pseud
       for (std::size_t k = 0; k < 5; ++k)
         (*y_vars[k])[sz(c)] = d * (*z_vars[k])[sz(c)] - ((*re[k])[sz(c)] - (*r_vars[k])[sz(c)]) / eps;
     });
+    if (processes) processes.mask(y);
   };
   const StateOperator lusgs = [&](const solver::State& v, solver::State& z) { lusgs_.solve(v, inv_dtau_, a, z); };
   last_krylov_ = gmres_->solve(jacobian_system, lusgs, r_, du_, nk_.forcing);
@@ -248,8 +258,6 @@ SteadyResult solve_steady(const solver::FvMesh& mesh, const solver::FreeStream& 
     throw InputError("implicit: freeze_limiter_drop is set but no residual's limiter is given to freeze");
   check(s.newton_krylov);
   const bool newton_krylov = s.newton_krylov.vectors > 0;
-  if (newton_krylov && s.pseudo.processes)  // its dot products are one process's
-    throw InputError("implicit: Newton-Krylov does not run over several processes yet");
   if (newton_krylov && !limiter)
     throw InputError("implicit: Newton-Krylov is set but no residual's limiter is given to freeze");
   // A frozen limiter's ψ belong to the state it was frozen at, which a progress does not keep.
@@ -308,9 +316,6 @@ solver::SteadyUpdate steady_update(const solver::FvMesh& mesh, solver::Gas gas, 
                                    NewtonKrylovSwitch nk) {
   auto pseudo = std::make_shared<PseudoTimeIterator>(mesh, gas, settings);
   check(nk.settings);
-  if (nk.settings.vectors > 0 && settings.processes)  // its dot products are one process's
-    throw InputError("implicit: Newton-Krylov (newton_krylov > 0) does not run over several processes yet: set "
-                     "[solver.implicit] newton_krylov = 0, or run without mpirun");
   struct Counters {
     double first = 0.0;    // the loop's first density residual
     long iterations = 0;   // iterations so far, over every resume

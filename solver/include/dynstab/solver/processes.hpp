@@ -25,6 +25,7 @@ struct Processes {
   std::function<void(State& u)> exchange;  // the halo of u from its owners, before each evaluation
   std::function<void(State& r)> mask;      // zeroes the halo's entries of r(u) (not this process's)
   std::function<std::array<double, 5>(const State& r)> residual_norms;  // over the own cells of all
+  std::function<double(const State& a, const State& b)> dot;  // Σ a·b over the own cells of all
   std::function<bool(bool)> all;                 // true when it is true on every process
   std::function<double(double)> min;             // the smallest of every process's value
   std::function<Loads(const State& u)> loads;    // the whole body's, summed in rank order
@@ -36,6 +37,7 @@ struct Processes {
   /// The whole mesh (for the files the writer writes, and the states every process reads).
   const FvMesh* whole = nullptr;
   int count = 1;        // processes
+  index_t cells = 0;    // cells of the whole mesh
   bool writer = true;   // this process writes the files
   explicit operator bool() const { return static_cast<bool>(residual_norms); }
   /// Whether this process writes the files (one process: always).

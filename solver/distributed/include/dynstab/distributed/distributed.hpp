@@ -67,6 +67,8 @@ class DistributedMesh {
   /// L2 norm of each component of a residual over the own cells of every process,
   /// sqrt(Σ r² / N) over the whole mesh (the same on every process).
   std::array<double, 5> residual_norms(const solver::State& r) const;
+  /// Σ a·b over the own cells of every process, summed in rank order (the same on every process).
+  double dot(const solver::State& a, const solver::State& b) const;
   /// The whole mesh's state (`whole`'s cell order) on rank 0 from every process's own
   /// cells (an empty State on the others). Collective.
   solver::State gather(const solver::State& u, const solver::FvMesh& whole) const;

@@ -43,11 +43,16 @@ class Gmres {
                      solver::State& x, double tolerance);
 
   int vectors() const { return static_cast<int>(basis_.size()) - 1; }
+  /// The inner product of the solve (default: dot() over this process's cells); a solve
+  /// split over processes takes the sum over their own cells (solver::Processes::dot).
+  void set_dot(std::function<double(const solver::State&, const solver::State&)> inner) { dot_ = std::move(inner); }
   std::size_t memory_bytes() const;
 
  private:
+  double inner(const solver::State& a, const solver::State& b) const { return dot_ ? dot_(a, b) : dot(a, b); }
   std::vector<solver::State> basis_;  // v₀ .. v_m
   solver::State z_, w_;
+  std::function<double(const solver::State&, const solver::State&)> dot_;
 };
 
 }  // namespace dynstab::implicit
