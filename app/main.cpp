@@ -179,25 +179,23 @@ int threads_of_process(const Args& a, const dynstab::app::MpiRun* mpi) {
 
 /// A pipeline command, alone or as one process of an MPI run (mpi_run.hpp); the exit code.
 int run_command(dynstab::app::Pipeline p, const dynstab::app::Case& c, const Args& a,
-                const std::string& stage_of_bare_force, const dynstab::app::MpiRun* mpi) {
+                const std::string& stage_of_bare_force, dynstab::app::MpiRun* mpi) {
   const int threads = threads_of_process(a, mpi);
   if (!mpi || mpi->size() == 1) return run_pipeline(std::move(p), c, a, stage_of_bare_force, threads);
-  if (a.jobs > 1)  // every process on the same case: each says it, none waits for another
-    throw dynstab::InputError("-j " + std::to_string(a.jobs) + " under mpirun: every process takes part in each "
-                              "solve, one task at a time; run with -j 1 (or without mpirun for -j)");
   if (mpi->rank() != 0) {
     if (!a.dry_run) mpi->follow(p, threads);
     return 0;
   }
   mpi->lead(p);
   struct Finish {  // the others stop following however rank 0 leaves the pipeline
-    const dynstab::app::MpiRun* mpi;
+    dynstab::app::MpiRun* mpi;
     bool dry_run;
     ~Finish() {
       if (!dry_run) mpi->finish();
     }
   } finish{mpi, a.dry_run};
-  std::printf("MPI run: %d processes, %d threads each\n", mpi->size(), threads);
+  std::printf("MPI run: %d processes in %d group%s (each solve task on one group), %d threads each\n", mpi->size(),
+              mpi->groups(), mpi->groups() > 1 ? "s" : "", threads);
   return run_pipeline(std::move(p), c, a, stage_of_bare_force, threads);
 }
 
@@ -302,10 +300,17 @@ int main(int argc, char** argv) {
   // Under mpirun (or srun) with several processes: every one runs this command, rank 0
   // leads (mpi_run.hpp). Without a launcher MPI is never started.
   std::unique_ptr<app::MpiRun> mpi_run;
-  if (app::launched_by_mpi()) mpi_run = std::make_unique<app::MpiRun>(&argc, &argv);
-  const app::MpiRun* mpi = mpi_run.get();
+  try {
+    // -j J: J groups of processes, each running one solve task at a time.
+    if (app::launched_by_mpi()) mpi_run = std::make_unique<app::MpiRun>(&argc, &argv, a.jobs);
+  } catch (const Error& e) {
+    std::fprintf(stderr, "dynstab: error: %s\n", e.what());
+    return e.exit_code();
+  }
+  app::MpiRun* const mpi = mpi_run.get();
   if (mpi && mpi->rank() != 0 && (keys->parsed() || slurm->parsed())) return 0;  // rank 0 writes them
-  if (mpi && mpi->rank() != 0 && std::freopen("/dev/null", "w", stdout) == nullptr) return 1;  // rank 0 prints
+  // Rank 0 prints the pipeline; a group's rank 0 the progress of the tasks its group runs.
+  if (mpi && !mpi->leads_group() && std::freopen("/dev/null", "w", stdout) == nullptr) return 1;
   try {
     if (keys->parsed()) return print_keys(keys_section, keys_update);
     const app::Case c = app::load_case(a.case_path, a.out, mpi && mpi->rank() != 0 ? nullptr : stderr);  // once

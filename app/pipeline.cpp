@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <condition_variable>
+#include <memory>
 #include <mutex>
 #include <ostream>
 #include <sstream>
@@ -293,29 +294,39 @@ PipelineResult Pipeline::execute(int jobs, int threads, const std::set<std::stri
           std::unique_lock<std::mutex> ex(exclusive_mu, std::defer_lock);
           if (t.exclusive) ex.lock();
           fs::create_directories(t.dir);
-          const TaskLog task_log(t.dir / (t.stage + ".log"),
-                                 name_lines ? "[" + task_short_name(t.dir, t.stage, root, member_prefix) + "] " : std::string());
           std::vector<std::string> also_wrote;
-          TaskContext ctx{t, threads_per_task, decisions[i].inputs_hash, stop, &also_wrote, {}, {}, task_log.stream()};
-          const bool split = t.split && split_.processes;
-          if (split) {
-            ctx.processes = split_.processes;
-            split_.start(static_cast<int>(i), decisions[i].inputs_hash);
-          }
-          {
-            std::lock_guard<std::mutex> g(mu);
-            for (int d : t.deps) {
-              ctx.upstream_hashes.push_back(decisions[d].inputs_hash);
-              ctx.upstream_done.push_back(state[d] == State::done);
+          // An MPI run's split task: on this process's group, or run whole by another group.
+          const bool split = t.split && split_.start;
+          const distributed::Communicator* here =
+              split ? split_.start(static_cast<int>(i), decisions[i].inputs_hash, &also_wrote) : nullptr;
+          if (!split || here) {
+            struct Release {  // the group takes the next task however this one ends
+              const SplitRun* split;
+              ~Release() {
+                if (split) split->finish();
+              }
+            } release{split ? &split_ : nullptr};
+            const TaskLog task_log(t.dir / (t.stage + ".log"),
+                                   name_lines ? "[" + task_short_name(t.dir, t.stage, root, member_prefix) + "] " : std::string());
+            // A split task's processes each have the threads of one (the split is by groups).
+            TaskContext ctx{t, split ? threads : threads_per_task, decisions[i].inputs_hash, stop, &also_wrote, {}, {},
+                            task_log.stream()};
+            ctx.processes = here;
+            {
+              std::lock_guard<std::mutex> g(mu);
+              for (int d : t.deps) {
+                ctx.upstream_hashes.push_back(decisions[d].inputs_hash);
+                ctx.upstream_done.push_back(state[d] == State::done);
+              }
             }
-          }
-          try {
-            t.action(ctx);
-          } catch (const StoppedError&) {
-            throw;  // the processes stop together (their stop requests are summed)
-          } catch (const std::exception& e) {
-            if (split) split_.abort(t.label + ": " + e.what());
-            throw;
+            try {
+              t.action(ctx);
+            } catch (const StoppedError&) {
+              throw;  // the processes stop together (their stop requests are summed)
+            } catch (const std::exception& e) {
+              if (split) split_.abort(t.label + ": " + e.what());
+              throw;
+            }
           }
           for (const auto& o : t.outputs)
             if (!fs::exists(t.dir / o)) throw CheckError("stage did not write " + o);
@@ -374,21 +385,28 @@ PipelineResult Pipeline::execute(int jobs, int threads, const std::set<std::stri
   return result;
 }
 
-void Pipeline::run_split_task(int i, const std::string& inputs_hash, int threads,
-                              const distributed::Communicator& processes, const std::function<bool()>& stop) const {
+std::vector<std::string> Pipeline::run_split_task(int i, const std::string& inputs_hash, int threads,
+                                                  const distributed::Communicator& processes,
+                                                  const std::function<bool()>& stop, bool leads) const {
   const Task& t = tasks_.at(static_cast<std::size_t>(i));
-  std::FILE* discard = std::fopen("/dev/null", "w");
-  if (!discard) throw IoError("/dev/null: cannot open");
   std::vector<std::string> also_wrote;
-  TaskContext ctx{t, threads, inputs_hash, stop, &also_wrote, {}, {}, discard};
+  std::unique_ptr<TaskLog> log;
+  if (leads) {
+    fs::create_directories(t.dir);
+    log = std::make_unique<TaskLog>(t.dir / (t.stage + ".log"), "[" + t.label + "] ");
+  }
+  std::FILE* discard = leads ? nullptr : std::fopen("/dev/null", "w");
+  if (!leads && !discard) throw IoError("/dev/null: cannot open");
+  TaskContext ctx{t, threads, inputs_hash, stop, &also_wrote, {}, {}, leads ? log->stream() : discard};
   ctx.processes = &processes;
   try {
     t.action(ctx);
   } catch (...) {
-    std::fclose(discard);
+    if (discard) std::fclose(discard);
     throw;
   }
-  std::fclose(discard);
+  if (discard) std::fclose(discard);
+  return also_wrote;
 }
 
 }  // namespace dynstab::app

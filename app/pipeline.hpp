@@ -96,9 +96,15 @@ struct Task {
 /// How the pipeline of an MPI run's rank 0 brings the other processes into its split tasks
 /// (mpi_run.hpp). Empty: no other processes.
 struct SplitRun {
-  const distributed::Communicator* processes = nullptr;
-  /// Before a split task's action: the others start the same task (its index and hash).
-  std::function<void(int task, const std::string& inputs_hash)> start;
+  /// Before a split task's action: where it runs. Either the processes of this one's group,
+  /// told to start the task (its index and hash), to run its action with here; or null once
+  /// another group has run it whole (the files it wrote besides the outputs in *also_wrote;
+  /// StoppedError when it stopped on request).
+  std::function<const distributed::Communicator*(int task, const std::string& inputs_hash,
+                                                 std::vector<std::string>* also_wrote)>
+      start;
+  /// After a split task's action ran here: this group can take the next one.
+  std::function<void()> finish;
   /// A split task failed on this process: the others cannot be told where they wait, so
   /// the run ends here (what finished stays); a stop on request is not a failure.
   std::function<void(const std::string& failure)> abort;
@@ -151,8 +157,12 @@ class Pipeline {
   void set_split_run(SplitRun split) { split_ = std::move(split); }
   /// Any other process of an MPI run: task i's action as one of its processes, with the
   /// inputs hash rank 0 sent; its progress goes nowhere (rank 0 prints and writes).
-  void run_split_task(int i, const std::string& inputs_hash, int threads, const distributed::Communicator& processes,
-                      const std::function<bool()>& stop) const;
+  /// Its files' progress goes to the task's log (and the terminal) when `leads` (the rank 0
+  /// of a group of processes that runs the task away from rank 0), else nowhere. Returns the
+  /// files it wrote besides its outputs.
+  std::vector<std::string> run_split_task(int i, const std::string& inputs_hash, int threads,
+                                          const distributed::Communicator& processes, const std::function<bool()>& stop,
+                                          bool leads) const;
 
   /// Folder of the task index (empty: none). Shared by every case written under one runs/.
   void set_task_index(std::filesystem::path dir) { index_dir_ = std::move(dir); }

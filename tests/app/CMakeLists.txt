@@ -32,7 +32,7 @@ set_tests_properties(Slurm.SweepSummaryEqualsTheOneOfDynstabRun PROPERTIES
   LABELS pipeline TIMEOUT 900 SKIP_RETURN_CODE 77 PROCESSORS 2)
 
 # `mpirun -n 2 dynstab run` of a level-0 case against `dynstab run`: the same derivatives
-# table (within the solves' convergence tolerance), files written once, -j under mpirun refused.
+# table (within the solves' convergence tolerance), files written once, -j 2 as two groups of one process, -j 3 on two processes refused.
 add_test(NAME MpiRun.TwoProcessesGiveTheSerialDerivativesTable
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi_pipeline.sh $<TARGET_FILE:dynstab> ${MPIEXEC_EXECUTABLE})
 set_tests_properties(MpiRun.TwoProcessesGiveTheSerialDerivativesTable PROPERTIES
