@@ -91,6 +91,34 @@ void DistributedMesh::exchange(solver::State& u) const {
       for (std::size_t v = 0; v < nv; ++v) (*vars[v])[sz(link.recv[k])] = link.recv_buffer[nv * k + v];
 }
 
+void DistributedMesh::exchange_values(std::span<double> values, std::size_t width) const {
+  if (values.size() != width * sz(fv_.n_cells))
+    throw InputError("distributed: " + std::to_string(values.size()) + " values for a part of " +
+                     std::to_string(fv_.n_cells) + " cells of " + std::to_string(width));
+  requests_.clear();
+  requests_.reserve(2 * links_.size());
+  for (const Link& link : links_) {
+    link.recv_buffer.resize(width * link.recv.size());
+    requests_.emplace_back();
+    MPI_Irecv(link.recv_buffer.data(), static_cast<int>(link.recv_buffer.size()), MPI_DOUBLE, link.rank, state_tag,
+              comm_.comm(), &requests_.back());
+  }
+  for (const Link& link : links_) {
+    link.send_buffer.clear();
+    for (solver::index_t c : link.send)
+      link.send_buffer.insert(link.send_buffer.end(), values.begin() + static_cast<std::ptrdiff_t>(width * sz(c)),
+                              values.begin() + static_cast<std::ptrdiff_t>(width * (sz(c) + 1)));
+    requests_.emplace_back();
+    MPI_Isend(link.send_buffer.data(), static_cast<int>(link.send_buffer.size()), MPI_DOUBLE, link.rank, state_tag,
+              comm_.comm(), &requests_.back());
+  }
+  MPI_Waitall(static_cast<int>(requests_.size()), requests_.data(), MPI_STATUSES_IGNORE);
+  for (const Link& link : links_)
+    for (std::size_t k = 0; k < link.recv.size(); ++k)
+      std::copy_n(link.recv_buffer.begin() + static_cast<std::ptrdiff_t>(width * k), width,
+                  values.begin() + static_cast<std::ptrdiff_t>(width * sz(link.recv[k])));
+}
+
 void DistributedMesh::zero_halo(solver::State& dudt) const {
   for (auto* v : dudt.vars())
     for (solver::index_t i = 0; i < fv_.n_cells; ++i)
@@ -219,6 +247,8 @@ solver::Processes DistributedMesh::process_sums(const solver::FreeStream& fs, co
   solver::Processes p;
   p.exchange = [this](solver::State& u) { exchange(u); };
   p.mask = [this](solver::State& r) { zero_halo(r); };
+  p.exchange_values = [this](std::span<double> x, std::size_t width) { exchange_values(x, width); };
+  p.own = &own_;
   p.residual_norms = [this](const solver::State& r) { return residual_norms(r); };
   p.all = [this](bool x) {
     int mine = x ? 1 : 0, every = 0;

@@ -114,6 +114,14 @@ void LuSgs::linearise(const solver::State& u, const solver::RigidFrame& frame) {
   if (lines_) lines_->linearise(q_, phi_s_, lambda_, settings_.dissipation, gm1);
 }
 
+void LuSgs::split_over(const solver::Processes& processes) {
+  if (!processes) return;
+  if (lines_) throw InputError("implicit: line-implicit LU-SGS sweeps (lusgs_line_aspect > 0) do not run over several "
+                               "processes yet: set lusgs_line_aspect = 0, or run without mpirun");
+  exchange_ = processes.exchange_values;
+  own_ = processes.own;
+}
+
 // One half-sweep over the cells of block `block`: forward (ascending, computes the lower
 // triangle's terms, reuses the upper ones of the last backward half-sweep) or backward.
 // Neighbours in other blocks contribute with their increments at the start of the
@@ -127,15 +135,17 @@ void LuSgs::half_sweep(index_t block, bool forward, bool first) {
   const index_t* off = mesh_.cell_face_offsets.data();
   const index_t* cf = mesh_.cell_faces.data();
   const index_t n = end - begin;
+  const char* own = own_ ? own_->data() : nullptr;  // split: halo cells are another process's
   for (index_t k = 0; k < n; ++k) {
     const index_t i = forward ? begin + k : end - 1 - k;
+    if (own && !own[i]) continue;
     double tri[5] = {0, 0, 0, 0, 0}, cross[5] = {0, 0, 0, 0, 0}, o[5];
     for (index_t e = off[i]; e < off[i + 1]; ++e) {
       const index_t ef = cf[e];
       const index_t f = solver::FvMesh::face_of(ef);
       if (f >= ni) continue;  // boundary face: ghost increment zero
       const index_t j = mesh_.cell_across(ef);
-      const bool in_block = j >= begin && j < end;
+      const bool in_block = j >= begin && j < end && (!own || own[j]);
       const bool lower = j < i;
       double* acc;
       const double* d;
@@ -192,14 +202,18 @@ void LuSgs::solve(const solver::State& r, std::span<const double> inv_dtau, doub
   } else {
     const index_t bs = settings_.block_cells;
     const index_t n_blocks = (n + bs - 1) / bs;
-    const bool several = n_blocks > 1;
+    const bool several = n_blocks > 1 || exchange_;
     for (int s = 0; s < settings_.sweeps; ++s) {
       for (const bool forward : {true, false}) {
         const bool first = s == 0 && forward;
-        if (several && !first) std::copy(x_.begin(), x_.end(), x_old_.begin());
+        if (several && !first) {
+          std::copy(x_.begin(), x_.end(), x_old_.begin());
+          if (exchange_) exchange_(x_old_, 5);  // the halo's: their owners' at this point
+        }
         parallel_tasks(n_blocks, [&](index_t b) { half_sweep(b, forward, first); });
       }
     }
+    if (exchange_) exchange_(x_, 5);  // the halo's final increments: their owners'
   }
   // 3. Back to inertial axes.
   solver::parallel_for(n, [&](index_t c) {

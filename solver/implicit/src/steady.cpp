@@ -29,6 +29,7 @@ PseudoTimeIterator::PseudoTimeIterator(const solver::FvMesh& mesh, solver::Gas g
     throw InputError("implicit: cfl_growth must be >= 1, got " + std::to_string(settings_.cfl_growth));
   if (!(settings_.max_change > 0.0))
     throw InputError("implicit: max_change must be > 0, got " + std::to_string(settings_.max_change));
+  lusgs_.split_over(settings_.processes);  // block Jacobi across processes (none: nothing)
 }
 
 std::array<double, 5> PseudoTimeIterator::iterate(solver::State& u, const solver::RigidFrame& frame,

@@ -11,6 +11,8 @@
 #include <array>
 #include <functional>
 #include <optional>
+#include <span>
+#include <vector>
 
 #include "dynstab/solver/residual.hpp"
 #include "dynstab/solver/rigid_frame.hpp"
@@ -23,6 +25,11 @@ namespace dynstab::solver {
 
 struct Processes {
   std::function<void(State& u)> exchange;  // the halo of u from its owners, before each evaluation
+  /// The halo's entries of per-cell values, `width` doubles per cell one after the other
+  /// (FvMesh order), from their owners: the LU-SGS increments between half-sweeps.
+  std::function<void(std::span<double> values, std::size_t width)> exchange_values;
+  /// 1 for this process's own cells, 0 for its halo (FvMesh order).
+  const std::vector<char>* own = nullptr;
   std::function<void(State& r)> mask;      // zeroes the halo's entries of r(u) (not this process's)
   std::function<std::array<double, 5>(const State& r)> residual_norms;  // over the own cells of all
   std::function<double(const State& a, const State& b)> dot;  // Σ a·b over the own cells of all

@@ -57,6 +57,8 @@ class DistributedMesh {
 
   /// Sets the state of every halo cell of u (FvMesh order) to its owner's.
   void exchange(solver::State& u) const;
+  /// The same for per-cell values, `width` doubles per cell one after the other.
+  void exchange_values(std::span<double> values, std::size_t width) const;
   /// Zeroes the halo cells' entries of a residual (theirs are not the whole mesh's): a time
   /// step then leaves the halo states as exchanged, valid, until the next exchange.
   void zero_halo(solver::State& dudt) const;

@@ -40,6 +40,7 @@
 #include "dynstab/implicit/cell_lines.hpp"
 #include "dynstab/solver/config.hpp"
 #include "dynstab/solver/fv_mesh.hpp"
+#include "dynstab/solver/processes.hpp"
 #include "dynstab/solver/gas.hpp"
 #include "dynstab/solver/rigid_frame.hpp"
 #include "dynstab/solver/state.hpp"
@@ -88,6 +89,11 @@ class LuSgs {
   void solve(const solver::State& r, std::span<const double> inv_dtau, double a, solver::State& du);
 
   const LuSgsSettings& settings() const { return settings_; }
+  /// A solve split over processes (point sweeps): each sweeps its own cells; its halo cells
+  /// take the increments their owners had at the start of each half-sweep, as the cells of
+  /// another block do (block Jacobi across processes), and after the last half-sweep their
+  /// owners' final ones. Throws InputError for the line-implicit variant.
+  void split_over(const solver::Processes& processes);
   /// The lines of the line-implicit variant (none without it).
   const CellLines& lines() const;
   std::size_t memory_bytes() const;
@@ -111,6 +117,9 @@ class LuSgs {
   std::vector<double> part_;      // [n_cells × 5] V r minus the off-diagonal terms of the
                                   // other triangle, from the previous half-sweep
   std::vector<double> b_;         // [n_cells × 5] V r, body axes
+  // Split over processes: the halo's increments from their owners; 1 for own cells.
+  std::function<void(std::span<double>, std::size_t)> exchange_;
+  const std::vector<char>* own_ = nullptr;
   // Line-implicit variant (null without it); its factors are made with these 1/Δτ and a.
   std::unique_ptr<detail::LineSweeps> lines_;
   std::vector<double> factored_inv_dtau_;
