@@ -278,7 +278,9 @@ int main(int argc, char** argv) {
   run->add_option("--task", a.task, "run this task of the plan alone (its index; what it reads must be done): "
                                     "the job-array element of `dynstab slurm`")
       ->check(CLI::NonNegativeNumber);
-  slurm->add_option("--ranks", a.ranks, "MPI processes per task (1 for now)")->check(CLI::PositiveNumber);
+  slurm->add_option("--ranks", a.ranks, "MPI processes per solve task (srun --ntasks, through PMIx: each task an "
+                                        "MPI run of dynstab)")
+      ->check(CLI::PositiveNumber);
   slurm->add_option("--partition", a.partition, "Slurm partition (default: the cluster's)");
   slurm->add_option("--time", a.time_limit, "time limit of each array element, HH:MM:SS (default: the partition's)");
   slurm->add_option("--account", a.account, "Slurm account");

@@ -44,6 +44,13 @@ bool launched_by_mpi() {
   // Open MPI's mpirun, MPICH and Intel MPI's hydra (PMI), Slurm's srun (PMIx, PMI2).
   for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK", "PMI_RANK", "SLURM_PMIX_MAPPING_SERV"})
     if (std::getenv(v)) return true;
+  // srun of several tasks without an MPI plugin: each process would run the whole command
+  // alone, writing the same files at once.
+  const char* tasks = std::getenv("SLURM_STEP_NUM_TASKS");
+  if (tasks && std::atoi(tasks) > 1)
+    throw InputError("started by srun as one of " + std::string(tasks) +
+                     " tasks without MPI (no PMI in the environment): run it as `srun --mpi=pmix ...`, or with "
+                     "--ntasks=1");
   return false;
 }
 

@@ -27,7 +27,8 @@
 namespace dynstab::app {
 
 /// Whether this process was started by an MPI launcher (mpirun, mpiexec, srun with PMI):
-/// its environment says so. Without one, dynstab runs without MPI.
+/// its environment says so. Without one, dynstab runs without MPI. Throws InputError when
+/// srun started several tasks without an MPI plugin (each would run the whole command).
 bool launched_by_mpi();
 
 class MpiRun {

@@ -41,9 +41,7 @@ std::vector<std::vector<int>> write_slurm_scripts(const Pipeline& pipeline, cons
                                                   const std::string& job_name, const SlurmOptions& o,
                                                   const std::filesystem::path& dir) {
   if (o.threads < 1) throw InputError("slurm: --threads must be >= 1, got " + std::to_string(o.threads));
-  if (o.ranks != 1)
-    throw InputError("slurm: --ranks " + std::to_string(o.ranks) +
-                     ": a task runs as one process for now (the solve does not yet run under MPI from dynstab run)");
+  if (o.ranks < 1) throw InputError("slurm: --ranks must be >= 1, got " + std::to_string(o.ranks));
   const std::vector<std::vector<int>> waves = task_waves(pipeline, plan);
   if (waves.empty()) return waves;
   std::filesystem::create_directories(dir / "logs");
@@ -82,7 +80,10 @@ std::vector<std::vector<int>> write_slurm_scripts(const Pipeline& pipeline, cons
     }
     s += "\n";
     s += "export OMP_NUM_THREADS=" + std::to_string(o.threads) + "\n";
-    s += "exec srun --ntasks=" + std::to_string(o.ranks) + " --cpus-per-task=" + std::to_string(o.threads) + " " +
+    // Several processes per task: an MPI run of it (mpi_run.hpp), started through PMIx so
+    // that each process knows the others.
+    s += "exec srun --ntasks=" + std::to_string(o.ranks) + (o.ranks > 1 ? " --mpi=pmix" : "") +
+         " --cpus-per-task=" + std::to_string(o.threads) + " " +
          quoted(o.dynstab.string()) + " run" + run_args + " --task \"${tasks[$SLURM_ARRAY_TASK_ID]}\" --threads " +
          std::to_string(o.threads) + "\n";
     write_file_atomic(dir / ("wave" + std::to_string(w) + ".sbatch"), s);

@@ -14,7 +14,7 @@ namespace dynstab::app {
 
 struct SlurmOptions {
   int threads = 1;             // --cpus-per-task and the task's OpenMP threads
-  int ranks = 1;               // MPI processes per task (srun --ntasks); 1 until a task runs under MPI
+  int ranks = 1;               // MPI processes per task (srun --ntasks, --mpi=pmix when > 1)
   std::string partition;       // --partition (empty: the cluster's default)
   std::string time_limit;      // --time per array element, "HH:MM:SS" (empty: the partition's)
   std::string account;         // --account (empty: none)

@@ -68,8 +68,14 @@ TEST(SlurmScripts, RunEachWaveAfterTheOneItReadsFrom) {
   EXPECT_NE(submit.find("job4=$(sbatch --parsable --dependency=afterany:\"${job3%%;*}\""), std::string::npos);
   EXPECT_TRUE((fs::status(dir / "slurm" / "submit.sh").permissions() & fs::perms::owner_exec) != fs::perms::none);
 
-  o.ranks = 2;  // no task runs under MPI yet
-  EXPECT_THROW(write_slurm_scripts(p, plan, "dynstab-s", o, dir / "slurm2"), InputError);
+  // Two processes per task: an MPI run of each, started through PMIx.
+  o.ranks = 2;
+  write_slurm_scripts(p, plan, "dynstab-s", o, dir / "slurm2");
+  const std::string mpi_wave = read(dir / "slurm2" / "wave2.sbatch");
+  EXPECT_NE(mpi_wave.find("#SBATCH --ntasks=2\n"), std::string::npos);
+  EXPECT_NE(mpi_wave.find("srun --ntasks=2 --mpi=pmix --cpus-per-task=2 "), std::string::npos) << mpi_wave;
+  o.ranks = 0;
+  EXPECT_THROW(write_slurm_scripts(p, plan, "dynstab-s", o, dir / "slurm3"), InputError);
   fs::remove_all(dir);
 }
 
