@@ -2,7 +2,8 @@
 # `dynstab slurm` on a real Slurm: starts munge, slurmctld and slurmd on this machine with a
 # one-node configuration of its own (ports and folders of its own), submits the scripts of a
 # level-0 two-member Mach sweep and checks that its summary equals the one `dynstab run` makes
-# alone (every column but the times and the commit). Exit 77 (ctest: skipped) when Slurm or
+# alone (every column but the times and the commit), and with two MPI processes per task
+# (--ranks 2) the same summary to within the solves' tolerance. Exit 77 (ctest: skipped) when Slurm or
 # munge is not installed or this is not root (slurmd must run as root).
 #   tests/app/slurm_sweep.sh DYNSTAB
 set -euo pipefail
@@ -99,3 +100,23 @@ fi
 rows=$(($(wc -l < "$work/out/summary.csv") - 1))
 [ "$rows" -ge 6 ] || { echo "summary has $rows rows"; exit 1; }
 echo "slurm: $rows summary rows, equal to dynstab run's"
+
+# Each solve task on two MPI processes (srun --ntasks=2 --mpi=pmix): the same summary to
+# within the solves' convergence tolerance (loads steady to 1e-4 over 20 iterations for
+# the steady starts: asserted 1e-3 relative plus 1e-5 on the value column).
+"$dynstab" slurm "$work/case/sweep.toml" --out "$work/mpi" --threads 1 --ranks 2
+grep -q -- "--ntasks=2 --mpi=pmix" "$work/mpi/slurm/wave2.sbatch" || { echo "no MPI srun in the scripts"; exit 1; }
+"$work/mpi/slurm/submit.sh" > /dev/null
+for i in $(seq 1 300); do
+  [ -z "$(squeue -h)" ] && break
+  sleep 2
+done
+[ -z "$(squeue -h)" ] || { echo "slurm: MPI jobs still queued after 600 s"; squeue; exit 1; }
+grep -q "over 2 processes" "$work/mpi/"*/steady/steady.log ||
+  { echo "the steady solves did not run over 2 processes"; tail -n 20 "$work/mpi/slurm/logs/"*.out; exit 1; }
+awk -F, 'NR == FNR { if (FNR > 1) ref[$1 "," $7 "," $8] = $9; next }
+         FNR > 1 { k = $1 "," $7 "," $8; n++; d = $9 - ref[k]; if (d < 0) d = -d; a = ref[k]; if (a < 0) a = -a
+                   if (!(k in ref) || d > 1e-3 * a + 1e-5) { print "differs: " k " " $9 " against " ref[k]; bad = 1 } }
+         END { if (n < 6) bad = 1; exit bad }' "$work/plain/summary.csv" "$work/mpi/summary.csv" ||
+  { echo "the summary of the MPI tasks through Slurm differs from dynstab run's"; tail -n 5 "$work/mpi/slurm/logs/"*.out; exit 1; }
+echo "slurm: the tasks on 2 MPI processes each give dynstab run's summary"
