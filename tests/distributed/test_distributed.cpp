@@ -155,6 +155,19 @@ TEST(Distributed, GatherAndPartOfMoveStatesBetweenTheWholeMeshAndItsParts) {
   for (int v = 0; v < State::n_vars; ++v) EXPECT_EQ(*back.vars()[v], *u.vars()[v]) << v;
 }
 
+/// The small finned body of the implicit tests (CG 1.5).
+mesh::UnstructuredMesh finned_body() {
+  implicit::testing::BodySpec spec;
+  spec.fins = true;
+  return implicit::testing::body_mesh(spec);
+}
+
+/// Removes a shared_folder once every process is done with it.
+void remove_shared_folder(const Communicator& comm, const std::filesystem::path& dir) {
+  MPI_Barrier(comm.comm());
+  if (comm.rank() == 0) std::filesystem::remove_all(dir);
+}
+
 /// A folder every process of the test sees (rank 0's name).
 std::filesystem::path shared_folder(const Communicator& comm, const std::string& what) {
   long id = static_cast<long>(::getpid());
@@ -258,8 +271,7 @@ TEST(Distributed, TheSolverLoopSplitGivesTheSerialSolutionAndResumesBitForBit) {
   const State u_rest = solver::read_solution(split_in.out_dir / solver::solution_file, fv);
   for (int v = 0; v < State::n_vars; ++v) EXPECT_EQ(*u_rest.vars()[v], *u_split.vars()[v]) << v;  // bitwise
   if (comm.rank() == 0) EXPECT_EQ(read_file(split_in.out_dir / "forces.csv"), loads_split);
-  MPI_Barrier(comm.comm());
-  if (comm.rank() == 0) std::filesystem::remove_all(dir);
+  remove_shared_folder(comm, dir);
 }
 
 // Newton–Krylov in the solver's steady loop split over the processes: GMRES's inner products
@@ -272,10 +284,8 @@ TEST(Distributed, NewtonKrylovSplitGivesTheSerialLoads) {
   const Communicator comm;
   if (comm.size() == 1) GTEST_SKIP() << "one process: the serial solver itself";
   Case c;
-  implicit::testing::BodySpec spec;
-  spec.fins = true;
-  const mesh::UnstructuredMesh whole = implicit::testing::body_mesh(spec);
-  c.ref.cg_body = Eigen::Vector3d(1.5, 0, 0);
+  const mesh::UnstructuredMesh whole = finned_body();
+  c.ref.cg_body = Eigen::Vector3d(1.5, 0, 0);  // the finned body's
   const solver::FvMesh fv = solver::build_fv_mesh(whole);
   const DistributedMesh dm(whole, comm);
   const std::filesystem::path dir = shared_folder(comm, "newton_krylov");
@@ -320,8 +330,7 @@ TEST(Distributed, NewtonKrylovSplitGivesTheSerialLoads) {
   if (comm.rank() == 0)
     std::printf("Newton-Krylov: serial %ld iterations, %d processes %ld; CN %.10f against %.10f\n", serial.steps,
                 comm.size(), split.steps, split.total[2], serial.total[2]);
-  MPI_Barrier(comm.comm());
-  if (comm.rank() == 0) std::filesystem::remove_all(dir);
+  remove_shared_folder(comm, dir);
 }
 
 // The motion runs of the pipeline (motion::run_motion) split over the processes, on the
@@ -391,8 +400,7 @@ TEST(Distributed, ExplicitAndDualTimeMotionRunsGiveTheSerialLoads) {
                   serial.size(), worst, largest);
     }
   }
-  MPI_Barrier(comm.comm());
-  if (comm.rank() == 0) std::filesystem::remove_all(dir);
+  remove_shared_folder(comm, dir);
 }
 
 // Time-spectral harmonic pitch (k = 0.1, 1°, 5 instances) and the rotating-frame roll
@@ -404,10 +412,8 @@ TEST(Distributed, TimeSpectralAndRotatingFrameGiveTheSerialDerivatives) {
   const Communicator comm;
   if (comm.size() == 1) GTEST_SKIP() << "one process: the serial solver itself";
   Case c;
-  implicit::testing::BodySpec spec;
-  spec.fins = true;
-  const mesh::UnstructuredMesh whole = implicit::testing::body_mesh(spec);
-  c.ref.cg_body = Eigen::Vector3d(1.5, 0, 0);
+  const mesh::UnstructuredMesh whole = finned_body();
+  c.ref.cg_body = Eigen::Vector3d(1.5, 0, 0);  // the finned body's
   const solver::FvMesh fv = solver::build_fv_mesh(whole);
   const DistributedMesh dm(whole, comm);
   solver::Residual residual(fv, c.fs, solver::Scheme{}), part_residual(dm.fv(), c.fs, solver::Scheme{});

@@ -63,38 +63,8 @@ DistributedMesh::DistributedMesh(const mesh::UnstructuredMesh& whole, const Comm
   }
 }
 
-void DistributedMesh::exchange(solver::State& u) const {
-  if (u.size() != fv_.n_cells)
-    throw InputError("distributed: a state of " + std::to_string(u.size()) + " cells for a part of " +
-                     std::to_string(fv_.n_cells));
-  constexpr std::size_t nv = solver::State::n_vars;
-  const auto vars = u.vars();
-  requests_.clear();
-  requests_.reserve(2 * links_.size());
-  for (const Link& link : links_) {
-    link.recv_buffer.resize(nv * link.recv.size());
-    requests_.emplace_back();
-    MPI_Irecv(link.recv_buffer.data(), static_cast<int>(link.recv_buffer.size()), MPI_DOUBLE, link.rank, state_tag,
-              comm_.comm(), &requests_.back());
-  }
-  for (const Link& link : links_) {
-    link.send_buffer.clear();
-    for (solver::index_t c : link.send)
-      for (std::size_t v = 0; v < nv; ++v) link.send_buffer.push_back((*vars[v])[sz(c)]);
-    requests_.emplace_back();
-    MPI_Isend(link.send_buffer.data(), static_cast<int>(link.send_buffer.size()), MPI_DOUBLE, link.rank, state_tag,
-              comm_.comm(), &requests_.back());
-  }
-  MPI_Waitall(static_cast<int>(requests_.size()), requests_.data(), MPI_STATUSES_IGNORE);
-  for (const Link& link : links_)
-    for (std::size_t k = 0; k < link.recv.size(); ++k)
-      for (std::size_t v = 0; v < nv; ++v) (*vars[v])[sz(link.recv[k])] = link.recv_buffer[nv * k + v];
-}
-
-void DistributedMesh::exchange_values(std::span<double> values, std::size_t width) const {
-  if (values.size() != width * sz(fv_.n_cells))
-    throw InputError("distributed: " + std::to_string(values.size()) + " values for a part of " +
-                     std::to_string(fv_.n_cells) + " cells of " + std::to_string(width));
+template <class Pack, class Unpack>
+void DistributedMesh::exchange_cells(std::size_t width, const Pack& pack, const Unpack& unpack) const {
   requests_.clear();
   requests_.reserve(2 * links_.size());
   for (const Link& link : links_) {
@@ -104,19 +74,35 @@ void DistributedMesh::exchange_values(std::span<double> values, std::size_t widt
               comm_.comm(), &requests_.back());
   }
   for (const Link& link : links_) {
-    link.send_buffer.clear();
-    for (solver::index_t c : link.send)
-      link.send_buffer.insert(link.send_buffer.end(), values.begin() + static_cast<std::ptrdiff_t>(width * sz(c)),
-                              values.begin() + static_cast<std::ptrdiff_t>(width * (sz(c) + 1)));
+    link.send_buffer.resize(width * link.send.size());
+    for (std::size_t k = 0; k < link.send.size(); ++k) pack(link.send[k], &link.send_buffer[width * k]);
     requests_.emplace_back();
     MPI_Isend(link.send_buffer.data(), static_cast<int>(link.send_buffer.size()), MPI_DOUBLE, link.rank, state_tag,
               comm_.comm(), &requests_.back());
   }
   MPI_Waitall(static_cast<int>(requests_.size()), requests_.data(), MPI_STATUSES_IGNORE);
   for (const Link& link : links_)
-    for (std::size_t k = 0; k < link.recv.size(); ++k)
-      std::copy_n(link.recv_buffer.begin() + static_cast<std::ptrdiff_t>(width * k), width,
-                  values.begin() + static_cast<std::ptrdiff_t>(width * sz(link.recv[k])));
+    for (std::size_t k = 0; k < link.recv.size(); ++k) unpack(link.recv[k], &link.recv_buffer[width * k]);
+}
+
+void DistributedMesh::exchange(solver::State& u) const {
+  if (u.size() != fv_.n_cells)
+    throw InputError("distributed: a state of " + std::to_string(u.size()) + " cells for a part of " +
+                     std::to_string(fv_.n_cells));
+  constexpr std::size_t nv = solver::State::n_vars;
+  const auto vars = u.vars();
+  exchange_cells(
+      nv, [&](solver::index_t c, double* out) { for (std::size_t v = 0; v < nv; ++v) out[v] = (*vars[v])[sz(c)]; },
+      [&](solver::index_t c, const double* in) { for (std::size_t v = 0; v < nv; ++v) (*vars[v])[sz(c)] = in[v]; });
+}
+
+void DistributedMesh::exchange_values(std::span<double> values, std::size_t width) const {
+  if (values.size() != width * sz(fv_.n_cells))
+    throw InputError("distributed: " + std::to_string(values.size()) + " values for a part of " +
+                     std::to_string(fv_.n_cells) + " cells of " + std::to_string(width));
+  exchange_cells(
+      width, [&](solver::index_t c, double* out) { std::copy_n(&values[width * sz(c)], width, out); },
+      [&](solver::index_t c, const double* in) { std::copy_n(in, width, &values[width * sz(c)]); });
 }
 
 void DistributedMesh::zero_halo(solver::State& dudt) const {

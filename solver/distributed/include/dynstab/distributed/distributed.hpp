@@ -92,6 +92,11 @@ class DistributedMesh {
     std::vector<solver::index_t> recv;  // our halo cells it owns, by whole-mesh index
     mutable std::vector<double> send_buffer, recv_buffer;  // kept between exchanges
   };
+  /// One exchange with every neighbour of `width` doubles per cell: pack(cell, out) fills
+  /// what we send of our cell, unpack(cell, in) takes what came for our halo cell.
+  template <class Pack, class Unpack>
+  void exchange_cells(std::size_t width, const Pack& pack, const Unpack& unpack) const;
+
   const Communicator& comm_;
   mesh::MeshPart part_;
   solver::FvMesh fv_;
