@@ -403,6 +403,55 @@ TEST(Distributed, ExplicitAndDualTimeMotionRunsGiveTheSerialLoads) {
   remove_shared_folder(comm, dir);
 }
 
+// A time-spectral run split over the processes (motion::run_motion, as the pipeline runs it),
+// stopped on rank 0 alone after its 20th pseudo-time iteration: every process stops there
+// and rank 0 saves the checkpoint (the whole mesh's instances); the same run then continues
+// from it to the forces.csv of the split run that never stopped, byte for byte.
+TEST(Distributed, ASplitTimeSpectralRunResumesFromItsCheckpointBitForBit) {
+  const Communicator comm;
+  if (comm.size() == 1) GTEST_SKIP() << "one process: tested in tests/motion";
+  Case c;
+  const mesh::UnstructuredMesh whole = finned_body();
+  c.ref.cg_body = Eigen::Vector3d(1.5, 0, 0);  // the finned body's
+  const solver::FvMesh fv = solver::build_fv_mesh(whole);
+  const DistributedMesh dm(whole, comm);
+  const std::filesystem::path dir = shared_folder(comm, "resume");
+  motion::MotionConfig pitch;
+  pitch.params = motion::HarmonicPitchConfig{};
+  const motion::Motion m = pitch.motion(c.fs.mach);
+  auto run = [&](const std::string& name, const std::function<bool()>& stop) {
+    solver::Residual residual(dm.fv(), c.fs, solver::Scheme{});
+    State u = solver::uniform_state(dm.fv().n_cells, c.fs.inertial(), c.fs.gas);
+    motion::RunSettings s;
+    s.method = implicit::Method::time_spectral;
+    s.max_iterations = 60;
+    s.checkpoint_interval_s = 1e9;  // only on a stop request
+    s.stop_requested = stop;
+    s.processes = dm.process_sums(c.fs, c.ref, &fv);
+    motion::RunOutputs out;
+    out.forces_csv = dir / name / "forces.csv";
+    out.checkpoint = dir / name / "checkpoint.bin";
+    out.checkpoint_tag = "split resume test";
+    if (comm.rank() == 0) std::filesystem::create_directories(dir / name);
+    MPI_Barrier(comm.comm());
+    return motion::run_motion(m, residual, u, c.ref, s, out);
+  };
+  const motion::RunStats whole_run = run("whole", {});
+  int calls = 0;
+  EXPECT_THROW(run("stopped", [&] { return comm.rank() == 0 && ++calls == 20; }), StoppedError);
+  MPI_Barrier(comm.comm());
+  EXPECT_TRUE(std::filesystem::exists(dir / "stopped" / "checkpoint.bin"));
+  const motion::RunStats rest = run("stopped", {});
+  EXPECT_EQ(rest.resumed_from_step, 20);
+  EXPECT_EQ(rest.steps, whole_run.steps);
+  MPI_Barrier(comm.comm());
+  if (comm.rank() == 0) {
+    EXPECT_EQ(read_file(dir / "stopped" / "forces.csv"), read_file(dir / "whole" / "forces.csv"));
+    EXPECT_FALSE(std::filesystem::exists(dir / "stopped" / "checkpoint.bin"));  // removed at the end
+  }
+  remove_shared_folder(comm, dir);
+}
+
 // Time-spectral harmonic pitch (k = 0.1, 1°, 5 instances) and the rotating-frame roll
 // (p* = 0.02) at α 0 from the free stream, converged tightly (loads to 1e-8 and 1e-9):
 // Cmα, Cmq + Cmα̇ and Clp of the processes against the serial solver's, 1e-6 relative. On
