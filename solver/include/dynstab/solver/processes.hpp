@@ -53,8 +53,8 @@ struct Processes {
   bool any(bool x) const { return *this ? !all(!x) : x; }
   /// The largest of every process's value.
   double max(double x) const { return *this ? -min(-x) : x; }
-  /// The mesh of the files and of the states read: the whole mesh, or `own` on one process.
-  const FvMesh& files_mesh(const FvMesh& own) const { return *this ? *whole : own; }
+  /// The mesh of the files and of the states read: the whole mesh, or this process's on one.
+  const FvMesh& files_mesh(const FvMesh& this_process) const { return *this ? *whole : this_process; }
   /// This process's part of a state read for the whole mesh (one process: all of it).
   State own_part(State whole_state) const { return *this ? part_of(whole_state) : whole_state; }
 };
