@@ -105,6 +105,16 @@ std::string DeriveConfig::canonical() const { return canonical_text(derive_keys(
 
 namespace {
 
+/// The pitch derivatives (LSQ) of one component ("total" or a group of `with`, a history
+/// with_components) of a harmonic run, about x_ref.
+PitchDerivatives component_pitch_derivatives(const LoadHistory& with, const std::string& component,
+                                             const HarmonicMotion& motion, const HarmonicOptions& options,
+                                             double x_ref) {
+  const std::string pre = component == "total" ? "" : component + ".";
+  return pitch_derivatives(fit_harmonic(with, pre + "Cm", motion, options), fit_harmonic(with, pre + "CN", motion, options),
+                           x_ref, Method::harmonic_lsq);
+}
+
 /// The case column: the case, with the motion's name when a case has several of a kind.
 RunInfo info_for(const RunInfo& run, const std::string& name, std::size_t n_of_kind, double wall_s, bool converged) {
   RunInfo r = run;
@@ -221,10 +231,7 @@ DeriveResult derive(const DeriveInputs& in, const DeriveConfig& config, const fs
           std::sort(stations.begin(), stations.end());
           stations.erase(std::unique(stations.begin(), stations.end()), stations.end());
           for (const auto& name : names) {
-            const std::string pre = name == "total" ? "" : name + ".";
-            const auto ccm = fit_harmonic(with, pre + "Cm", h.motion, config.harmonic);
-            const auto ccn = fit_harmonic(with, pre + "CN", h.motion, config.harmonic);
-            const auto about = pitch_derivatives(ccm, ccn, in.run.cg_xD, Method::harmonic_lsq);
+            const auto about = component_pitch_derivatives(with, name, h.motion, config.harmonic, in.run.cg_xD);
             for (double x : stations) {
               cg_points.push_back({name + (in.harmonic.size() > 1 ? " (" + h.name + ")" : ""), x,
                                    transfer_pitch(about, x).Cm_damping});
@@ -312,6 +319,21 @@ DeriveResult derive(const DeriveInputs& in, const DeriveConfig& config, const fs
       res.rows.push_back(make_row(info, Quantity::CN_alpha, Method::cg_transfer, moved.CN_alpha));
       res.rows.push_back(make_row(info, Quantity::Cmq_plus_Cmalphadot, Method::cg_transfer, moved.Cm_damping));
       res.rows.push_back(make_row(info, Quantity::CNq_plus_CNalphadot, Method::cg_transfer, moved.CN_damping));
+      // The fins' and body's shares, moved the same way (the loads are sums over the patches,
+      // so each group's derivatives transfer as the total's do; Fig. 4.20).
+      const auto families = h.history.families();
+      if (config.components && !families.empty()) {
+        const auto groups = default_components(families);
+        const LoadHistory with = with_components(h.history, groups);
+        for (const auto& g : groups) {
+          const auto share = transfer_pitch(
+              component_pitch_derivatives(with, g.name, h.motion, config.harmonic, in.transfer_from_cg), in.run.cg_xD);
+          const std::string name = in.transfer_harmonic.size() > 1 ? h.name + "/" + g.name : g.name;
+          res.components.push_back({name, Quantity::Cm_alpha, Method::cg_transfer, share.Cm_alpha});
+          res.components.push_back({name, Quantity::CN_alpha, Method::cg_transfer, share.CN_alpha});
+          res.components.push_back({name, Quantity::Cmq_plus_Cmalphadot, Method::cg_transfer, share.Cm_damping});
+        }
+      }
       return 0;
     });
   }

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <map>
 
 #include "dynstab/load_history.hpp"
@@ -9,6 +10,7 @@
 #include "synthetic.hpp"
 
 namespace pp = dynstab::postproc;
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -172,4 +174,53 @@ TEST(Components, HarmonicRowsCarryTheRunAndBothMethods) {
   EXPECT_EQ(rows[3].value, cn.all.lsq.damping);  // the fit's value, not another computation
   EXPECT_EQ(rows[7].method, pp::Method::harmonic_fourier);
   EXPECT_EQ(rows[7].value, cn.all.fourier.damping);
+}
+
+// The fins' and body's shares of a pitch run about another CG, moved by the rigid transfer
+// (derive's cg_transfer rows, Fig. 4.20 at every CG of a sweep by transfer), against the
+// shares of the direct run about that CG: the damping sums agree exactly in the linear model
+// (each group's loads transfer as the total's), and the groups still sum to the total.
+TEST(Components, TransferredSharesMatchThoseOfADirectRunAboutTheOtherCg) {
+  const double mach = 2.49, k = 0.1, x_run = 5.5, x_cg = 7.5;
+  auto run_about = [&](double pivot) {
+    pp::HarmonicInput h;
+    h.name = "harmonic_pitch";
+    h.motion = {0.0, 1.0, k, mach, 0.0};
+    h.history = combined([&](const synth::LinearModel& m) {
+      return synth::pitch_history(m, synth::harmonic_pitch(pivot, mach, 0.0, 1.0, k), h.motion.period() / 400.0, 1201);
+    });
+    return h;
+  };
+  pp::DeriveConfig config;
+  config.plots = false;
+  const fs::path dir = fs::temp_directory_path() / "dynstab_components_transfer";
+  pp::DeriveInputs moved;
+  moved.run = {"cg", mach, 0.0, x_cg, 0, 1000};
+  moved.transfer_harmonic.push_back(run_about(x_run));
+  moved.transfer_from_cg = x_run;
+  const auto t = pp::derive(moved, config, dir);
+  pp::DeriveInputs direct;
+  direct.run = {"cg", mach, 0.0, x_cg, 0, 1000};
+  direct.harmonic.push_back(run_about(x_cg));
+  const auto r = pp::derive(direct, config, dir);
+  double sum = 0.0;
+  for (const char* g : {"fins", "nose_body", "base"}) {
+    const double transferred = value_of(t.components, g, pp::Quantity::Cmq_plus_Cmalphadot, pp::Method::cg_transfer);
+    const double there = value_of(r.components, g, pp::Quantity::Cmq_plus_Cmalphadot, pp::Method::harmonic_lsq);
+    EXPECT_NEAR(transferred, there, 1e-6 * std::max(1.0, std::abs(there))) << g;
+    sum += transferred;
+  }
+  double total = 0.0;
+  for (const auto& row : t.rows)
+    if (row.quantity == pp::Quantity::Cmq_plus_Cmalphadot && row.method == pp::Method::cg_transfer) total = row.value;
+  EXPECT_NEAR(sum, total, 1e-9 * std::abs(total));
+  // The fins' share shrinks as the CG moves towards them (their moment arm shortens).
+  pp::DeriveInputs at_run;
+  at_run.run = {"cg", mach, 0.0, x_run, 0, 1000};
+  at_run.harmonic.push_back(run_about(x_run));
+  const double fins_at_run =
+      value_of(pp::derive(at_run, config, dir).components, "fins", pp::Quantity::Cmq_plus_Cmalphadot, pp::Method::harmonic_lsq);
+  EXPECT_LT(std::abs(value_of(t.components, "fins", pp::Quantity::Cmq_plus_Cmalphadot, pp::Method::cg_transfer)),
+            0.9 * std::abs(fins_at_run));
+  fs::remove_all(dir);
 }
