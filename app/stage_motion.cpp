@@ -320,9 +320,9 @@ Task motion_task(const Case& c, const StageFolders& folders, const motion::Motio
               : "";
       if (!stepped) return checkpoint_note;
       // Split over processes: the whole mesh's state, on the writer (every process gathers).
-      const solver::State whole = s.processes ? s.processes.gather(u) : solver::State();
-      if (!writes) return checkpoint_note;
-      const solver::State& last = s.processes ? whole : u;
+      const solver::StatesToWrite state(s.processes, u);
+      if (!state.writes()) return checkpoint_note;
+      const solver::State& last = state[0];
       for (const auto* v : last.vars())
         for (const double x : *v)
           if (!std::isfinite(x)) return checkpoint_note;

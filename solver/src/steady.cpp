@@ -56,13 +56,6 @@ struct SteadyContext {
   std::function<CheckError(long step, const BadStateError& e)> bad_state;
 };
 
-/// The loads of the whole body (a split solve's summed over its processes).
-Loads whole_loads(const Processes& processes, const FvMesh& fv, const State& u, const FreeStream& fs,
-                  const LoadReference& ref) {
-  return processes ? processes.loads(u) : integrate_loads(fv, u, fs, ref);
-}
-
-
 /// One step of the steady solve: the explicit time step (local or global Δt at the CFL
 /// number) or the caller's update from the residual evaluated last, the loads of the new
 /// state into the history, then the residual at the new state. Its first step only
@@ -98,7 +91,7 @@ class SteadyStepper final : public Stepper {
     evaluated_ = true;
     recorded_ = recording;
     StepRecord r;
-    r.residual = c_.processes ? c_.processes.residual_norms(dudt_) : residual_norms(dudt_);
+    r.residual = c_.processes.whole_norms(dudt_);
     r.cfl = !c_.use_update ? c_.cfg.cfl : c_.update.cfl ? c_.update.cfl() : std::numeric_limits<double>::quiet_NaN();
     r.loads = {coefficients_at(c_.history, c_.history.n_rows() - 1)};
     return r;
@@ -131,7 +124,7 @@ class SteadyStepper final : public Stepper {
     if (global_dt) t_ += dt.global;
     c_.info.time = t_;
     append_loads(c_.history, c_.info.step, t_, c_.flow.alpha_deg, c_.flow.phi_deg, 0, 0, 0,
-                 whole_loads(c_.processes, c_.fv, c_.u, c_.fs, c_.ref));
+                 c_.processes.whole_loads(c_.fv, c_.u, c_.fs, c_.ref));
   }
 
   SteadyContext c_;
@@ -265,7 +258,6 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
     throw InputError("solve_steady: a split solve needs the whole mesh, gather and part_of (Processes)");
   // The mesh of the files, and of the states read (a split solve's parts are taken from them).
   const FvMesh& files_fv = processes.files_mesh(fv);
-  auto own_part = [&](State whole) { return processes.own_part(std::move(whole)); };
   const SolverConfig& cfg = in.solver;
   if (cfg.threads > 0) set_threads(cfg.threads);
   else if (in.threads > 0) set_threads(in.threads);
@@ -362,10 +354,10 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
     }
   }
   if (resume) {
-    u = own_part(std::move(resume->levels[0]));
+    u = processes.own_part(std::move(resume->levels[0]));
     if (limiter != "live") residual.freeze();
     if (limiter == "frozen") {  // ψ recorded again at the same state: the same values
-      u_frozen = own_part(std::move(resume->levels[1]));
+      u_frozen = processes.own_part(std::move(resume->levels[1]));
       State scratch(fv.n_cells);
       residual.evaluate(u_frozen, frame, scratch);
     }
@@ -375,7 +367,7 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
     if (log) std::fprintf(log, "solve: resumed from its checkpoint %s at step %ld\n", checkpoint_path.c_str(), info.step);
   } else if (cfg.restart) {
     SolutionInfo saved;
-    u = own_part(read_solution(sol_path, files_fv, &saved));
+    u = processes.own_part(read_solution(sol_path, files_fv, &saved));
     info.step = saved.step;
     info.time = saved.time;
     first_step = info.step;
@@ -387,7 +379,7 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
   }
   if (!ends_at(info.step))
     append_loads(history, info.step, info.time, in.flow.alpha_deg, in.flow.phi_deg, 0, 0, 0,
-                 whole_loads(processes, fv, u, fs, ref));
+                 processes.whole_loads(fv, u, fs, ref));
   // The loads criterion: the change over load_window steps of this run, its two ends and the
   // steps between (a continued run's rows from the step it started from).
   Convergence convergence({cfg.residual_drop, cfg.load_tolerance}, static_cast<std::size_t>(cfg.load_window) + 1, 1);
@@ -402,10 +394,9 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
 
   // Split over processes: the whole state gathered, the files written by the writer alone.
   auto save = [&]() {
-    const State whole = processes ? processes.gather(u) : State();
-    if (!processes.writes()) return;
-    write_solution(sol_path, *in.mesh, files_fv, processes ? whole : u, fs, dim, frame, info, in.solver.field_precision,
-                   &residuals);
+    const StatesToWrite state(processes, u);
+    if (!state.writes()) return;
+    write_solution(sol_path, *in.mesh, files_fv, state[0], fs, dim, frame, info, in.solver.field_precision, &residuals);
     io::write_load_history(csv_path, history);
     io::write_residual_history(residuals_path, residuals);
   };
@@ -413,8 +404,6 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
     std::error_code ec;
     if (processes.writes()) std::filesystem::remove(checkpoint_path, ec);
   };
-  // A stop request or a due checkpoint of any process is every process's.
-  auto any = [&](bool x) { return processes.any(x); };
   // A bad state ends the run with the last good one saved.
   auto bad_state = [&](long step, const BadStateError& e) {
     remove_checkpoint();
@@ -454,10 +443,11 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
   ObserverFunction outputs([&](const StepRecord& r, bool last) {
     if (last || r.step == start_step) return;  // the loop's end saves; the first step only evaluates
     if (r.step % cfg.output_interval == 0) save();
-    const bool stop = any(in.stop_requested && in.stop_requested());
-    if (checkpoints && (stop || any(in.checkpoint_interval_s > 0.0 &&
-                                    std::chrono::duration<double>(Clock::now() - last_checkpoint).count() >=
-                                        in.checkpoint_interval_s))) {
+    // A stop request or a due checkpoint of any process is every process's.
+    const bool stop = processes.any(in.stop_requested && in.stop_requested());
+    if (checkpoints && (stop || processes.any(in.checkpoint_interval_s > 0.0 &&
+                                              std::chrono::duration<double>(Clock::now() - last_checkpoint).count() >=
+                                                  in.checkpoint_interval_s))) {
       if (processes.writes()) {
         io::write_load_history(csv_path, history);
         io::write_residual_history(residuals_path, residuals);
@@ -474,16 +464,9 @@ SteadyReport solve_steady(const SteadyInputs& in, std::FILE* log) {
                                   {"limiter", frozen ? "frozen" : recording ? "recording" : "live"}};
       if (use_update && in.update.save)
         for (auto& f : in.update.save()) fields.push_back(std::move(f));
-      if (!processes) {
-        if (frozen) write_state_file(checkpoint_path, checkpoint_magic, fields, {&u, &u_frozen});
-        else write_state_file(checkpoint_path, checkpoint_magic, fields, {&u});
-      } else {  // the whole states, as one process's
-        const State whole = processes.gather(u), whole_frozen = frozen ? processes.gather(u_frozen) : State();
-        if (processes.writer) {
-          if (frozen) write_state_file(checkpoint_path, checkpoint_magic, fields, {&whole, &whole_frozen});
-          else write_state_file(checkpoint_path, checkpoint_magic, fields, {&whole});
-        }
-      }
+      const State* const levels[] = {&u, &u_frozen};
+      const StatesToWrite states(processes, std::span(levels, frozen ? 2 : 1));  // the whole mesh's
+      if (states.writes()) write_state_file(checkpoint_path, checkpoint_magic, fields, states.states());
       last_checkpoint = Clock::now();
     }
     if (stop) {

@@ -270,7 +270,9 @@ TEST(Distributed, TheSolverLoopSplitGivesTheSerialSolutionAndResumesBitForBit) {
   MPI_Barrier(comm.comm());
   const State u_rest = solver::read_solution(split_in.out_dir / solver::solution_file, fv);
   for (int v = 0; v < State::n_vars; ++v) EXPECT_EQ(*u_rest.vars()[v], *u_split.vars()[v]) << v;  // bitwise
-  if (comm.rank() == 0) EXPECT_EQ(read_file(split_in.out_dir / "forces.csv"), loads_split);
+  if (comm.rank() == 0) {
+    EXPECT_EQ(read_file(split_in.out_dir / "forces.csv"), loads_split);
+  }
   remove_shared_folder(comm, dir);
 }
 

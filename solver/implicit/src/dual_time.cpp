@@ -117,8 +117,7 @@ DualTimeStep DualTimeIntegrator::step(solver::State& u, double /*t*/, double dt,
       const auto norms = pseudo_.iterate(u, frame, rhs, a0 * inv_dt);
       if (k == 1) r0 = norms[0];
       out.residual_drop = r0 > 0.0 ? norms[0] / r0 : 0.0;
-      const solver::Processes& processes = settings_.pseudo.processes;
-      out.loads = processes ? processes.loads(u) : solver::integrate_loads(residual_.mesh(), u, residual_.free_stream(), ref_);
+      out.loads = settings_.pseudo.processes.whole_loads(residual_.mesh(), u, residual_.free_stream(), ref_);
       const solver::Coefficients& c = out.loads.total.coefficients;
       out.loads_change = 0.0;
       for (std::size_t j = 0; j < c.size(); ++j) out.loads_change = std::max(out.loads_change, std::abs(c[j] - last[j]));

@@ -47,7 +47,7 @@ std::array<double, 5> PseudoTimeIterator::iterate(solver::State& u, const solver
   if (processes) processes.exchange(u);
   rhs(u, r_);
   if (processes) processes.mask(r_);
-  const std::array<double, 5> norms = processes ? processes.residual_norms(r_) : solver::residual_norms(r_);
+  const std::array<double, 5> norms = processes.whole_norms(r_);
   toc(timings_.rhs);
   // 2. The first-order operator at u.
   lusgs_.linearise(u, frame);
@@ -197,8 +197,7 @@ class SteadyStepper final : public solver::Stepper {
       krylov_ = it_.last_krylov();
       res_.krylov_iterations += krylov_.iterations;
     }
-    const ProcessSums& processes = it_.settings().processes;
-    res_.loads = processes ? processes.loads(u_) : solver::integrate_loads(it_.mesh(), u_, fs_, ref_);
+    res_.loads = it_.settings().processes.whole_loads(it_.mesh(), u_, fs_, ref_);
     r.loads = {res_.loads.total.coefficients};
     return r;
   }

@@ -57,9 +57,7 @@ class TimeSpectralStepper final : public solver::Stepper {
     for (std::size_t q = 0; q < sumsq.size(); ++q) r.residual[q] = std::sqrt(sumsq[q] / n);  // rms over instances
     const ProcessSums& processes = it_.settings().processes;
     for (std::size_t i = 0; i < instances_.size(); ++i)
-      coefficients_[i] = (processes ? processes.loads(instances_[i])
-                                    : solver::integrate_loads(mesh, instances_[i], residual_.free_stream(), ref_))
-                             .total.coefficients;
+      coefficients_[i] = processes.whole_loads(mesh, instances_[i], residual_.free_stream(), ref_).total.coefficients;
     r.loads = coefficients_;
     return r;
   }

@@ -94,18 +94,10 @@ bool Checkpointer::due() const {
 
 void Checkpointer::save(const Checkpoint& c, std::span<const solver::State* const> levels) {
   using solver::exact_number;
-  std::vector<solver::State> whole;  // split over processes: the whole mesh's, written by the writer
-  std::vector<const solver::State*> written(levels.begin(), levels.end());
-  if (processes_) {
-    for (const solver::State* u : levels) whole.push_back(processes_.gather(*u));
-    written.clear();
-    for (const solver::State& w : whole) written.push_back(&w);
-    if (!processes_.writer) {
-      last_ = std::chrono::steady_clock::now();
-      return;
-    }
-  }
-  for (const solver::State* u : written)
+  const solver::StatesToWrite written(processes_, levels);  // split: the whole mesh's, on the writer
+  last_ = std::chrono::steady_clock::now();
+  if (!written.writes()) return;
+  for (const solver::State* u : written.states())
     if (u->size() != n_cells_) throw InputError(path_.string() + ": checkpoint state does not match the mesh");
   solver::write_state_file(path_, magic,
                            {{"fingerprint", fingerprint_},
@@ -117,8 +109,7 @@ void Checkpointer::save(const Checkpoint& c, std::span<const solver::State* cons
                             {"max_courant", exact_number(c.max_courant)},
                             {"inner_iterations", std::to_string(c.inner_iterations)},
                             {"unconverged_steps", std::to_string(c.unconverged_steps)}},
-                           written);
-  last_ = std::chrono::steady_clock::now();
+                           written.states());
 }
 
 void Checkpointer::remove() const {
@@ -276,15 +267,8 @@ void IterationCheckpointer::after_iteration(const implicit::PseudoTimeProgress& 
                                                             {"windows", std::to_string(p.windows.size())}};
     for (std::size_t w = 0; w < p.windows.size(); ++w)
       fields.emplace_back("window." + std::to_string(w), window_field(p.windows[w]));
-    if (!processes) {
-      solver::write_state_file(path_, iteration_magic, fields, levels);
-    } else {  // the whole mesh's states, written by the writer
-      std::vector<solver::State> whole;
-      for (const solver::State* level : levels) whole.push_back(processes.gather(*level));
-      std::vector<const solver::State*> written;
-      for (const solver::State& w : whole) written.push_back(&w);
-      if (processes.writer) solver::write_state_file(path_, iteration_magic, fields, written);
-    }
+    const solver::StatesToWrite written(processes, levels);  // split: the whole mesh's, on the writer
+    if (written.writes()) solver::write_state_file(path_, iteration_magic, fields, written.states());
     last_ = std::chrono::steady_clock::now();
     ++stats.checkpoints;
   }

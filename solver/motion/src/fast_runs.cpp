@@ -195,7 +195,7 @@ RunStats run_time_spectral(const Motion& motion, solver::Residual& residual, sol
   const auto t_out = Clock::now();
   std::vector<solver::Loads> loads;
   for (const auto& v : instances)
-    loads.push_back(s.processes ? s.processes.loads(v) : solver::integrate_loads(residual.mesh(), v, residual.free_stream(), ref));
+    loads.push_back(s.processes.whole_loads(residual.mesh(), v, residual.free_stream(), ref));
   for (long k = 0; k <= n_rows; ++k) {
     const double t = static_cast<double>(k) * stats.dt;
     recorder.row(k, t, motion.at(t), interpolate_loads(loads, omega * t));

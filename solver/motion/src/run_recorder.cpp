@@ -135,9 +135,8 @@ Recorder::Recorder(const Motion& motion, solver::Residual& residual, const solve
 void Recorder::record(long k, double t, const Attitude& a, const solver::State& u, const solver::Loads* given,
                       int inner_iterations) {
   const auto t0 = Clock::now();
-  const solver::Loads loads = given               ? *given
-                              : processes_ ? processes_.loads(u)
-                                           : solver::integrate_loads(residual_.mesh(), u, residual_.free_stream(), ref_);
+  const solver::Loads loads =
+      given ? *given : processes_.whole_loads(residual_.mesh(), u, residual_.free_stream(), ref_);
   history_.row(k, t, a, loads);
   if (frame_due(k)) frame(k, t, a, u);
   if (on_step_) on_step_({k, t, &a, &loads, &u, inner_iterations});
@@ -147,12 +146,9 @@ void Recorder::record(long k, double t, const Attitude& a, const solver::State& 
 void Recorder::row(long k, double t, const Attitude& a, const solver::Loads& loads) { history_.row(k, t, a, loads); }
 
 void Recorder::frame(long k, double t, const Attitude& a, const solver::State& own) {
-  if (processes_ && !outputs_.solution_cgns.empty()) {  // every process sends its cells; the writer writes
-    const solver::State whole = processes_.gather(own);
-    if (series_) write_frame(k, t, a, whole, *processes_.whole);
-  } else if (series_) {
-    write_frame(k, t, a, own, residual_.mesh());
-  }
+  if (outputs_.solution_cgns.empty()) return;
+  const solver::StatesToWrite state(processes_, own);  // split: every process sends its cells
+  if (series_ && state.writes()) write_frame(k, t, a, state[0], processes_.files_mesh(residual_.mesh()));
 }
 
 void Recorder::write_frame(long k, double t, const Attitude& a, const solver::State& u, const solver::FvMesh& mesh) {

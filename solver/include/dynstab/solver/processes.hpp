@@ -14,11 +14,10 @@
 #include <span>
 #include <vector>
 
-#include "dynstab/solver/residual.hpp"
-#include "dynstab/solver/rigid_frame.hpp"
-
 #include "dynstab/solver/fv_mesh.hpp"
 #include "dynstab/solver/loads.hpp"
+#include "dynstab/solver/residual.hpp"
+#include "dynstab/solver/rigid_frame.hpp"
 #include "dynstab/solver/state.hpp"
 
 namespace dynstab::solver {
@@ -57,6 +56,45 @@ struct Processes {
   const FvMesh& files_mesh(const FvMesh& this_process) const { return *this ? *whole : this_process; }
   /// This process's part of a state read for the whole mesh (one process: all of it).
   State own_part(State whole_state) const { return *this ? part_of(whole_state) : whole_state; }
+  /// The loads of the whole body: summed over the processes, or integrated on `fv`.
+  Loads whole_loads(const FvMesh& fv, const State& u, const FreeStream& fs, const LoadReference& ref) const {
+    return *this ? loads(u) : integrate_loads(fv, u, fs, ref);
+  }
+  /// The L2 norms of a residual over the whole mesh.
+  std::array<double, 5> whole_norms(const State& r) const {
+    return *this ? residual_norms(r) : solver::residual_norms(r);
+  }
+};
+
+/// The states a file is written from, on the process that writes it. Collective when split
+/// (every process makes one at the same point): the whole mesh's states gathered from every
+/// process's own cells, on the writer, none elsewhere (writes() false). One process: the
+/// states themselves, not copied.
+class StatesToWrite {
+ public:
+  StatesToWrite(const Processes& processes, std::span<const State* const> states) { take(processes, states); }
+  StatesToWrite(const Processes& processes, const State& state) {
+    const State* const one[] = {&state};
+    take(processes, one);
+  }
+  bool writes() const { return writes_; }
+  std::span<const State* const> states() const { return pointers_; }
+  const State& operator[](std::size_t k) const { return *pointers_[k]; }
+
+ private:
+  void take(const Processes& processes, std::span<const State* const> states) {
+    if (!processes) {
+      pointers_.assign(states.begin(), states.end());
+      return;
+    }
+    for (const State* u : states) gathered_.push_back(processes.gather(*u));
+    writes_ = processes.writer;
+    if (writes_)
+      for (const State& w : gathered_) pointers_.push_back(&w);
+  }
+  std::vector<State> gathered_;
+  std::vector<const State*> pointers_;
+  bool writes_ = true;
 };
 
 /// r = R(u) through `residual` (a Residual, or a LimiterFreeze over one), u's halo already

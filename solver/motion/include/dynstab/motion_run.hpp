@@ -93,7 +93,7 @@ struct RunSettings {
   std::function<bool()> stop_requested;
   // A run split over several processes (dynstab/solver/processes.hpp; with its whole mesh,
   // gather and part_of): every process calls run_motion on its part, the writer writes the
-  // outputs, every process reads the checkpoint. Time-spectral and rotating-frame runs.
+  // outputs, every process reads the checkpoint. Every method.
   solver::Processes processes;
 };
 
