@@ -203,6 +203,7 @@ Task motion_task(const Case& c, const StageFolders& folders, const motion::Motio
     s.frames = config.frames;
     s.steps_per_period = config.steps_per_period;
     s.steps_per_degree = config.steps_per_degree;
+    s.inner_rate_drop = config.inner_rate_drop;
     s.instances = config.instances;
     s.max_iterations = config.max_iterations;
     s.residual_drop = config.residual_drop;

@@ -118,5 +118,35 @@ TEST(DualTime, FollowsTheExplicitConstantRollRateRunAtOneStepPerDegree) {
   EXPECT_NEAR(cl_dual.back(), cl_exp.back(), 0.01 * std::abs(cl_exp.back()));
 }
 
+// The inner iterations of a step stop once r* is below a fraction of the density's rate of
+// change over the last step (the extrapolated guess is then already close): Cl is that of
+// inner iterations stopped by the drop relative to their first residual alone, in fewer.
+TEST(DualTime, StopsItsInnerIterationsAtTheStepsOwnScaleWithTheSameRollingMoment) {
+  RollCase c;
+  const double dt = physical_time_step(c.t_end, deg / c.p, 1.0);
+  const int n = static_cast<int>(std::lround(c.t_end / dt));
+  auto run = [&](const DualTimeSettings& s, double& inner_per_step) {
+    Residual residual(c.mesh, c.fs, solver::Scheme{});
+    State u = c.steady;
+    DualTimeIntegrator dual(residual, c.ref, s);
+    dual.start_from_steady(u);
+    std::vector<double> cl;
+    for (int k = 0; k < n; ++k) cl.push_back(dual.step(u, k * dt, dt, roll_frame((k + 1) * dt, c.p, c.ref.cg_body)).loads.total.coefficients[3]);
+    inner_per_step = double(dual.inner_iterations()) / n;
+    return cl;
+  };
+  DualTimeSettings relative_only;
+  relative_only.inner_rate_drop = 0.0;
+  double inner_relative = 0, inner_default = 0;
+  const auto a = run(relative_only, inner_relative);
+  const auto b = run({}, inner_default);
+  double diff = 0;
+  for (int k = 0; k < n; ++k) diff = std::max(diff, std::abs(b[k] - a[k]));
+  std::printf("inner per step %.2f -> %.2f; max |dCl| %.3e of Cl %.6f\n", inner_relative, inner_default, diff, a.back());
+  EXPECT_GT(DualTimeSettings{}.inner_rate_drop, 0.0);
+  EXPECT_LT(inner_default, 0.9 * inner_relative);  // measured 6.94 -> 5.65 per step, Cl 2e-5 apart
+  EXPECT_LT(diff, 1e-4 * std::abs(a.back()));
+}
+
 }  // namespace
 }  // namespace dynstab::implicit

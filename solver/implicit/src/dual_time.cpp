@@ -72,6 +72,18 @@ DualTimeStep DualTimeIntegrator::step(solver::State& u, double /*t*/, double dt,
     a1 = -(1.0 + ratio);
     a2 = ratio * ratio / (1.0 + ratio);
   }
+  // 2a. The density's rate of change over the last step, ‖ρⁿ − ρⁿ⁻¹‖/Δtₙ₋₁ (u = Uⁿ is the
+  // scratch space; 0 after a steady start, where both levels are the same).
+  double rate = 0.0;
+  if (settings_.inner_rate_drop > 0.0 && levels_ >= 2 && dt_prev_ > 0.0) {
+    const double inv_prev = 1.0 / dt_prev_;
+    solver::parallel_for(n, [&](index_t c) {
+      const std::size_t i = sz(c);
+      u.rho[i] = (un_.rho[i] - unm1_.rho[i]) * inv_prev;
+    });
+    rate = settings_.pseudo.processes.whole_norms(u)[0];
+    copy_state(u, un_);
+  }
   // 2. Initial guess: Uⁿ, or the linear extrapolation Uⁿ + ρ(Uⁿ − Uⁿ⁻¹) when it is valid.
   if (settings_.extrapolate && levels_ >= 2 && dt_prev_ > 0.0) {
     const solver::Gas& gas = residual_.free_stream().gas;
@@ -124,7 +136,8 @@ DualTimeStep DualTimeIntegrator::step(solver::State& u, double /*t*/, double dt,
       if (k == 1) out.loads_change = std::numeric_limits<double>::infinity();
       last = c;
       out.inner_iterations = k;
-      const bool small = out.residual_drop <= settings_.inner_drop || norms[0] <= settings_.inner_floor;
+      const bool small = out.residual_drop <= settings_.inner_drop || norms[0] <= settings_.inner_floor ||
+                         norms[0] <= settings_.inner_rate_drop * rate;
       if (k >= settings_.min_inner && small && out.loads_change <= settings_.loads_tolerance) {
         out.converged = true;
         break;

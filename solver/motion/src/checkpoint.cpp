@@ -54,6 +54,7 @@ Checkpointer::Checkpointer(const Motion& motion, const RunSettings& s, const Run
                  std::to_string(n_cells_) + "|max_inner " + std::to_string(s.max_inner) + "|frames " +
                  std::to_string(s.frames);
   if (s.processes) fingerprint_ += "|processes " + std::to_string(s.processes.count);  // the sums' order
+  if (s.method == implicit::Method::dual_time) fingerprint_ += "|inner_rate_drop " + solver::exact_number(s.inner_rate_drop);
 }
 
 std::optional<Checkpoint> Checkpointer::load(std::size_t levels, std::string& note) const {

@@ -133,6 +133,7 @@ RunStats run_dual_time(const Motion& motion, solver::Residual& residual, solver:
   stats.dt = dual_time_step(motion, s, &stats.steps_planned);
   implicit::DualTimeSettings ds;
   ds.max_inner = s.max_inner;
+  ds.inner_rate_drop = s.inner_rate_drop;
   ds.pseudo.lusgs = s.lusgs;
   ds.pseudo.processes = s.processes;
   return march(motion, residual, ref, s, outputs, on_step, stats, 2, t_start,

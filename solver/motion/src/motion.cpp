@@ -222,6 +222,16 @@ std::vector<K> method_keys() {
                      .shown_default("40 (CPRM), 1 (CRRM)")
                      .describe("physical steps per degree turned (CPRM resolves its start-up transient: 2, 10, 40 "
                                "give −0.9, +0.6, −0.03 % from explicit on level 0; rec. ≥ 10 for CPRM)"));
+  keys.push_back(K::number("dual_time.inner_rate_drop", &MotionConfig::inner_rate_drop)
+                     .range(Bounds::open(0.0, 1.0))
+                     .off_at_zero()
+                     .only_when(dual_time, "method = \"dual_time\"", 3)
+                     .hash(HashRule::unless_default)
+                     .describe("a step's inner iterations may stop once the density norm of r* is "
+                               "below this fraction of the density's rate of change over the last step "
+                               "(‖ρⁿ − ρⁿ⁻¹‖/Δt), besides its drop by 1e-2 from the first inner iteration; the "
+                               "loads criterion (1e-6) still holds. 0.1 takes the level-1 CPRM from 26 to 6 inner "
+                               "iterations per step, Cmq + Cmα̇ moving by 1e-5 (docs/performance.md)"));
   keys.push_back(K::integer("time_spectral.instances", &MotionConfig::instances)
                      .range(Bounds::closed(3, 31), "and odd")
                      .only_when([](const MotionConfig& m) { return m.method == Method::time_spectral; },

@@ -28,6 +28,7 @@
 
 #include "dynstab/case_file.hpp"
 #include "dynstab/case_schema.hpp"
+#include "dynstab/implicit/dual_time.hpp"
 #include "dynstab/implicit/method.hpp"
 #include "dynstab/kinematics.hpp"
 #include "dynstab/quaternion.hpp"
@@ -136,6 +137,10 @@ struct MotionConfig {
   implicit::Method method = implicit::Method::dual_time;
   double steps_per_period = 100.0;  // dual time, harmonic pitch, ≥ 8
   double steps_per_degree = 1.0;    // dual time, constant rates, > 0 (case file: 40 for CPRM)
+  // dual time: inner iterations may stop below this fraction of the density's rate of change
+  // (implicit::DualTimeSettings); in canonical() only when not the default, so that results
+  // stored before the criterion (within 1e-5 of it) stay.
+  double inner_rate_drop = implicit::DualTimeSettings{}.inner_rate_drop;
   int instances = 5;                // time-spectral, odd, 3..31
   int max_iterations = 1000;        // time-spectral, rotating frame: pseudo-time iterations,
   double residual_drop = 1.0e-2;    // converged when the density residual has dropped by this

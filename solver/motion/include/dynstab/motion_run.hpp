@@ -72,6 +72,7 @@ struct RunSettings {
   double steps_per_period = 100.0;  // harmonic pitch
   double steps_per_degree = 1.0;    // constant pitch or roll rate
   int max_inner = 50;               // inner iterations per step at most
+  double inner_rate_drop = implicit::DualTimeSettings{}.inner_rate_drop;  // or below this of ‖Δρ‖/Δt
   // dual_time, time_spectral and rotating_frame: the pseudo-time iterations' smoother
   implicit::LuSgsSettings lusgs;
   // time_spectral

@@ -11,7 +11,8 @@
 // under rigid motion, so the backward differences need no volume terms and the rigid-motion
 // GCL (Σ_f φ_s = 0, Eq. 2.19) keeps a uniform flow uniform to round-off.
 // Inner iterations stop when the L2 density norm of r* has dropped by inner_drop from its
-// first value (or below inner_floor) and no load coefficient has moved by more than
+// first value (or below inner_floor, or below inner_rate_drop of the density's rate of
+// change over the last step) and no load coefficient has moved by more than
 // loads_tolerance over the last two iterations, or at max_inner.
 // A restart from a steady state fills both time levels (start_from_steady): BDF2 from the
 // first step. start() gives one level: the first step is BDF1.
@@ -31,6 +32,12 @@ struct DualTimeSettings {
   int max_inner = 50;             // inner iterations at most
   double inner_drop = 1.0e-2;     // density norm of r* relative to its first value
   double inner_floor = 1.0e-12;   // or below this (absolute, c∞/D)
+  /// Or below this fraction of the density's rate of change over the last step,
+  /// ‖ρⁿ − ρⁿ⁻¹‖/Δtₙ₋₁ (0: off): the solve's own scale once the extrapolated first guess is
+  /// already close, where a drop relative to its first residual asks for more than the step needs.
+  /// 0.1 takes CPRM's inner iterations on the level-1 Basic Finner from 26 to 6 per step,
+  /// Cmq + Cmα̇ moving by 1e-5 (docs/performance.md, "Dual time: the inner iterations' scale").
+  double inner_rate_drop = 0.1;
   double loads_tolerance = 1.0e-6;  // largest change of CA..Cn between inner iterations
   bool extrapolate = true;        // start the inner iterations from 2Uⁿ − Uⁿ⁻¹ (else Uⁿ)
 };
