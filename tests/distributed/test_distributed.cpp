@@ -133,6 +133,56 @@ TEST(Distributed, ExplicitStepsGiveTheSerialStateAndLoads) {
   EXPECT_EQ(cn_min, cn_max);
 }
 
+// The geometric conservation law on every process's cells: a uniform flow through a warped
+// box (far field all round) that pitches, rolls and translates, 40 explicit SSP-RK2 steps
+// with the rigid motion applied on each process's part, stays uniform to round-off on the
+// own cells of every process (the face sums of φ_s close on each cell, Eq. 2.19).
+TEST(Distributed, AUniformFlowStaysUniformOnEveryProcessOfAMovingMesh) {
+  const Communicator comm;
+  const solver::FreeStream fs{1.89, solver::Gas{1.4}};
+  const mesh::UnstructuredMesh whole = implicit::testing::warped_box(10, 1.0, 0.25, mesh::PatchKind::farfield, "farfield");
+  const DistributedMesh dm(whole, comm);
+  EXPECT_EQ(dm.neighbours() > 0, comm.size() > 1);
+  const Eigen::Vector3d cg(0.3, -0.2, 0.1);
+  const double omega = 2 * 0.5 * fs.mach, amplitude = 5.0 * std::numbers::pi / 180.0, roll_rate = 2 * 0.05 * fs.mach;
+  auto frame_at = [&](double t) {  // α = αA sin ωt, φ = p t about the CG
+    const double a = amplitude * std::sin(omega * t), ad = amplitude * omega * std::cos(omega * t), phi = roll_rate * t;
+    solver::RigidFrame f = solver::RigidFrame::attitude(a, phi, cg);
+    f.omega_body = Eigen::Vector3d(-roll_rate, ad * std::cos(phi), ad * std::sin(phi));
+    return f;
+  };
+  solver::Residual residual(dm.fv(), fs, solver::Scheme{});
+  const State u_ref = solver::uniform_state(dm.fv().n_cells, fs.inertial(), fs.gas);
+  State u = u_ref, dudt(dm.fv().n_cells), scratch;
+  const solver::RhsFunction rhs = [&](const State& s, double t, State& d) {
+    scratch = s;
+    dm.exchange(scratch);
+    residual.evaluate(scratch, frame_at(t), d);
+    dm.zero_halo(d);
+  };
+  residual.evaluate(u, frame_at(0.0), dudt);
+  const double dt = comm.min(residual.time_step(0.5));
+  solver::TimeIntegrator integrator(solver::TimeScheme::ssp_rk2);
+  double largest_rate = 0.0;
+  for (int k = 0; k < 40; ++k) {
+    rhs(u, k * dt, dudt);
+    integrator.step(u, k * dt, solver::StepSize{dt, {}}, dudt, rhs);
+    largest_rate = std::max(largest_rate, frame_at(k * dt).omega_body.norm());
+  }
+  double worst = 0.0;
+  for (solver::index_t i = 0; i < dm.fv().n_cells; ++i) {
+    if (!dm.own(i)) continue;
+    for (int v = 0; v < State::n_vars; ++v)
+      worst = std::max(worst, std::abs((*u.vars()[v])[static_cast<std::size_t>(i)] - (*u_ref.vars()[v])[static_cast<std::size_t>(i)]));
+  }
+  const double worst_all = -comm.min(-worst);
+  if (comm.rank() == 0)
+    std::printf("%d processes: largest departure from the uniform flow %.2e after 40 steps (rates up to %.2f)\n",
+                comm.size(), worst_all, largest_rate);
+  EXPECT_GT(largest_rate, 0.2);  // |ω| D/c∞: pitch 0.17 and roll 0.19 at the start
+  EXPECT_LT(worst, 1e-12) << "rank " << comm.rank() << " of " << comm.size();
+}
+
 // The whole mesh's state from the parts and back: part_of gives every process its cells,
 // halo included, and gather puts the own cells back on rank 0, bit for bit.
 TEST(Distributed, GatherAndPartOfMoveStatesBetweenTheWholeMeshAndItsParts) {
