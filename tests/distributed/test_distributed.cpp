@@ -442,14 +442,22 @@ TEST(Distributed, ExplicitAndDualTimeMotionRunsGiveTheSerialLoads) {
     double largest = 0.0, worst = 0.0;
     for (const auto& row : serial)
       for (double x : row) largest = std::max(largest, std::abs(x));
+    // A dual-time roll's inner iterations converge Cl, its derivative's moment (to 1e-6 between
+    // iterations); the other loads are compared to 10× its tolerance.
+    double worst_other = 0.0;
     for (std::size_t k = 0; k < serial.size(); ++k)
-      for (std::size_t q = 0; q < 6; ++q) worst = std::max(worst, std::abs(split[k][q] - serial[k][q]));
+      for (std::size_t q = 0; q < 6; ++q) {
+        const bool converged_load = run.method != implicit::Method::dual_time || q == 3;
+        double& w = converged_load ? worst : worst_other;
+        w = std::max(w, std::abs(split[k][q] - serial[k][q]));
+      }
     EXPECT_LT(worst, run.tolerance * largest) << run.what;
+    EXPECT_LT(worst_other, 10 * run.tolerance * largest) << run.what;
     MPI_Barrier(comm.comm());
     if (comm.rank() == 0) {
       EXPECT_TRUE(std::filesystem::exists(dir / (std::string(run.what) + "_forces.csv"))) << run.what;
-      std::printf("%s motion run: %zu rows, largest load difference from serial %.2e of %.3g\n", run.what,
-                  serial.size(), worst, largest);
+      std::printf("%s motion run: %zu rows, largest load difference from serial %.2e of %.3g (other loads %.2e)\n",
+                  run.what, serial.size(), worst, largest, worst_other);
     }
   }
   remove_shared_folder(comm, dir);

@@ -120,7 +120,8 @@ TEST(DualTime, FollowsTheExplicitConstantRollRateRunAtOneStepPerDegree) {
 
 // The inner iterations of a step stop once r* is below a fraction of the density's rate of
 // change over the last step (the extrapolated guess is then already close): Cl is that of
-// inner iterations stopped by the drop relative to their first residual alone, in fewer.
+// inner iterations stopped by the drop relative to their first residual alone, in fewer;
+// and again when the loads criterion watches only Cl, as a roll's run does.
 TEST(DualTime, StopsItsInnerIterationsAtTheStepsOwnScaleWithTheSameRollingMoment) {
   RollCase c;
   const double dt = physical_time_step(c.t_end, deg / c.p, 1.0);
@@ -146,6 +147,16 @@ TEST(DualTime, StopsItsInnerIterationsAtTheStepsOwnScaleWithTheSameRollingMoment
   EXPECT_GT(DualTimeSettings{}.inner_rate_drop, 0.0);
   EXPECT_LT(inner_default, 0.9 * inner_relative);  // measured 6.94 -> 5.65 per step, Cl 2e-5 apart
   EXPECT_LT(diff, 1e-4 * std::abs(a.back()));
+  // A roll's run watches only Cl (the loads its derivative is made of): fewer still, the same Cl.
+  DualTimeSettings roll_loads;
+  roll_loads.loads_watched = {false, false, false, true, false, false};
+  double inner_roll = 0;
+  const auto c_roll = run(roll_loads, inner_roll);
+  double diff_roll = 0;
+  for (int k = 0; k < n; ++k) diff_roll = std::max(diff_roll, std::abs(c_roll[k] - a[k]));
+  std::printf("watching Cl only: inner per step %.2f; max |dCl| %.3e\n", inner_roll, diff_roll);
+  EXPECT_LE(inner_roll, inner_default);
+  EXPECT_LT(diff_roll, 1e-4 * std::abs(a.back()));
 }
 
 }  // namespace

@@ -132,7 +132,8 @@ DualTimeStep DualTimeIntegrator::step(solver::State& u, double /*t*/, double dt,
       out.loads = settings_.pseudo.processes.whole_loads(residual_.mesh(), u, residual_.free_stream(), ref_);
       const solver::Coefficients& c = out.loads.total.coefficients;
       out.loads_change = 0.0;
-      for (std::size_t j = 0; j < c.size(); ++j) out.loads_change = std::max(out.loads_change, std::abs(c[j] - last[j]));
+      for (std::size_t j = 0; j < c.size(); ++j)
+        if (settings_.loads_watched[j]) out.loads_change = std::max(out.loads_change, std::abs(c[j] - last[j]));
       if (k == 1) out.loads_change = std::numeric_limits<double>::infinity();
       last = c;
       out.inner_iterations = k;

@@ -48,6 +48,17 @@ solver::Loads interpolate_loads(const std::vector<solver::Loads>& instances, dou
 constexpr std::array<bool, 6> pitch_loads{false, false, true, false, true, false};
 constexpr std::array<bool, 6> roll_loads{false, false, false, true, false, false};
 
+// A dual-time run's: CN and Cm of a pitch (harmonic, Eq. 3.8, or constant rate, Eq. 3.13),
+// Cl of a roll (Eq. 3.17), all three when it pitches and rolls.
+std::array<bool, 6> dual_time_loads(const Motion& m) {
+  const MotionType kind = motion_kind(m);
+  const bool pitches = kind == MotionType::harmonic_pitch || kind == MotionType::constant_pitch_rate;
+  const bool rolls = kind == MotionType::constant_roll_rate || m.roll().rate != 0.0;
+  std::array<bool, 6> watched{};
+  for (std::size_t j = 0; j < 6; ++j) watched[j] = (pitches && pitch_loads[j]) || (rolls && roll_loads[j]);
+  return watched;
+}
+
 implicit::SteadySettings iteration_settings(const RunSettings& s, const std::array<bool, 6>& watched) {
   implicit::SteadySettings it;
   it.pseudo.lusgs = s.lusgs;
@@ -133,6 +144,7 @@ RunStats run_dual_time(const Motion& motion, solver::Residual& residual, solver:
   stats.dt = dual_time_step(motion, s, &stats.steps_planned);
   implicit::DualTimeSettings ds;
   ds.max_inner = s.max_inner;
+  ds.loads_watched = dual_time_loads(motion);
   ds.inner_rate_drop = s.inner_rate_drop;
   ds.pseudo.lusgs = s.lusgs;
   ds.pseudo.processes = s.processes;

@@ -12,7 +12,7 @@
 // GCL (Σ_f φ_s = 0, Eq. 2.19) keeps a uniform flow uniform to round-off.
 // Inner iterations stop when the L2 density norm of r* has dropped by inner_drop from its
 // first value (or below inner_floor, or below inner_rate_drop of the density's rate of
-// change over the last step) and no load coefficient has moved by more than
+// change over the last step) and no watched load coefficient has moved by more than
 // loads_tolerance over the last two iterations, or at max_inner.
 // A restart from a steady state fills both time levels (start_from_steady): BDF2 from the
 // first step. start() gives one level: the first step is BDF1.
@@ -20,6 +20,7 @@
 // (harmonic pitch) or per degree of rotation (constant rates), physical_time_step().
 #pragma once
 
+#include <array>
 #include <functional>
 
 #include "dynstab/implicit/steady.hpp"
@@ -38,7 +39,10 @@ struct DualTimeSettings {
   /// 0.1 takes CPRM's inner iterations on the level-1 Basic Finner from 26 to 6 per step,
   /// Cmq + Cmα̇ moving by 1e-5 (docs/performance.md, "Dual time: the inner iterations' scale").
   double inner_rate_drop = 0.1;
-  double loads_tolerance = 1.0e-6;  // largest change of CA..Cn between inner iterations
+  double loads_tolerance = 1.0e-6;  // largest change of the watched coefficients between inner iterations
+  /// The coefficients (CA, CY, CN, Cl, Cm, Cn) the loads criterion watches: a motion's run
+  /// watches those its derivatives are made of (the others are not used).
+  std::array<bool, 6> loads_watched{true, true, true, true, true, true};
   bool extrapolate = true;        // start the inner iterations from 2Uⁿ − Uⁿ⁻¹ (else Uⁿ)
 };
 
