@@ -26,7 +26,9 @@ TEST(CaseKeys, ReadmeTablesAreTheDeclarations) {
     const std::string open = "<!-- keys: " + t.section + " -->";
     const std::size_t at = text.find(open);
     EXPECT_NE(at, std::string::npos) << "README.md has no block " << open;
-    if (at != std::string::npos) EXPECT_EQ(text.find(open, at + 1), std::string::npos) << open << " twice";
+    if (at != std::string::npos) {
+      EXPECT_EQ(text.find(open, at + 1), std::string::npos) << open << " twice";
+    }
   }
   EXPECT_TRUE(app::with_key_tables(text) == text)
       << "README.md's key tables differ from the declarations: run `dynstab keys --update README.md`";
@@ -37,7 +39,9 @@ TEST(CaseKeys, EveryKeyIsDocumentedWithADefault) {
     for (const KeyDoc& k : t.keys) {
       EXPECT_FALSE(k.doc.empty()) << t.section << "." << k.name;
       EXPECT_FALSE(k.default_text.empty()) << t.section << "." << k.name;
-      if (k.type == KeyType::choice) EXPECT_FALSE(k.choices.empty()) << t.section << "." << k.name;
+      if (k.type == KeyType::choice) {
+        EXPECT_FALSE(k.choices.empty()) << t.section << "." << k.name;
+      }
     }
 }
 
