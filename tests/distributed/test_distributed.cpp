@@ -22,6 +22,7 @@
 #include "dynstab/motion.hpp"
 #include "dynstab/motion_run.hpp"
 #include "dynstab/mesher.hpp"
+#include "implicit/pitch_case.hpp"
 #include "implicit/test_meshes.hpp"
 #include "dynstab/solver/residual.hpp"
 #include "dynstab/solver/output.hpp"
@@ -143,14 +144,9 @@ TEST(Distributed, AUniformFlowStaysUniformOnEveryProcessOfAMovingMesh) {
   const mesh::UnstructuredMesh whole = implicit::testing::warped_box(10, 1.0, 0.25, mesh::PatchKind::farfield, "farfield");
   const DistributedMesh dm(whole, comm);
   EXPECT_EQ(dm.neighbours() > 0, comm.size() > 1);
-  const Eigen::Vector3d cg(0.3, -0.2, 0.1);
-  const double omega = 2 * 0.5 * fs.mach, amplitude = 5.0 * std::numbers::pi / 180.0, roll_rate = 2 * 0.05 * fs.mach;
-  auto frame_at = [&](double t) {  // α = αA sin ωt, φ = p t about the CG
-    const double a = amplitude * std::sin(omega * t), ad = amplitude * omega * std::cos(omega * t), phi = roll_rate * t;
-    solver::RigidFrame f = solver::RigidFrame::attitude(a, phi, cg);
-    f.omega_body = Eigen::Vector3d(-roll_rate, ad * std::cos(phi), ad * std::sin(phi));
-    return f;
-  };
+  // α = αA sin ωt, φ = p t about an off-centre point (the dual-time tests' motion)
+  const implicit::testing::PitchRoll frame_at{0.0, 5.0 * implicit::testing::deg, 2 * 0.5 * fs.mach, 2 * 0.05 * fs.mach,
+                                              Eigen::Vector3d(0.3, -0.2, 0.1)};
   solver::Residual residual(dm.fv(), fs, solver::Scheme{});
   const State u_ref = solver::uniform_state(dm.fv().n_cells, fs.inertial(), fs.gas);
   State u = u_ref, dudt(dm.fv().n_cells), scratch;
