@@ -7,7 +7,8 @@
 //                  [--p-star P] [--roll-deg R] [--cg X] [--cfl C] [--scheme euler|ssp_rk2|ssp_rk3]
 //                  [--explicit-max-steps N] [--spp N,N,..] [--steps-per-deg X,X,..]
 //                  [--instances N,N,..] [--only steady|pitch|roll] [--threads T] [--verbose]
-//                  [--sweeps N] [--beta B] [--block N] [--lines ASPECT] [--cfl-max C] [--residual-drop R]
+//                  [--sweeps N] [--beta B] [--block N] [--lines ASPECT] [--operator rusanov|central_upwind]
+//                  [--cfl-max C] [--residual-drop R]
 //                  [--max-iterations N] [--max-inner N]
 //                  [--limiter minmod|van_leer|van_albada|superbee|none] [--freeze-limiter DROP] [--residual-map] [--jacobian-check]
 //                  [--freeze-at-iteration N] [--newton-krylov VECTORS] [--newton-krylov-after N]
@@ -461,6 +462,11 @@ Options parse_options(int argc, char** argv) {
     else if (a == "--verbose") o.verbose = true;
     else if (a == "--sweeps") o.steady.pseudo.lusgs.sweeps = o.dual.lusgs.sweeps = std::atoi(next());
     else if (a == "--beta") o.steady.pseudo.lusgs.dissipation = o.dual.lusgs.dissipation = std::atof(next());
+    else if (a == "--operator") {  // the LU-SGS operator: rusanov | central_upwind (the default)
+      const std::string op = next();
+      if (op != "rusanov" && op != "central_upwind") throw InputError("--operator: rusanov or central_upwind, got " + op);
+      o.steady.pseudo.lusgs.op = o.dual.lusgs.op = op == "rusanov" ? LuSgsOperator::rusanov : LuSgsOperator::central_upwind;
+    }
     else if (a == "--block") o.steady.pseudo.lusgs.block_cells = o.dual.lusgs.block_cells = std::atoi(next());
     else if (a == "--lines") o.steady.pseudo.lusgs.line_aspect = o.dual.lusgs.line_aspect = std::atof(next());
     else if (a == "--cfl-max") o.steady.pseudo.cfl_max = std::atof(next());

@@ -206,8 +206,19 @@ const KeyTable<SolverConfig>& solver_keys() {
               .describe("as `implicit.lusgs_block_cells`: 0 sweeps cell by cell (point Gauss–Seidel); > 1 sweeps "
                         "line by line, solving exactly along lines of cells whose largest face is at least this "
                         "many times their smallest (the stretched cells of the wake, radially; "
-                        "`docs/performance.md` §8.6). With 4 the steady solves take a third fewer iterations on "
-                        "levels 0 and 1 but 1.2–1.3× the CPU time, hence off by default"),
+                        "`docs/performance.md` §8.6), with `implicit.lusgs_operator = \"rusanov\"`. With 4 the "
+                        "steady solves took a third fewer iterations on levels 0 and 1 than the Rusanov split's "
+                        "point sweeps but 1.2–1.3× the CPU time, hence off by default"),
+          K::choice("implicit.lusgs_operator", &SolverConfig::lusgs_operator,
+                    {{"rusanov", LuSgsOperator::rusanov}, {"central_upwind", LuSgsOperator::central_upwind}})
+              .hash(HashRule::unless_default)
+              .describe("the first-order flux the LU-SGS operator of every implicit solve linearises: "
+                        "\"central_upwind\", the residual's own first-order KNP flux with its wave speeds frozen "
+                        "(each acoustic wave at its own speed below M 1; a 5×5 diagonal block solved in closed "
+                        "form, point sweeps only); \"rusanov\", every wave at the fastest one's speed (a scalar "
+                        "diagonal; the line-implicit sweeps' operator). Below M 1.2 the former takes the loads "
+                        "in 1.4–3× fewer iterations at about 1.3× the cost of one, the same derivatives within "
+                        "0.007 % (`docs/performance.md` §8.9)"),
           K::integer("threads", &SolverConfig::threads).range(Bounds::closed(0, 4096)).hash(HashRule::never)
               .describe("OpenMP threads; 0: the pipeline's share of `--threads`"),
           K::integer("output_interval", &SolverConfig::output_interval).range(count).hash(HashRule::never)

@@ -34,10 +34,14 @@ struct BasicFinnerLevel0 {
   BasicFinnerLevel0(const BasicFinnerLevel0&) = delete;
   BasicFinnerLevel0& operator=(const BasicFinnerLevel0&) = delete;
 
-  /// The reference: live limiter, density drop 1e-6, loads steady to 1e-9 (asserted converged).
+  /// The reference: live limiter, density drop 1e-6, loads steady to 1e-9 (asserted converged),
+  /// by the Rusanov split's iterations (479): with the live limiter the central-upwind
+  /// operator leaves the loads moving by 2e-8 in minmod's switching after 1000
+  /// (docs/performance.md §8.9), which no default criterion asks for but this reference does.
   SteadyResult live_reference() {
     solver::State u = u0;
     SteadySettings s;
+    s.pseudo.lusgs.op = solver::LuSgsOperator::rusanov;
     s.residual_drop = 1e-6;
     s.loads_tolerance = 1e-9;
     const SteadyResult r = solve_steady(residual, u, frame, ref, s);

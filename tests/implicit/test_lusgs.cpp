@@ -1,12 +1,13 @@
 // Unit tests of the LU-SGS smoother: its sweeps converge to the solution of the first-order
-// Rusanov-split linear system (written out independently here, in inertial axes, with a
-// finite-difference Jacobian), on a moving distorted mesh split into several blocks; and
-// the result does not depend on the number of threads.
+// Rusanov-split and central-upwind linear systems (written out independently here, in
+// inertial axes, with a finite-difference Jacobian), on a moving distorted mesh split into
+// several blocks; and the result does not depend on the number of threads.
 #include <gtest/gtest.h>
 #include <omp.h>
 
 #include <cmath>
 #include <numbers>
+#include <optional>
 
 #include "dynstab/errors.hpp"
 #include "dynstab/implicit/cell_lines.hpp"
@@ -63,11 +64,16 @@ std::array<double, 5> ale_flux(const std::array<double, 5>& u, const Eigen::Vect
 }
 
 // max |[V(1/Δτ + a) + J] ΔU − V r| / max |V r| of the increment that LU-SGS with settings s
-// gives on mesh m, with the first-order Rusanov-split system written out independently (in
-// inertial axes, J by central differences of the face fluxes):
-//   F_f = ½[F(U_i) + F(U_j)]·S − ½βλ_f (U_j − U_i),  λ_f = max(|U·S − φ_s| + c|S|) at u,
-// boundary faces with a frozen ghost.
-double linear_system_error(const FvMesh& m, const LuSgsSettings& s) {
+// gives on mesh m, with the first-order system of its operator written out independently (in
+// inertial axes, J by central differences of the face fluxes), S from cell i to cell j:
+//   rusanov         F_f = ½[F(U_i) + F(U_j)]·S − ½βλ_f (U_j − U_i),  λ_f = max(|U·S − φ_s| + c|S|) at u;
+//   central_upwind  F_f = α F(U_i)·S + (1 − α) F(U_j)·S + ω (U_j − U_i),  α = a+/(a+ − a−),
+//                   ω = a+a−/(a+ − a−), a+ = max(U·S − φ_s + c|S|, 0), a− = min(U·S − φ_s − c|S|, 0)
+//                   over the two cells at u (the KNP speeds, paper Eq. 2.8, frozen);
+// boundary faces with a frozen ghost (and the Rusanov split, β = 1 for central_upwind).
+// `system` the operator whose system is written out (default: the one LU-SGS uses).
+double linear_system_error(const FvMesh& m, const LuSgsSettings& s, std::optional<LuSgsOperator> system = {}) {
+  const LuSgsOperator op = system.value_or(s.op);
   const solver::Gas gas{1.4};
   const State u = test_state(m, gas), r = test_rhs(m);
   const RigidFrame frame = test_frame();
@@ -107,8 +113,21 @@ double linear_system_error(const FvMesh& m, const LuSgsSettings& s) {
       const auto ui = cons(u, i, &du, eps);
       const auto uj = interior ? cons(u, j, &du, eps) : cons(u, i, nullptr, 0);  // frozen ghost
       const auto fi = ale_flux(ui, si, phi, gamma), fj = ale_flux(uj, si, phi, gamma);
+      double alpha = 0.5, omega = -0.5 * lam * (op == LuSgsOperator::rusanov ? s.dissipation : 1.0);
+      if (op == LuSgsOperator::central_upwind && interior) {
+        const auto speeds = [&](index_t c) {
+          const auto v = cons(u, c, nullptr, 0);
+          const Eigen::Vector3d vel(v[1] / v[0], v[2] / v[0], v[3] / v[0]);
+          const double cs = std::sqrt(gamma * (gamma - 1) * (v[4] - 0.5 * v[0] * vel.squaredNorm()) / v[0]) * si.norm();
+          return std::pair{vel.dot(si) - phi + cs, vel.dot(si) - phi - cs};
+        };
+        const auto [pi, mi] = speeds(i);
+        const auto [pj, mj] = speeds(j);
+        const double ap = std::max({pi, pj, 0.0}), am = std::min({mi, mj, 0.0});
+        alpha = ap / (ap - am), omega = ap * am / (ap - am);
+      }
       for (int k = 0; k < 5; ++k) {
-        const double flux = 0.5 * (fi[k] + fj[k]) - 0.5 * s.dissipation * lam * (uj[k] - ui[k]);
+        const double flux = alpha * fi[k] + (1 - alpha) * fj[k] + omega * (uj[k] - ui[k]);
         net[i][k] += flux;
         if (interior) net[j][k] -= flux;
       }
@@ -153,10 +172,24 @@ mesh::UnstructuredMesh stretched_box(int ni, int nj, int nk, Eigen::Vector3d spa
 TEST(LuSgs, SweepsConvergeToTheFirstOrderRusanovLinearSystemOnAMovingMesh) {
   const FvMesh m = solver::build_fv_mesh(testing::warped_box(6, 1.0, 0.3, mesh::PatchKind::farfield, "farfield"));
   LuSgsSettings s;
+  s.op = LuSgsOperator::rusanov;
   s.sweeps = 60;
   s.dissipation = 1.2;
   s.block_cells = 50;  // five blocks, coupled through the outer iteration
   EXPECT_LT(linear_system_error(m, s), 1e-7);
+}
+
+// The default operator: the residual's own first-order KNP flux, its 5×5 diagonal blocks
+// solved in closed form (one flux Jacobian shifted, operator_blocks.hpp).
+TEST(LuSgs, SweepsConvergeToTheFirstOrderCentralUpwindLinearSystemOnAMovingMesh) {
+  const FvMesh m = solver::build_fv_mesh(testing::warped_box(6, 1.0, 0.3, mesh::PatchKind::farfield, "farfield"));
+  LuSgsSettings s;
+  EXPECT_EQ(s.op, LuSgsOperator::central_upwind);
+  s.sweeps = 60;
+  s.block_cells = 50;
+  EXPECT_LT(linear_system_error(m, s), 1e-7);
+  // The Rusanov split's system is another one: the check can fail.
+  EXPECT_GT(linear_system_error(m, s, LuSgsOperator::rusanov), 1e-3);
 }
 
 // Cells 1 × 0.02 × 0.1: the faces normal to y are 50 times the x faces, those normal to z
@@ -194,6 +227,7 @@ TEST(CellLines, RunAcrossTheLargestFacesOfStretchedCellsStraightOn) {
 TEST(LuSgs, OneLineSweepSolvesAMeshThatIsOneLineExactly) {
   const FvMesh m = solver::build_fv_mesh(stretched_box(1, 12, 1, {1.0, 0.05, 1.0}, 0.0));
   LuSgsSettings s;
+  s.op = LuSgsOperator::rusanov;  // the line sweeps' operator
   s.sweeps = 1;
   s.dissipation = 1.2;
   s.line_aspect = 4.0;
@@ -205,6 +239,7 @@ TEST(LuSgs, OneLineSweepSolvesAMeshThatIsOneLineExactly) {
 TEST(LuSgs, LineSweepsConvergeToTheSameSystemAndFasterOnStretchedCells) {
   const FvMesh m = solver::build_fv_mesh(stretched_box(6, 8, 5, {1.0, 0.02, 0.1}, 0.3));
   LuSgsSettings s;
+  s.op = LuSgsOperator::rusanov;
   s.dissipation = 1.2;
   s.block_cells = 70;  // several blocks of lines, coupled through the outer iteration
   s.line_aspect = 4.0;
@@ -228,6 +263,7 @@ TEST(LuSgs, LineSweepsWithoutLinesAreThePointSweeps) {
   std::vector<State> du(2);
   for (int k = 0; k < 2; ++k) {
     LuSgsSettings s;
+    s.op = LuSgsOperator::rusanov;
     s.sweeps = 3;
     s.block_cells = 200;  // four blocks
     s.line_aspect = k == 0 ? 0.0 : 4.0;
@@ -271,6 +307,7 @@ TEST(LuSgs, GivesTheSameIncrementForAnyNumberOfThreads) {
 
 TEST(LuSgs, LineSweepsGiveTheSameIncrementForAnyNumberOfThreads) {
   LuSgsSettings s;
+  s.op = LuSgsOperator::rusanov;
   s.sweeps = 2;
   s.block_cells = 200;  // five blocks of lines
   s.line_aspect = 4.0;
@@ -278,16 +315,23 @@ TEST(LuSgs, LineSweepsGiveTheSameIncrementForAnyNumberOfThreads) {
 }
 
 // The [solver] keys as every implicit solve of a case applies them (stage_solve, stage_motion).
-TEST(LuSgs, TakesItsBlocksAndLinesFromTheSolverTable) {
+TEST(LuSgs, TakesItsBlocksLinesAndOperatorFromTheSolverTable) {
   solver::SolverConfig c;
   EXPECT_EQ(lusgs_settings(c, 1000).block_cells, 1000);  // the default 262 144, capped at the mesh
   EXPECT_EQ(lusgs_settings(c, 1000).line_aspect, 0.0);   // point sweeps
+  EXPECT_EQ(lusgs_settings(c, 1000).op, LuSgsOperator::central_upwind);
+  c.lusgs_operator = LuSgsOperator::rusanov;
+  EXPECT_EQ(lusgs_settings(c, 1000).op, LuSgsOperator::rusanov);
   c.lusgs_block_cells = 300;
   c.lusgs_line_aspect = 4.0;
   EXPECT_EQ(lusgs_settings(c, 1000).block_cells, 300);
   EXPECT_EQ(lusgs_settings(c, 1000).line_aspect, 4.0);
   c.lusgs_block_cells = 0;  // one block
   EXPECT_EQ(lusgs_settings(c, 1000).block_cells, 1000);
+  // The line sweeps are the Rusanov split's: with the other operator they are refused.
+  c.lusgs_operator = LuSgsOperator::central_upwind;
+  const FvMesh m = solver::build_fv_mesh(testing::warped_box(3, 1.0, 0.3, mesh::PatchKind::farfield, "farfield"));
+  EXPECT_THROW(LuSgs(m, solver::Gas{1.4}, lusgs_settings(c, m.n_cells)), InputError);
 }
 
 }  // namespace

@@ -106,7 +106,10 @@ TEST(Gmres, StopsAtTheToleranceAndReportsTheTrueResidual) {
 // The level-0 Basic Finner at M 1.89, α 0: LU-SGS to 1e-3, Newton–Krylov (20 vectors) from
 // there with the live limiter, frozen at 1e-5: 8 orders in under 120 iterations (measured
 // 75; LU-SGS with the same freezing needs ~600, LimiterFreeze.*), to the loads of the
-// LU-SGS iterations converged with the live limiter (1e-6 / 1e-9), within 1e-6.
+// LU-SGS iterations converged with the live limiter (1e-6 / 1e-9), within 1e-6. LU-SGS is
+// the Rusanov split's here, as when this was measured: with the central-upwind operator the
+// drop of 1e-5 comes 30 iterations sooner and the state frozen there keeps Cn = 1.04e-6 of
+// asymmetry (88 iterations to 2e-12; docs/performance.md §8.9).
 TEST(NewtonKrylov, ConvergesTheBasicFinnerSteadyStateEightOrdersToTheSameLoads) {
   testing::BasicFinnerLevel0 bf;
   const SteadyResult rl = bf.live_reference();
@@ -121,6 +124,7 @@ TEST(NewtonKrylov, ConvergesTheBasicFinnerSteadyStateEightOrdersToTheSameLoads) 
   nk.freeze_limiter_drop = 1e-5;
   nk.newton_krylov.vectors = 20;
   nk.newton_krylov_drop = 1e-3;
+  nk.pseudo.lusgs.op = solver::LuSgsOperator::rusanov;
   const SteadyResult rn = solve_steady(residual, u_nk, bf.frame, bf.ref, nk);
   std::printf("LU-SGS (live): %d iterations to 1e-6; Newton-Krylov from %d, frozen after %d: %d iterations to %.2e, "
               "%ld Jacobian products\n",

@@ -50,13 +50,14 @@ int explicit_steady(Residual& residual, State& u, const solver::RigidFrame& fram
 // place (the residual refers to the mesh and the free stream).
 struct BodyAtFiveDegrees {
   FvMesh mesh;
-  FreeStream fs{1.89, solver::Gas{1.4}};
+  FreeStream fs;
   solver::RigidFrame frame = solver::RigidFrame::attitude(5.0 * deg, 0.0, Eigen::Vector3d(1.5, 0, 0));
   solver::LoadReference ref;
   Residual residual;
   State u0;
-  explicit BodyAtFiveDegrees(const testing::BodySpec& spec)
+  explicit BodyAtFiveDegrees(const testing::BodySpec& spec, double mach = 1.89)
       : mesh(solver::build_fv_mesh(testing::body_mesh(spec))),
+        fs{mach, solver::Gas{1.4}},
         residual(mesh, fs, solver::Scheme{}),
         u0(solver::uniform_state(mesh.n_cells, fs.inertial(), fs.gas)) {
     ref.cg_body = frame.cg_body;
@@ -103,6 +104,7 @@ TEST(ImplicitSteady, LineImplicitSweepsConvergeToTheSameLoads) {
   SteadySettings s;
   s.max_iterations = 300;
   s.residual_drop = 1e-8;
+  s.pseudo.lusgs.op = solver::LuSgsOperator::rusanov;  // the line sweeps' operator, for both
   State u_point = b.u0;
   const SteadyResult point = solve_steady(b.residual, u_point, b.frame, b.ref, s);
   s.pseudo.lusgs.line_aspect = 4.0;
@@ -116,6 +118,29 @@ TEST(ImplicitSteady, LineImplicitSweepsConvergeToTheSameLoads) {
   ASSERT_TRUE(line.converged);
   EXPECT_LE(line.iterations, point.iterations);
   for (int c = 0; c < 6; ++c) EXPECT_NEAR(line.loads.total.coefficients[c], point.loads.total.coefficients[c], 1e-6) << c;
+}
+
+// The default operator (the residual's own first-order central-upwind flux) and the Rusanov
+// split converge to the same steady state (the operator changes the path, not the answer);
+// below M 1 the former in fewer iterations, as on the Basic Finner (docs/performance.md §8.9).
+TEST(ImplicitSteady, TheCentralUpwindOperatorConvergesASubsonicFlowToTheSameLoadsInFewerIterations) {
+  BodyAtFiveDegrees b({}, 0.9);
+  SteadySettings s;
+  s.max_iterations = 800;
+  s.residual_drop = 1e-8;
+  SteadyResult result[2];
+  for (const auto op : {solver::LuSgsOperator::rusanov, solver::LuSgsOperator::central_upwind}) {
+    s.pseudo.lusgs.op = op;
+    State u = b.u0;
+    result[static_cast<int>(op)] = solve_steady(b.residual, u, b.frame, b.ref, s);
+  }
+  const SteadyResult& rusanov = result[0];
+  const SteadyResult& cu = result[1];
+  std::printf("M 0.9: Rusanov split %d iterations, central-upwind operator %d\n", rusanov.iterations, cu.iterations);
+  ASSERT_TRUE(rusanov.converged);
+  ASSERT_TRUE(cu.converged);
+  EXPECT_LT(cu.iterations, rusanov.iterations);
+  for (int c = 0; c < 6; ++c) EXPECT_NEAR(cu.loads.total.coefficients[c], rusanov.loads.total.coefficients[c], 2e-6) << c;
 }
 
 // The solver stage's steady loop with the implicit update plugged in ([solver]

@@ -6,7 +6,7 @@
 
 #include "dynstab/errors.hpp"
 #include "parallel_tasks.hpp"
-#include "rusanov_block.hpp"
+#include "operator_blocks.hpp"
 
 namespace dynstab::implicit::detail {
 

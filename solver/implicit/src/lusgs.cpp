@@ -1,4 +1,4 @@
-// Matrix-free LU-SGS on the first-order Rusanov-split Jacobian (dynstab/implicit/lusgs.hpp).
+// Matrix-free LU-SGS on a first-order Jacobian, central-upwind or Rusanov (dynstab/implicit/lusgs.hpp).
 #include "dynstab/implicit/lusgs.hpp"
 
 #include <algorithm>
@@ -7,13 +7,14 @@
 #include "dynstab/errors.hpp"
 #include "line_sweeps.hpp"
 #include "parallel_tasks.hpp"
-#include "rusanov_block.hpp"
+#include "operator_blocks.hpp"
 
 namespace dynstab::implicit {
 
 namespace {
 
 using detail::off_diagonal;
+using detail::shifted_jacobian_solve;
 
 constexpr std::size_t sz(index_t i) { return static_cast<std::size_t>(i); }
 
@@ -30,6 +31,7 @@ LuSgsSettings lusgs_settings(const solver::SolverConfig& config, index_t n_cells
                       ? static_cast<index_t>(std::min<std::int64_t>(config.lusgs_block_cells, n_cells))
                       : std::max<index_t>(n_cells, 1);
   s.line_aspect = config.lusgs_line_aspect;
+  s.op = config.lusgs_operator;
   return s;
 }
 
@@ -39,6 +41,10 @@ LuSgs::LuSgs(const solver::FvMesh& mesh, solver::Gas gas, LuSgsSettings settings
   if (!(settings_.dissipation >= 1.0))
     throw InputError("implicit: LU-SGS dissipation factor must be >= 1, got " + std::to_string(settings_.dissipation));
   if (settings_.block_cells < 1) throw InputError("implicit: LU-SGS block size must be >= 1");
+  const bool cu = settings_.op == LuSgsOperator::central_upwind;
+  if (cu && settings_.line_aspect != 0.0)
+    throw InputError("implicit: the line-implicit LU-SGS sweeps (lusgs_line_aspect > 0) are the Rusanov split's: "
+                     "set implicit.lusgs_operator = \"rusanov\" with them, or lusgs_line_aspect = 0");
   const std::size_t n = sz(mesh_.n_cells);
   q_.assign(n * n_rec, 0.0);
   phi_s_.assign(sz(mesh_.n_faces), 0.0);
@@ -47,6 +53,10 @@ LuSgs::LuSgs(const solver::FvMesh& mesh, solver::Gas gas, LuSgsSettings settings
   diag_.assign(n, 0.0);
   x_.assign(n * 5, 0.0);
   b_.assign(n * 5, 0.0);
+  if (cu) {
+    a_plus_.assign(sz(mesh_.n_interior_faces), 0.0), a_minus_.assign(sz(mesh_.n_interior_faces), 0.0);
+    cell_sum_.assign(n * 5, 0.0);
+  }
   if (settings_.line_aspect != 0.0)
     lines_ = std::make_unique<detail::LineSweeps>(mesh_, find_cell_lines(mesh_, settings_.line_aspect),
                                                   settings_.block_cells);
@@ -64,7 +74,8 @@ const CellLines& LuSgs::lines() const {
 
 std::size_t LuSgs::memory_bytes() const {
   return (q_.capacity() + phi_s_.capacity() + lambda_.capacity() + wave_sum_.capacity() + diag_.capacity() +
-          x_.capacity() + x_old_.capacity() + part_.capacity() + b_.capacity() + factored_inv_dtau_.capacity()) *
+          x_.capacity() + x_old_.capacity() + part_.capacity() + b_.capacity() + factored_inv_dtau_.capacity() +
+          a_plus_.capacity() + a_minus_.capacity() + cell_sum_.capacity()) *
              sizeof(double) +
          (lines_ ? lines_->memory_bytes() : 0);
 }
@@ -111,6 +122,42 @@ void LuSgs::linearise(const solver::State& u, const solver::RigidFrame& frame) {
     }
     wave_sum_[sz(c)] = s;
   });
+  // 4. Central-upwind operator: the KNP wave speeds a± of each interior face (Eq. 2.8, the
+  // two cells' states, S from owner to neighbour), then per cell, with S_f out of the cell,
+  // Σ_f [α A_i(S_f) − ω I] = A_i(S̃, φ̃) + σI, S̃ = Σ α S_f, φ̃ = Σ α φ_s,f, σ = −Σ ω (A is
+  // linear in S and φ_s); a boundary face contributes ½[A_i(S_f) + λ_f I], the Rusanov
+  // split's with a ghost increment of zero.
+  if (settings_.op == LuSgsOperator::central_upwind) {
+    solver::parallel_for(ni, [&](index_t fi) {
+      const std::size_t f = sz(fi);
+      const double sx = mesh_.sx[f], sy = mesh_.sy[f], s_z = mesh_.sz[f];
+      const double mag = std::sqrt(sx * sx + sy * sy + s_z * s_z);
+      const double* qo = &q_[sz(mesh_.owner[f]) * n_rec];
+      const double* qn = &q_[sz(mesh_.neighbour[f]) * n_rec];
+      const double to = qo[1] * sx + qo[2] * sy + qo[3] * s_z - phi_s_[f];
+      const double tn = qn[1] * sx + qn[2] * sy + qn[3] * s_z - phi_s_[f];
+      a_plus_[f] = std::max({to + qo[5] * mag, tn + qn[5] * mag, 0.0});
+      a_minus_[f] = std::min({to - qo[5] * mag, tn - qn[5] * mag, 0.0});
+    });
+    solver::parallel_for(mesh_.n_cells, [&](index_t c) {
+      double sum[5] = {0, 0, 0, 0, 0};  // S̃, φ̃, σ
+      for (index_t e = mesh_.cell_face_offsets[sz(c)]; e < mesh_.cell_face_offsets[sz(c) + 1]; ++e) {
+        const index_t ef = mesh_.cell_faces[sz(e)];
+        const index_t fi = solver::FvMesh::face_of(ef);
+        const std::size_t f = sz(fi);
+        const double sgn = ef >= 0 ? 1.0 : -1.0;  // S out of cell c
+        double alpha = 0.5, omega = -0.5 * lambda_[f];
+        if (fi < ni) {
+          const double ap = sgn > 0 ? a_plus_[f] : -a_minus_[f], am = sgn > 0 ? a_minus_[f] : -a_plus_[f];
+          alpha = ap / (ap - am), omega = ap * am / (ap - am);
+        }
+        const double as = sgn * alpha;
+        sum[0] += as * mesh_.sx[f], sum[1] += as * mesh_.sy[f], sum[2] += as * mesh_.sz[f];
+        sum[3] += as * phi_s_[f], sum[4] -= omega;
+      }
+      std::copy(sum, sum + 5, &cell_sum_[sz(c) * 5]);
+    });
+  }
   if (lines_) lines_->linearise(q_, phi_s_, lambda_, settings_.dissipation, gm1);
 }
 
@@ -136,6 +183,7 @@ void LuSgs::half_sweep(index_t block, bool forward, bool first) {
   const index_t* cf = mesh_.cell_faces.data();
   const index_t n = end - begin;
   const char* own = own_ ? own_->data() : nullptr;  // split: halo cells are another process's
+  const bool cu = settings_.op == LuSgsOperator::central_upwind;
   for (index_t k = 0; k < n; ++k) {
     const index_t i = forward ? begin + k : end - 1 - k;
     if (own && !own[i]) continue;
@@ -159,16 +207,31 @@ void LuSgs::half_sweep(index_t block, bool forward, bool first) {
         d = &x_old_[sz(j) * 5];
       }
       const double sgn = ef >= 0 ? 1.0 : -1.0;  // S_ij out of cell i
-      off_diagonal(&q_[sz(j) * n_rec], sgn * mesh_.sx[sz(f)], sgn * mesh_.sy[sz(f)], sgn * mesh_.sz[sz(f)],
-                   sgn * phi_s_[sz(f)], beta * lambda_[sz(f)], d, gm1, o);
-      for (int v = 0; v < 5; ++v) acc[v] += o[v];
+      const double sx = sgn * mesh_.sx[sz(f)], sy = sgn * mesh_.sy[sz(f)], s_z = sgn * mesh_.sz[sz(f)];
+      const double phi = sgn * phi_s_[sz(f)];
+      if (cu) {  // [(1 − α) A_j + ω I] d, a± seen from cell i
+        const double ap = sgn > 0 ? a_plus_[sz(f)] : -a_minus_[sz(f)], am = sgn > 0 ? a_minus_[sz(f)] : -a_plus_[sz(f)];
+        const double w = 1.0 / (ap - am), one_minus_alpha = -am * w, omega = ap * am * w;
+        off_diagonal(&q_[sz(j) * n_rec], sx, sy, s_z, phi, 0.0, d, gm1, o);
+        for (int v = 0; v < 5; ++v) acc[v] += 2.0 * one_minus_alpha * o[v] + omega * d[v];
+      } else {
+        off_diagonal(&q_[sz(j) * n_rec], sx, sy, s_z, phi, beta * lambda_[sz(f)], d, gm1, o);
+        for (int v = 0; v < 5; ++v) acc[v] += o[v];
+      }
     }
     const std::size_t ii = sz(i) * 5;
-    const double inv_d = 1.0 / diag_[sz(i)];
+    double rhs[5];
     for (int v = 0; v < 5; ++v) {
       const double other = (first && forward) ? 0.0 : part_[ii + sz(v)];
-      x_[ii + sz(v)] = (b_[ii + sz(v)] - tri[v] - other - cross[v]) * inv_d;
+      rhs[v] = b_[ii + sz(v)] - tri[v] - other - cross[v];
       part_[ii + sz(v)] = tri[v];
+    }
+    if (cu) {  // D_i = A_i(S̃, φ̃) + μ_i I, μ_i = V(1/Δτ + a) + σ in diag_
+      const double* cs = &cell_sum_[sz(i) * 5];
+      shifted_jacobian_solve(&q_[sz(i) * n_rec], cs[0], cs[1], cs[2], cs[3], diag_[sz(i)], rhs, gm1, &x_[ii]);
+    } else {
+      const double inv_d = 1.0 / diag_[sz(i)];
+      for (int v = 0; v < 5; ++v) x_[ii + sz(v)] = rhs[v] * inv_d;
     }
   }
 }
@@ -187,7 +250,8 @@ void LuSgs::solve(const solver::State& r, std::span<const double> inv_dtau, doub
     const Eigen::Vector3d m = rt * Eigen::Vector3d(r.mx[i], r.my[i], r.mz[i]);
     double* b = &b_[i * 5];
     b[0] = v * r.rho[i], b[1] = v * m.x(), b[2] = v * m.y(), b[3] = v * m.z(), b[4] = v * r.energy[i];
-    diag_[i] = v * (inv_dtau[i] + a) + half_beta * wave_sum_[i];
+    // Rusanov: the scalar diagonal; central-upwind: the shift μ of its diagonal block.
+    diag_[i] = v * (inv_dtau[i] + a) + (cell_sum_.empty() ? half_beta * wave_sum_[i] : cell_sum_[i * 5 + 4]);
   });
   // 2. Symmetric Gauss–Seidel sweeps, blocks concurrently.
   if (lines_) {

@@ -57,6 +57,9 @@ std::string_view steady_method_name(SteadyMethod method);
 /// (docs/performance.md "LU-SGS blocks").
 inline constexpr std::int64_t default_lusgs_block_cells = 262144;
 
+/// The first-order flux LU-SGS's operator linearises (dynstab/implicit/lusgs.hpp).
+enum class LuSgsOperator { rusanov, central_upwind };
+
 struct SolverConfig {
   Scheme scheme;                                 // flux = "knp" | "kt"; limiter = "minmod" | ...
   // "implicit" | "explicit". The case file's default is implicit; this struct's is explicit,
@@ -88,6 +91,7 @@ struct SolverConfig {
   double lusgs_line_aspect = 0.0;     // implicit: 0 point sweeps; > 1 line-implicit sweeps along
                                       // the cells whose largest face is this many times their
                                       // smallest (dynstab/implicit/cell_lines.hpp)
+  LuSgsOperator lusgs_operator = LuSgsOperator::central_upwind;  // implicit: the operator's flux
   int threads = 0;                    // OpenMP threads; 0: the pipeline's share / all cores
   std::int64_t output_interval = 1000;  // write solution.cgns and forces.csv every N steps
   std::int64_t print_interval = 100;    // progress line every N steps (implicit: 10)

@@ -1,7 +1,7 @@
 // dynstab fast paths (docs/design.md §4, §8): implicit methods on the solver's residual,
 // each checked against the explicit time-accurate reference (tests/implicit).
 //
-//   lusgs.hpp           LuSgs: matrix-free LU-SGS on the first-order Rusanov-split Jacobian
+//   lusgs.hpp           LuSgs: matrix-free LU-SGS on a first-order Jacobian (central-upwind or Rusanov)
 //                       (point or line-implicit sweeps)
 //   cell_lines.hpp      find_cell_lines: lines of strongly coupled (stretched) cells
 //   steady.hpp          PseudoTimeIterator, solve_steady: implicit steady solver (CFL ramp)

@@ -1,11 +1,12 @@
-// Matrix-free LU-SGS smoother (Yoon & Jameson, AIAA J. 26(9), 1988) on the first-order
-// Rusanov-split Jacobian of the finite-volume Euler residual, on a rigidly moving mesh.
+// Matrix-free LU-SGS smoother (Yoon & Jameson, AIAA J. 26(9), 1988) on a first-order
+// Jacobian of the finite-volume Euler residual, on a rigidly moving mesh: the residual's own
+// central-upwind flux (LuSgsOperator below, the default) or the Rusanov split.
 //
 // The implicit pseudo-time step of cell i solves, approximately,
 //   [V_i(1/Δτ_i + a) + ∂R_i/∂U] ΔU = V_i r_i,      r = dU/dt of the solver's residual
 // (the second-order residual on the right, a first-order operator on the left: defect
-// correction; a = 3/(2Δt) in BDF2 dual time, 0 when steady). The operator is that of the
-// first-order flux split about the face's spectral radius λ_f|S_f| (β ≥ 1, Yoon–Jameson's ω):
+// correction; a = 3/(2Δt) in BDF2 dual time, 0 when steady). The Rusanov operator is that of
+// the first-order flux split about the face's spectral radius λ_f|S_f| (β ≥ 1, Yoon–Jameson's ω):
 //   F_f ≈ ½[F(U_i)·S_ij + F(U_j)·S_ij] − ½βλ_f|S_f| (U_j − U_i),   S_ij out of cell i,
 // F(U)·S the ALE Euler flux through the moving face (volume flux θ = U·S − φ_s, paper
 // Eqs. 2.16–2.18). Since Σ_f S_f = 0 and Σ_f φ_s,f = 0 for every closed cell (the
@@ -49,9 +50,22 @@ namespace dynstab::implicit {
 
 using solver::index_t;
 
+/// The first-order flux the operator linearises (solver::LuSgsOperator). rusanov: the split about the face's spectral
+/// radius, every wave dissipated at the fastest one's speed (scalar diagonal, above).
+/// central_upwind: the residual's own first-order KNP flux (Eqs. 2.6–2.10) with its wave
+/// speeds a± of the two cells frozen, F_f = α F(U_i) + (1 − α) F(U_j) + ω (U_j − U_i),
+/// α = a+/(a+ − a−), ω = a+a−/(a+ − a−), whose linearisation dissipates each wave at
+/// a+(λ − a−)/(a+ − a−): the acoustic waves at their own speeds below M 1, where the
+/// Rusanov split adds |u| to the one running upstream. Its diagonal is the 5×5 block
+///   D_i = V_i(1/Δτ_i + a) I + Σ_f [α_f A_i(S_f) − ω_f I]     (boundary faces as Rusanov's)
+/// (one flux Jacobian, solved in closed form), the off-diagonal block (1 − α_f) A_j(S_f) + ω_f I;
+/// point sweeps only.
+using solver::LuSgsOperator;
+
 struct LuSgsSettings {
   int sweeps = 2;              // symmetric (forward + backward) sweeps per solve, ≥ 1
-  double dissipation = 1.0;    // β ≥ 1 of the split (diagonal dominance needs β ≥ 1)
+  double dissipation = 1.0;    // β ≥ 1 of the Rusanov split (diagonal dominance needs β ≥ 1)
+  LuSgsOperator op = LuSgsOperator::central_upwind;  // the solver's default (config.hpp)
   // Cells per block (blocks run concurrently; fixed size, so results are independent of
   // the thread count; the solver config's default, see there).
   index_t block_cells = static_cast<index_t>(solver::default_lusgs_block_cells);
@@ -111,6 +125,10 @@ class LuSgs {
   std::vector<double> lambda_;    // [n_interior_faces] λ_f|S_f|
   std::vector<double> wave_sum_;  // [n_cells] Σ_f λ_f|S_f| (interior and boundary)
   std::vector<double> diag_;      // [n_cells] D_c of the current solve
+  // central_upwind: a± per interior face (S from owner to neighbour) and S̃, φ̃, σ per cell
+  // ([n_cells × 5]: the diagonal block A_c(S̃, φ̃) + σI).
+  std::vector<double> a_plus_, a_minus_;
+  std::vector<double> cell_sum_;
   std::vector<double> x_;         // [n_cells × 5] ΔU, body axes
   std::vector<double> x_old_;     // [n_cells × 5] ΔU at the start of the half-sweep (the
                                   // values other blocks see)
