@@ -217,7 +217,7 @@ const KeyTable<SolverConfig>& solver_keys() {
                         "(each acoustic wave at its own speed below M 1; a 5×5 diagonal block solved in closed "
                         "form, point sweeps only); \"rusanov\", every wave at the fastest one's speed (a scalar "
                         "diagonal; the line-implicit sweeps' operator). Below M 1.2 the former takes the loads "
-                        "in 1.4–3× fewer iterations at about 1.3× the cost of one, the same derivatives within "
+                        "in 1.3–2.7× fewer iterations at about 1.3× the cost of one, the same derivatives within "
                         "0.007 % (`docs/performance.md` §8.9)"),
           K::integer("threads", &SolverConfig::threads).range(Bounds::closed(0, 4096)).hash(HashRule::never)
               .describe("OpenMP threads; 0: the pipeline's share of `--threads`"),
