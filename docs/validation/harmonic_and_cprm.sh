@@ -26,7 +26,7 @@ pick() {
 }
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-pick "$table" harmonic_lsq > "$tmp/level1"
+pick "$table" harmonic_lsq | sort -t, -k1,1g > "$tmp/level1"
 pick "${table}_level0" harmonic_lsq > "$tmp/level0"
 pick "${table}_cprm" cprm > "$tmp/cprm"
 cg=$(awk -F, 'FNR == 2 { print $4; exit }' "$store/$table"-mach*/derivatives.csv)
@@ -37,9 +37,6 @@ awk -F, -v f0="$tmp/level0" -v fc="$tmp/cprm" '
   { m[++n] = $1 + 0; v[n] = $2; c[n] = $3 }
   END {
     print "mach,harmonic,harmonic_converged,level0_to_1_change,cprm,cprm_converged,cprm_magnitude_vs_harmonic_pct"
-    # ascending Mach (insertion sort: sixteen rows)
-    for (i = 2; i <= n; ++i) for (j = i; j > 1 && m[j] < m[j - 1]; --j) {
-      t = m[j]; m[j] = m[j - 1]; m[j - 1] = t; t = v[j]; v[j] = v[j - 1]; v[j - 1] = t; t = c[j]; c[j] = c[j - 1]; c[j - 1] = t }
     for (i = 1; i <= n; ++i) {
       k = m[i]; bar = (k in v0) ? sprintf("%.2f", v[i] - v0[k]) : ""
       if (k in vc) { cp = sprintf("%.2f", vc[k]); cpc = cc[k]; d = sprintf("%.2f", 100 * (vc[k] - v[i]) / v[i]) } else { cp = ""; cpc = ""; d = "" }

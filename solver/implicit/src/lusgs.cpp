@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "dynstab/errors.hpp"
+#include "dynstab/solver/flux.hpp"
 #include "line_sweeps.hpp"
 #include "parallel_tasks.hpp"
 #include "operator_blocks.hpp"
@@ -123,7 +124,8 @@ void LuSgs::linearise(const solver::State& u, const solver::RigidFrame& frame) {
     wave_sum_[sz(c)] = s;
   });
   // 4. Central-upwind operator: the KNP wave speeds a± of each interior face (Eq. 2.8, the
-  // two cells' states, S from owner to neighbour), then per cell, with S_f out of the cell,
+  // residual's solver::knp_weights on the two cells' states, S from owner to neighbour), then
+  // per cell, with S_f out of the cell,
   // Σ_f [α A_i(S_f) − ω I] = A_i(S̃, φ̃) + σI, S̃ = Σ α S_f, φ̃ = Σ α φ_s,f, σ = −Σ ω (A is
   // linear in S and φ_s); a boundary face contributes ½[A_i(S_f) + λ_f I], the Rusanov
   // split's with a ghost increment of zero.
@@ -134,10 +136,10 @@ void LuSgs::linearise(const solver::State& u, const solver::RigidFrame& frame) {
       const double mag = std::sqrt(sx * sx + sy * sy + s_z * s_z);
       const double* qo = &q_[sz(mesh_.owner[f]) * n_rec];
       const double* qn = &q_[sz(mesh_.neighbour[f]) * n_rec];
-      const double to = qo[1] * sx + qo[2] * sy + qo[3] * s_z - phi_s_[f];
-      const double tn = qn[1] * sx + qn[2] * sy + qn[3] * s_z - phi_s_[f];
-      a_plus_[f] = std::max({to + qo[5] * mag, tn + qn[5] * mag, 0.0});
-      a_minus_[f] = std::min({to - qo[5] * mag, tn - qn[5] * mag, 0.0});
+      const solver::KnpWeights k =
+          solver::knp_weights(qo[1] * sx + qo[2] * sy + qo[3] * s_z - phi_s_[f], qo[5] * mag,
+                              qn[1] * sx + qn[2] * sy + qn[3] * s_z - phi_s_[f], qn[5] * mag);
+      a_plus_[f] = k.a_plus, a_minus_[f] = k.a_minus;
     });
     solver::parallel_for(mesh_.n_cells, [&](index_t c) {
       double sum[5] = {0, 0, 0, 0, 0};  // S̃, φ̃, σ

@@ -35,6 +35,24 @@ struct FaceFlux {
 struct FluxKnpTag { static constexpr bool tadmor = false; };
 struct FluxKtTag { static constexpr bool tadmor = true; };
 
+/// The KNP one-sided local speeds of a face and its weights, from the volume fluxes relative
+/// to the face φ_l, φ_r and the sound speeds times |S| of the two sides (l: the side S leaves):
+///   a+ = max(φ_l + cs_l, φ_r + cs_r, 0),  a− = min(φ_l − cs_l, φ_r − cs_r, 0)    (2.8)
+///   α = a+/(a+ − a−),  ω = α a−                                                 (2.9–2.10)
+/// The residual's flux (below) and the implicit operator that linearises it
+/// (dynstab/implicit/lusgs.hpp) share them.
+struct KnpWeights {
+  double a_plus, a_minus, alpha, omega;
+};
+inline KnpWeights knp_weights(double phi_l, double cs_l, double phi_r, double cs_r) {
+  KnpWeights k;
+  k.a_plus = std::max({phi_l + cs_l, phi_r + cs_r, 0.0});
+  k.a_minus = std::min({phi_l - cs_l, phi_r - cs_r, 0.0});
+  k.alpha = k.a_plus / (k.a_plus - k.a_minus);
+  k.omega = k.a_minus * k.alpha;
+  return k;
+}
+
 /// The kernel: states q+ (side the area vector S leaves) and q− with their sound speeds,
 /// area vector S = n̂|S|, |S| and the grid volume flux φ_s = ∫ U_s·n dA; γ the ratio of
 /// specific heats.
@@ -48,15 +66,15 @@ inline FaceFlux flux_central_upwind(const Primitive& l, const Primitive& r, doub
   const double cs_l = c_l * mag_s;
   const double cs_r = c_r * mag_s;
   // 2. One-sided local speeds (Eq. 2.8) and weights (Eqs. 2.9–2.10).
-  const double ap = std::max({phi_l + cs_l, phi_r + cs_r, 0.0});
-  const double am = std::min({phi_l - cs_l, phi_r - cs_r, 0.0});
+  const KnpWeights k = knp_weights(phi_l, cs_l, phi_r, cs_r);
+  const double ap = k.a_plus, am = k.a_minus;
   double a_pos, a_sf;
   if constexpr (Tag::tadmor) {
     a_pos = 0.5;
     a_sf = -0.5 * std::max(ap, -am);
   } else {
-    a_pos = ap / (ap - am);
-    a_sf = am * a_pos;
+    a_pos = k.alpha;
+    a_sf = k.omega;
   }
   const double a_neg = 1.0 - a_pos;
   // 3. Weighted one-sided fluxes plus the diffusive term (Eq. 2.6).
