@@ -289,6 +289,7 @@ PipelineResult Pipeline::execute(int jobs, int threads, const std::set<std::stri
       workers.emplace_back([&, i] {
         const Task& t = tasks_[i];
         std::string error;
+        bool partial = false;  // ran after failures with an upstream task unfinished
         Stopwatch clock;
         try {
           std::unique_lock<std::mutex> ex(exclusive_mu, std::defer_lock);
@@ -317,6 +318,7 @@ PipelineResult Pipeline::execute(int jobs, int threads, const std::set<std::stri
               for (int d : t.deps) {
                 ctx.upstream_hashes.push_back(decisions[d].inputs_hash);
                 ctx.upstream_done.push_back(state[d] == State::done);
+                partial = partial || state[d] != State::done;
               }
             }
             try {
@@ -341,8 +343,15 @@ PipelineResult Pipeline::execute(int jobs, int threads, const std::set<std::stri
           m.wall_s = clock.seconds();
           m.threads = threads_per_task;
           m.finished_utc = utc_now_iso8601();
-          write_manifest(t.dir, m);
-          record(t, m);
+          if (partial) {
+            // Its outputs have gaps (a summary of failed or left-out members): no manifest,
+            // so the next run writes it again even if the gaps are then filled from the
+            // store or by another process, which would not make it rerun by itself.
+            fs::remove(manifest_path(t.dir, t.stage));
+          } else {
+            write_manifest(t.dir, m);
+            record(t, m);
+          }
         } catch (const std::exception& e) {
           error = e.what();
         }
@@ -351,7 +360,8 @@ PipelineResult Pipeline::execute(int jobs, int threads, const std::set<std::stri
         if (error.empty()) {
           state[i] = State::done;
           ++result.ran;
-          log << "  done " << t.label << " in " << clock.seconds() << " s\n";
+          log << "  done " << t.label << " in " << clock.seconds() << " s"
+              << (partial ? " (with gaps: written again by the next run)" : "") << "\n";
         } else {
           state[i] = State::failed;
           ++result.failed;

@@ -7,7 +7,9 @@
 // outputs are up to date and the task is skipped. A task reruns when it is forced, when
 // its manifest is missing or differs, when an output is missing, or when an upstream task
 // reruns. Independent tasks run concurrently (-j), splitting the threads between them; a
-// failed task stops only what depends on it, and every finished result stays.
+// failed task stops only what depends on it, and every finished result stays. A task that
+// runs after failures (the sweep summary) and ran with an upstream task unfinished keeps no
+// manifest: its outputs have gaps, so the next run writes it again.
 //
 // Two places outside a task's folder can stand in for running it, because its inputs
 // hash says all there is to know about its outputs:

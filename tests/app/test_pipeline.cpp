@@ -278,3 +278,30 @@ TEST_F(PipelineTest, ATaskThatRunsAfterFailuresRunsWhenItsDependencyFailed) {
   EXPECT_EQ(c.runs["summary"], 1);
   EXPECT_EQ(read_file(c.root / "summary" / "out.txt"), "gap");  // it was told derive did not finish
 }
+
+TEST_F(PipelineTest, ASummaryWrittenWithAGapIsWrittenAgainWhenTheGapIsFilledFromTheStore) {
+  // The member fails here while another process (a second folder, the same store) finishes
+  // it: the next run takes the member from the store without running anything upstream of
+  // the summary, and the summary must still be written again, without the gap.
+  c.store = c.root / "store";
+  c.summary = true;
+  c.fail_stage = "derive";
+  c.run(1);
+  ASSERT_EQ(read_file(c.root / "summary" / "out.txt"), "gap");
+  Chain other;
+  other.root = c.root / "other";
+  other.store = c.store;
+  ASSERT_TRUE(other.run(1).ok());
+  c.fail_stage.clear();
+  c.runs.clear();
+  const auto r = c.run(1);
+  EXPECT_TRUE(r.ok());
+  EXPECT_EQ(r.stored, 1);
+  EXPECT_EQ(c.runs["derive"], 0);
+  EXPECT_EQ(c.runs["summary"], 1);
+  EXPECT_EQ(read_file(c.root / "summary" / "out.txt"), "all");
+  // Complete now, it keeps its manifest: the run after that skips it.
+  c.runs.clear();
+  c.run(1);
+  EXPECT_EQ(c.runs["summary"], 0);
+}
