@@ -52,6 +52,11 @@ free_flight=""
 if [[ -s $tmp/free_flight.csv ]]; then
   free_flight=", \"$tmp/free_flight.csv\" using 1:2 with points pt 6 ps 1.5 lc rgb \"dark-orange\" title \"free flight (Dupuis and Hathaway 1997, Table IX), CG $cg D\""
 fi
+# The not-converged marker only where a harmonic point is not converged.
+not_converged=""
+if awk -F, 'NR > 1 && $3 == "false" { found = 1 } END { exit !found }' "$here/harmonic_and_cprm.csv"; then
+  not_converged=", \"\" using 1:(stringcolumn(3) eq \"false\" ? \$2 : NaN) skip 1 with points pt 6 ps 3 lw 2 lc rgb \"red\" title \"harmonic: not converged (solve stopped at its iteration limit)\""
+fi
 gnuplot <<GP
 set datafile separator ","
 set datafile missing ""
@@ -63,8 +68,7 @@ set ylabel "Cmq + Cmalphadot about the CG [1/rad of q* = qD/(2V)]"
 set xrange [0.6:3.5]
 set grid
 set key outside bottom center vertical Left reverse
-plot "$here/harmonic_and_cprm.csv" using 1:2:(abs(\$4)) skip 1 with yerrorlines pt 7 ps 1.2 lw 2 lc rgb "#009e73" title "harmonic pitch, k = 0.1, 1 deg (bar: the change from level 0, no GCI)", \
-     "" using 1:(stringcolumn(3) eq "false" ? \$2 : NaN) skip 1 with points pt 6 ps 3 lw 2 lc rgb "red" title "harmonic: not converged (solve stopped at its iteration limit)", \
+plot "$here/harmonic_and_cprm.csv" using 1:2:(abs(\$4)) skip 1 with yerrorlines pt 7 ps 1.2 lw 2 lc rgb "#009e73" title "harmonic pitch, k = 0.1, 1 deg (bar: the change from level 0, no GCI)"$not_converged, \
      "" using 1:5 skip 1 with linespoints pt 5 ps 1.2 lw 2 lc rgb "#0072b2" title "CPRM, 2 deg -> 0 deg (dual time)"$free_flight
 GP
 echo "$here/harmonic_and_cprm.csv, harmonic_and_cprm.png"
